@@ -1,0 +1,6 @@
+//! Underwater DEA designer: the model of an underwater dielectric elastomer
+//! bending actuator (OPP film, VHB layers, water chamber, PET frames) and a
+//! bracketed 1-D solver. The web UI and the `dea` CLI are thin layers on top.
+
+pub mod model;
+pub mod solver;

@@ -1,0 +1,527 @@
+//! The equilibrium the actuator reaches, followed from θ = 0 at V = 0.
+//!
+//! With U = F(θ) + s P(θ) and s = V² (see [`super::energy`]), and P' < 0
+//! for θ ≥ 0 (capacitance grows as the layer stretches), the equilibria
+//! dU/dθ = 0 form one curve parametrised by θ:
+//!
+//!   s(θ) = −F'(θ) / P'(θ).
+//!
+//! Along it, d²U/dθ² = F'' + s P'' = −P' · ds/dθ, so an equilibrium is
+//! stable exactly where s(θ) rises. The branch that starts at θ = 0, V = 0
+//! is therefore the interval [0, θ_end) on which s increases; it ends at the
+//! first fold ds/dθ = 0 (pull-in, V_pull = √s(θ_fold)). On the branch each
+//! V < V_pull has exactly one θ, and it is found in a bracket where s is
+//! monotone, so the solver cannot land on another branch (a lower minimum
+//! past the fold, say, which the actuator never reaches).
+//!
+//! The branch is located by marching θ outwards in ratio-1.25 steps while
+//! s rises, refining any step whose end slopes could hide a dip (the
+//! Fritsch–Carlson monotonicity test on the cubic through both ends). A
+//! fold is then pinned by Newton–bisection on ds/dθ, with third derivatives
+//! from num-dual. The march stops at λ1 = [`LAMBDA1_MAX`].
+
+use num_dual::Dual3_64;
+use serde::Serialize;
+
+use super::effects::Effect;
+use super::energy::{Model, Slope};
+use super::kinematics::{theta_at_stretch, tip};
+use crate::solver::{self, find_root, Probe};
+
+/// Largest stretch the branch is followed to. Past it the model (and any
+/// real elastomer) is meaningless; a branch still rising there is reported
+/// as [`BranchEnd::StretchLimit`].
+pub const LAMBDA1_MAX: f64 = 1000.0;
+
+/// Where the branch from θ = 0 ends.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum BranchEnd {
+    /// A fold (pull-in / snap-through): dU/dθ = d²U/dθ² = 0 at θ, V.
+    Fold { theta_rad: f64, v_kv: f64 },
+    /// Nothing restores θ = 0 (no stiffness): the branch ends at V = 0.
+    Unrestrained,
+    /// s(θ) still rises at λ1 = LAMBDA1_MAX; V approached there.
+    StretchLimit { theta_rad: f64, v_kv: f64 },
+    /// No effect depends on V (the electric term is off): the branch is
+    /// θ = 0 for every V.
+    NoLoad,
+}
+
+impl BranchEnd {
+    /// Voltage where the branch ends, kV (∞ for [`BranchEnd::NoLoad`]).
+    pub fn v_kv(&self) -> f64 {
+        match *self {
+            BranchEnd::Fold { v_kv, .. } | BranchEnd::StretchLimit { v_kv, .. } => v_kv,
+            BranchEnd::Unrestrained => 0.0,
+            BranchEnd::NoLoad => f64::INFINITY,
+        }
+    }
+
+    /// Angle at the end, rad.
+    pub fn theta_rad(&self) -> f64 {
+        match *self {
+            BranchEnd::Fold { theta_rad, .. } | BranchEnd::StretchLimit { theta_rad, .. } => {
+                theta_rad
+            }
+            BranchEnd::Unrestrained | BranchEnd::NoLoad => 0.0,
+        }
+    }
+
+    /// Words for a user: "the branch ends at 20.05 kV: pull-in".
+    pub fn describe(&self) -> String {
+        match *self {
+            BranchEnd::Fold { v_kv, theta_rad } => format!(
+                "the branch ends at {v_kv:.2} kV (θ = {:.1}°): pull-in",
+                theta_rad.to_degrees()
+            ),
+            BranchEnd::Unrestrained => {
+                "nothing restores the actuator (all stiffness zero): no equilibrium for V > 0"
+                    .into()
+            }
+            BranchEnd::StretchLimit { v_kv, .. } => format!(
+                "the branch runs away towards {v_kv:.2} kV: λ1 reaches {LAMBDA1_MAX} without a fold"
+            ),
+            BranchEnd::NoLoad => "no V-dependent effect is enabled: θ = 0 at every V".into(),
+        }
+    }
+}
+
+/// One equilibrium state, everything a user sees.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct State {
+    /// Voltage, kV.
+    pub v_kv: f64,
+    /// Bending angle θ, rad and degrees.
+    pub theta_rad: f64,
+    pub theta_deg: f64,
+    /// θ > 360°: the actuator would coil (the model has no self-contact).
+    pub coiled: bool,
+    /// Longitudinal stretch λ1.
+    pub lambda1: f64,
+    /// Deformed active-layer length l, m.
+    pub l_m: f64,
+    /// Curvature 1/R of the OPP film, 1/m (0 when flat).
+    pub curvature_per_m: f64,
+    /// Radius R = l_opp/θ, m; None when flat (θ = 0).
+    pub radius_m: Option<f64>,
+    /// Tip of the OPP film, m (clamped end at origin, flat along +x).
+    pub tip_x_m: f64,
+    pub tip_y_m: f64,
+    /// Distance of the tip from its flat position, m.
+    pub tip_displacement_m: f64,
+    /// Energy of each effect, J (None when the effect is off).
+    pub u_strain_j: Option<f64>,
+    pub u_electric_j: Option<f64>,
+    pub u_bending_j: Option<f64>,
+    pub u_total_j: f64,
+    /// Capacitance of the active layer, F.
+    pub capacitance_f: f64,
+    /// Field in the active layer V/h_a = V λ1/h_a0, V/m.
+    pub field_v_per_m: f64,
+    /// dU/dθ at the solution, J/rad, and the force scale Σ|dU_i/dθ|.
+    pub residual: f64,
+    pub residual_scale: f64,
+    /// d²U/dθ², J/rad² (> 0: stable).
+    pub stiffness: f64,
+    pub iterations: u32,
+    pub evaluations: u32,
+    pub stop: solver::Stop,
+}
+
+/// Outcome of a solve.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Solution {
+    Ok(State),
+    /// V is past the end of the branch.
+    NoEquilibrium {
+        end: BranchEnd,
+        iterations: u32,
+        evaluations: u32,
+    },
+}
+
+impl Solution {
+    pub fn state(&self) -> Option<&State> {
+        match self {
+            Solution::Ok(s) => Some(s),
+            Solution::NoEquilibrium { .. } => None,
+        }
+    }
+}
+
+/// s(θ) and ds/dθ at one θ, with the slope it came from.
+#[derive(Clone, Copy, Debug)]
+struct LoadPoint {
+    theta: f64,
+    s: f64,
+    ds: f64,
+}
+
+/// Result of marching out along the branch.
+enum March {
+    /// s(lo) < target ≤ s(hi), s rising on [0, hi].
+    Bracket {
+        lo: LoadPoint,
+        hi: LoadPoint,
+    },
+    End(BranchEnd),
+}
+
+/// Counters shared by the pieces of one solve.
+#[derive(Default, Clone, Copy)]
+struct Cost {
+    iterations: u32,
+    evaluations: u32,
+}
+
+impl Model {
+    /// s(θ) = −F'/P' and ds/dθ = −(F''P' − F'P'')/P'².
+    fn load_point(&self, theta: f64, cost: &mut Cost) -> LoadPoint {
+        cost.evaluations += 1;
+        let sl = self.slope(theta);
+        let p1 = sl.per_v2_d1;
+        LoadPoint {
+            theta,
+            s: -sl.fixed_d1 / p1,
+            ds: -(sl.fixed_d2 * p1 - sl.fixed_d1 * sl.per_v2_d2) / (p1 * p1),
+        }
+    }
+
+    fn has_load(&self) -> bool {
+        self.scene.has(Effect::Electric)
+    }
+
+    /// Largest θ followed: where λ1 = LAMBDA1_MAX.
+    pub fn theta_max(&self) -> f64 {
+        theta_at_stretch(&self.design.geometry, LAMBDA1_MAX)
+    }
+
+    /// Marches from θ = 0 until s ≥ `target` or the branch ends.
+    fn march(&self, target: f64, opts: &solver::Options, cost: &mut Cost) -> March {
+        let theta_max = self.theta_max();
+        // Natural angle scale: θ at which λ1 = 2.
+        let theta_ref = theta_at_stretch(&self.design.geometry, 2.0);
+        let mut a = self.load_point(0.0, cost);
+        a.s = 0.0; // F'(0) = 0 exactly for every effect; avoid −0/x noise.
+                   // First step: half the linear estimate θ ≈ s/s'(0), kept within
+                   // [1e-9, 0.05]·θ_ref so neither tiny nor huge V wastes steps.
+        let mut h = if a.ds > 0.0 && target.is_finite() {
+            (0.5 * target / a.ds).clamp(1e-9 * theta_ref, 0.05 * theta_ref)
+        } else {
+            1e-3 * theta_ref
+        };
+        let h_min = 1e-12 * theta_ref;
+        loop {
+            let b = self.load_point((a.theta + h).min(theta_max), cost);
+            let rising = b.ds > 0.0 && b.s > a.s && b.s.is_finite();
+            if !rising {
+                if a.theta == 0.0 && a.ds <= 0.0 && b.s <= 0.0 {
+                    return March::End(BranchEnd::Unrestrained);
+                }
+                if h > h_min && !(b.ds <= 0.0) && a.theta > 0.0 {
+                    // s fell but both slopes are positive: a dip inside; refine.
+                    h *= 0.5;
+                    continue;
+                }
+                return March::End(self.locate_fold(a, b, opts, cost));
+            }
+            if h > h_min && may_dip(&a, &b) {
+                h *= 0.5;
+                continue;
+            }
+            if target <= b.s {
+                return March::Bracket { lo: a, hi: b };
+            }
+            if b.theta >= theta_max {
+                return March::End(BranchEnd::StretchLimit {
+                    theta_rad: b.theta,
+                    v_kv: b.s.sqrt() * 1e-3,
+                });
+            }
+            a = b;
+            h = 0.25 * a.theta;
+        }
+    }
+
+    /// Pins the fold between `a` (s rising) and `b` (s not rising) by
+    /// solving ψ = F''P' − F'P'' = 0 (ψ < 0 while s rises).
+    fn locate_fold(
+        &self,
+        a: LoadPoint,
+        b: LoadPoint,
+        opts: &solver::Options,
+        cost: &mut Cost,
+    ) -> BranchEnd {
+        let psi = |theta: f64| -> Probe {
+            let ev = self.evaluate(Dual3_64::from_re(theta).derivative());
+            let t = ev.split();
+            let (f1, f2, f3) = (t.fixed.v1, t.fixed.v2, t.fixed.v3);
+            let (p1, p2, p3) = (t.per_v2.v1, t.per_v2.v2, t.per_v2.v3);
+            Probe {
+                f: f2 * p1 - f1 * p2,
+                df: f3 * p1 - f1 * p3,
+                scale: (f2 * p1).abs() + (f1 * p2).abs(),
+            }
+        };
+        let theta = if a.theta == 0.0 && a.ds <= 0.0 {
+            0.0
+        } else {
+            // Start at the zero of the secant through the two ds values.
+            let x0 = a.theta + (b.theta - a.theta) * (a.ds / (a.ds - b.ds)).clamp(0.0, 1.0);
+            let r = find_root(psi, a.theta, b.theta, x0, opts);
+            cost.iterations += r.iterations;
+            cost.evaluations += r.evaluations;
+            r.x
+        };
+        let at = self.load_point(theta, cost);
+        // The fold voltage is the largest s on the branch: guard against a
+        // rounding-level dip of the located point below the last rising one.
+        let s = at.s.max(a.s);
+        BranchEnd::Fold {
+            theta_rad: theta,
+            v_kv: s.max(0.0).sqrt() * 1e-3,
+        }
+    }
+
+    /// The end of the branch from θ = 0 (marches all the way).
+    pub fn branch_end(&self, opts: &solver::Options) -> BranchEnd {
+        if !self.has_load() {
+            return BranchEnd::NoLoad;
+        }
+        let mut cost = Cost::default();
+        match self.march(f64::INFINITY, opts, &mut cost) {
+            March::End(e) => e,
+            March::Bracket { .. } => unreachable!("an infinite target cannot be bracketed"),
+        }
+    }
+
+    /// The equilibrium at the design's voltage, from a cold start.
+    pub fn solve(&self, opts: &solver::Options) -> Solution {
+        let v = self.design.voltage;
+        let s = v * v;
+        let mut cost = Cost::default();
+        if !self.has_load() || s == 0.0 {
+            return self.at_rest(v, &mut cost);
+        }
+        match self.march(s, opts, &mut cost) {
+            March::End(end) => Solution::NoEquilibrium {
+                end,
+                iterations: cost.iterations,
+                evaluations: cost.evaluations,
+            },
+            March::Bracket { lo, hi } => {
+                let x0 = lo.theta + (hi.theta - lo.theta) * (s - lo.s) / (hi.s - lo.s);
+                self.root_in(v, lo.theta, hi.theta, x0, opts, cost).0
+            }
+        }
+    }
+
+    /// θ = 0: the equilibrium when V = 0 or nothing depends on V. Stable
+    /// only if the energy curves up there.
+    fn at_rest(&self, v: f64, cost: &mut Cost) -> Solution {
+        cost.evaluations += 1;
+        let sl = self.slope(0.0);
+        if sl.d2(v * v) > 0.0 {
+            Solution::Ok(self.state(v, 0.0, &sl, *cost, solver::Stop::Converged))
+        } else {
+            Solution::NoEquilibrium {
+                end: BranchEnd::Unrestrained,
+                iterations: cost.iterations,
+                evaluations: cost.evaluations,
+            }
+        }
+    }
+
+    /// Solves dU/dθ = 0 at voltage `v` in [lo, hi], where dU/dθ < 0 at lo
+    /// and > 0 at hi.
+    fn root_in(
+        &self,
+        v: f64,
+        lo: f64,
+        hi: f64,
+        x0: f64,
+        opts: &solver::Options,
+        mut cost: Cost,
+    ) -> (Solution, Option<Slope>) {
+        let s = v * v;
+        let mut last = None;
+        let r = find_root(
+            |theta| {
+                let sl = self.slope(theta);
+                last = Some((theta, sl));
+                Probe {
+                    f: sl.d1(s),
+                    df: sl.d2(s),
+                    scale: sl.scale(s),
+                }
+            },
+            lo,
+            hi,
+            x0,
+            opts,
+        );
+        cost.iterations += r.iterations;
+        cost.evaluations += r.evaluations;
+        let sl = match last {
+            Some((t, sl)) if t == r.x => sl,
+            _ => self.slope(r.x),
+        };
+        if !(sl.d2(s) > 0.0) {
+            // Within rounding of the fold: not a stable point.
+            let sol = Solution::NoEquilibrium {
+                end: BranchEnd::Fold {
+                    theta_rad: r.x,
+                    v_kv: v * 1e-3,
+                },
+                iterations: cost.iterations,
+                evaluations: cost.evaluations,
+            };
+            return (sol, None);
+        }
+        (
+            Solution::Ok(self.state(v, r.x, &sl, cost, r.stop)),
+            Some(sl),
+        )
+    }
+
+    /// Assembles the reported state at θ.
+    fn state(&self, v: f64, theta: f64, sl: &Slope, cost: Cost, stop: solver::Stop) -> State {
+        let s = v * v;
+        let ev = self.evaluate(theta);
+        let g = &self.design.geometry;
+        let k = ev.kinematics;
+        let (tip_x, tip_y, tip_d) = tip(g, theta);
+        let capacitance = super::effects::capacitance(&self.design, &k);
+        State {
+            v_kv: v * 1e-3,
+            theta_rad: theta,
+            theta_deg: theta.to_degrees(),
+            coiled: theta > std::f64::consts::TAU,
+            lambda1: k.lambda1,
+            l_m: k.l,
+            curvature_per_m: theta / g.l_opp,
+            radius_m: (theta > 0.0).then(|| g.l_opp / theta),
+            tip_x_m: tip_x,
+            tip_y_m: tip_y,
+            tip_displacement_m: tip_d,
+            u_strain_j: ev.term(Effect::Strain, s),
+            u_electric_j: ev.term(Effect::Electric, s),
+            u_bending_j: ev.term(Effect::Bending, s),
+            u_total_j: ev.total(s),
+            capacitance_f: capacitance,
+            field_v_per_m: v * k.lambda1 / g.h_a0,
+            residual: sl.d1(s),
+            residual_scale: sl.scale(s),
+            stiffness: sl.d2(s),
+            iterations: cost.iterations,
+            evaluations: cost.evaluations,
+            stop,
+        }
+    }
+}
+
+/// Fritsch–Carlson test: the cubic Hermite through (a, b) with these end
+/// slopes is monotone if α² + β² ≤ 9, α, β the end slopes over the secant
+/// slope. Otherwise the step might hide a dip in s and is refined.
+fn may_dip(a: &LoadPoint, b: &LoadPoint) -> bool {
+    let secant = (b.s - a.s) / (b.theta - a.theta);
+    let alpha = a.ds / secant;
+    let beta = b.ds / secant;
+    alpha * alpha + beta * beta > 9.0
+}
+
+/// A voltage sweep following the branch by continuation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sweep {
+    /// One entry per voltage; None past the end of the branch.
+    pub points: Vec<(f64, Option<State>)>,
+    /// Where the branch ends.
+    pub end: BranchEnd,
+    pub iterations: u32,
+    pub evaluations: u32,
+}
+
+impl Model {
+    /// Equilibria at `steps` voltages from `from_kv` to `to_kv` (both ends
+    /// included; either direction). Each point starts from the previous one
+    /// (tangent predictor dθ/ds = −P'/U'' and a bracket between it and the
+    /// branch end), so a point costs a few Newton steps.
+    pub fn sweep(&self, from_kv: f64, to_kv: f64, steps: usize, opts: &solver::Options) -> Sweep {
+        let mut out = Sweep {
+            points: Vec::with_capacity(steps),
+            end: self.branch_end(opts),
+            iterations: 0,
+            evaluations: 0,
+        };
+        let end_theta = out.end.theta_rad();
+        let end_s = {
+            let v = out.end.v_kv() * 1e3;
+            v * v
+        };
+        // Previous equilibrium: θ, s, dθ/ds.
+        let mut prev: Option<(f64, f64, f64)> = None;
+        for i in 0..steps {
+            let v_kv = if steps == 1 {
+                from_kv
+            } else {
+                from_kv + (to_kv - from_kv) * (i as f64 / (steps - 1) as f64)
+            };
+            let v = v_kv * 1e3;
+            let s = v * v;
+            let (sol, slope) = if s == 0.0 || !self.has_load() {
+                (self.at_rest(v, &mut Cost::default()), None)
+            } else if s >= end_s {
+                (
+                    Solution::NoEquilibrium {
+                        end: out.end,
+                        iterations: 0,
+                        evaluations: 0,
+                    },
+                    None,
+                )
+            } else {
+                let (lo, hi, x0) = match prev {
+                    Some((t, sp, dtds)) if s > sp => (t, end_theta, t + dtds * (s - sp)),
+                    Some((t, sp, dtds)) => (0.0, t, t + dtds * (s - sp)),
+                    None => (0.0, end_theta, f64::NAN),
+                };
+                let x0 = if x0.is_finite() { x0 } else { 0.5 * (lo + hi) };
+                if lo < hi {
+                    self.root_in(v, lo, hi, x0, opts, Cost::default())
+                } else {
+                    (self.solve_at(v, opts), None)
+                }
+            };
+            match sol {
+                Solution::Ok(st) => {
+                    out.iterations += st.iterations;
+                    out.evaluations += st.evaluations;
+                    let dtds = match slope {
+                        Some(sl) if st.stiffness > 0.0 => -sl.per_v2_d1 / st.stiffness,
+                        _ => 0.0,
+                    };
+                    prev = Some((st.theta_rad, s, dtds));
+                    out.points.push((v_kv, Some(st)));
+                }
+                Solution::NoEquilibrium {
+                    iterations,
+                    evaluations,
+                    ..
+                } => {
+                    out.iterations += iterations;
+                    out.evaluations += evaluations;
+                    out.points.push((v_kv, None));
+                }
+            }
+        }
+        out
+    }
+
+    /// Cold solve at another voltage.
+    fn solve_at(&self, v: f64, opts: &solver::Options) -> Solution {
+        let mut m = *self;
+        m.design.voltage = v;
+        m.solve(opts)
+    }
+}
