@@ -3,4 +3,5 @@
 //! bracketed 1-D solver. The web UI and the `dea` CLI are thin layers on top.
 
 pub mod model;
+pub mod share;
 pub mod solver;

@@ -99,24 +99,28 @@ pub struct Params {
     pub bend_len: BendLength,
 }
 
+/// Supplementary Table 2, at V = 5 kV (the SI gives no voltage; 5 kV bends
+/// the default design by about 41°).
+pub const TABLE2: Params = Params {
+    v_kv: 5.0,
+    l_opp: 60.0,
+    h_p0: 0.5,
+    h_c0: 0.5,
+    h_a0: 0.5,
+    w_c0: 20.0,
+    w_m0: 5.0,
+    eps_r: 3.21,
+    c1: 0.014070,
+    c2: -1.8493e-4,
+    c3: 4.042e-6,
+    y: 0.26,
+    bend_len: BendLength::Deformed,
+};
+
 impl Default for Params {
-    /// Supplementary Table 2, at V = 5 kV.
+    /// [`TABLE2`].
     fn default() -> Self {
-        Params {
-            v_kv: 5.0,
-            l_opp: 60.0,
-            h_p0: 0.5,
-            h_c0: 0.5,
-            h_a0: 0.5,
-            w_c0: 20.0,
-            w_m0: 5.0,
-            eps_r: 3.21,
-            c1: 0.014070,
-            c2: -1.8493e-4,
-            c3: 4.042e-6,
-            y: 0.26,
-            bend_len: BendLength::Deformed,
-        }
+        TABLE2
     }
 }
 

@@ -15,11 +15,14 @@ pub struct Scene {
 
 impl Default for Scene {
     fn default() -> Self {
-        Scene { enabled: [true; N] }
+        Scene::ALL
     }
 }
 
 impl Scene {
+    /// Every effect: the SI's full model.
+    pub const ALL: Scene = Scene { enabled: [true; N] };
+
     /// A scene with exactly these effects.
     pub fn of(effects: &[Effect]) -> Self {
         let mut s = Scene {

@@ -1,0 +1,458 @@
+//! The one place that knows the link format.
+//!
+//! A link is a query string with the same keys and units as the CLI:
+//!
+//!   `?ver=1&V=6.5&h_a0=0.4&bend_len=opp&effects=strain,electric`
+//!
+//! * `ver`: format version (currently 1). Each version fixes its defaults,
+//!   so a link keeps its meaning when the app's defaults change. A link
+//!   without `ver` is read as version 1.
+//! * every design key of [`crate::model::params::SPECS`] plus `bend_len`;
+//! * `effects`: the scene, comma-separated effect keys;
+//! * view settings: `vmax` (kV, θ–V plot range), `npts` (sweep points),
+//!   `nth` (energy-plot θ points), `tol` and `method` (solver).
+//!
+//! Only values that differ from the version's defaults are written, in
+//! shortest round-trip form, so decoding restores every digit.
+//!
+//! A link is untrusted input: [`decode`] never panics, caps its length and
+//! the number of pairs, ignores unknown keys with a notice, and reports
+//! each bad value by name while keeping the default for it.
+
+use std::fmt;
+
+use crate::model::params::{fmt_num, spec, BendLength, Params, SPECS, TABLE2};
+use crate::model::Scene;
+use crate::solver::{self, Method};
+
+/// Current link format version.
+pub const FORMAT_VERSION: u32 = 1;
+
+/// Longest link accepted, characters. Real links are < 300.
+pub const MAX_LINK_LEN: usize = 4096;
+
+/// Most `key=value` pairs read from one link.
+pub const MAX_PAIRS: usize = 64;
+
+/// View settings that a link carries.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct View {
+    /// Upper end of the θ–V plot, kV.
+    pub vmax: f64,
+    /// Points in the θ–V sweep.
+    pub npts: usize,
+    /// θ points in the energy plot.
+    pub nth: usize,
+    /// Solver options.
+    pub tol: f64,
+    pub method: Method,
+}
+
+/// Ranges of the view settings. Caps keep a hostile link from asking for
+/// a sweep that freezes the page.
+pub const VMAX_RANGE: (f64, f64) = (0.1, 100.0);
+pub const NPTS_RANGE: (usize, usize) = (2, 5000);
+pub const NTH_RANGE: (usize, usize) = (10, 5000);
+
+impl Default for View {
+    fn default() -> Self {
+        V1_DEFAULTS.view
+    }
+}
+
+/// Everything a link describes.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct LinkState {
+    pub params: Params,
+    pub scene: Scene,
+    pub view: View,
+}
+
+impl Default for LinkState {
+    fn default() -> Self {
+        V1_DEFAULTS
+    }
+}
+
+/// The defaults of format version 1. Frozen: change defaults by adding a
+/// version, never by editing these.
+pub const V1_DEFAULTS: LinkState = LinkState {
+    params: TABLE2,
+    scene: Scene::ALL,
+    view: View {
+        vmax: 25.0,
+        npts: 240,
+        nth: 400,
+        tol: 1e-12,
+        method: Method::Newton,
+    },
+};
+
+/// Something in a link that was not applied as given.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Notice {
+    /// A key the format does not know; ignored.
+    UnknownKey { key: String },
+    /// A value that does not parse or is out of range; the default kept.
+    Invalid {
+        key: String,
+        value: String,
+        message: String,
+        kept: String,
+    },
+    /// A key given more than once; the last value wins.
+    Repeated { key: String },
+    /// A newer format version than this build knows; read as current.
+    Version { given: String },
+    /// The link was too long or had too many pairs.
+    TooLong { len: usize },
+}
+
+impl Notice {
+    /// The key concerned, if any.
+    pub fn key(&self) -> Option<&str> {
+        match self {
+            Notice::UnknownKey { key } | Notice::Invalid { key, .. } | Notice::Repeated { key } => {
+                Some(key)
+            }
+            Notice::Version { .. } => Some("ver"),
+            Notice::TooLong { .. } => None,
+        }
+    }
+}
+
+impl fmt::Display for Notice {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Notice::UnknownKey { key } => write!(f, "unknown key `{key}` ignored"),
+            Notice::Invalid { key, value, message, kept } => {
+                write!(f, "{key} = {value}: {message}; kept {kept}")
+            }
+            Notice::Repeated { key } => write!(f, "{key} given more than once; used the last value"),
+            Notice::Version { given } => write!(
+                f,
+                "link format version `{given}` is not known to this build; read as version {FORMAT_VERSION}"
+            ),
+            Notice::TooLong { len } => write!(
+                f,
+                "link rejected: {len} characters or pairs exceeds the limit ({MAX_LINK_LEN} characters, {MAX_PAIRS} pairs); defaults used"
+            ),
+        }
+    }
+}
+
+/// A decoded link: the state to apply, and what was not applied.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Decoded {
+    pub state: LinkState,
+    pub notices: Vec<Notice>,
+}
+
+impl Decoded {
+    /// The first invalid value, for callers (the CLI) that refuse bad input.
+    pub fn first_invalid(&self) -> Option<&Notice> {
+        self.notices
+            .iter()
+            .find(|n| matches!(n, Notice::Invalid { .. } | Notice::TooLong { .. }))
+    }
+}
+
+/// The query part of a full link, a `?query`, or a bare query. The fragment
+/// (`#…`) is dropped.
+pub fn query_of(input: &str) -> &str {
+    let s = input.trim();
+    let s = s.split('#').next().unwrap_or("");
+    match s.find('?') {
+        Some(i) => &s[i + 1..],
+        // A bare URL without a query has no state; a bare query has no '/'.
+        None if s.contains("://") => "",
+        None => s,
+    }
+}
+
+/// Decodes `%XX` escapes and `+` as space. Invalid escapes stay literal;
+/// invalid UTF-8 becomes U+FFFD.
+fn percent_decode(s: &str) -> String {
+    let b = s.as_bytes();
+    let mut out = Vec::with_capacity(b.len());
+    let mut i = 0;
+    while i < b.len() {
+        match b[i] {
+            b'+' => out.push(b' '),
+            b'%' => {
+                let hex = |c: u8| (c as char).to_digit(16);
+                match (
+                    b.get(i + 1).and_then(|&c| hex(c)),
+                    b.get(i + 2).and_then(|&c| hex(c)),
+                ) {
+                    (Some(h), Some(l)) => {
+                        out.push((h * 16 + l) as u8);
+                        i += 3;
+                        continue;
+                    }
+                    _ => out.push(b'%'),
+                }
+            }
+            c => out.push(c),
+        }
+        i += 1;
+    }
+    String::from_utf8_lossy(&out).into_owned()
+}
+
+/// Escapes what must not appear raw in a query value. Keys and the values
+/// this module writes are ASCII numbers and words, so this is rarely needed.
+fn percent_encode(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.bytes() {
+        if c.is_ascii_alphanumeric() || b"-._~,".contains(&c) {
+            out.push(c as char);
+        } else {
+            out.push_str(&format!("%{c:02X}"));
+        }
+    }
+    out
+}
+
+/// A value shortened for a notice, so a huge value cannot flood the page.
+fn clip(s: &str) -> String {
+    const MAX: usize = 40;
+    if s.chars().count() <= MAX {
+        s.to_string()
+    } else {
+        format!("{}…", s.chars().take(MAX).collect::<String>())
+    }
+}
+
+/// Parses a link, a `?query` or a bare query into a state and notices.
+pub fn decode(input: &str) -> Decoded {
+    let mut state = V1_DEFAULTS;
+    let mut notices = Vec::new();
+    let query = query_of(input);
+    if input.len() > MAX_LINK_LEN {
+        notices.push(Notice::TooLong { len: input.len() });
+        return Decoded { state, notices };
+    }
+    let pairs: Vec<&str> = query.split('&').filter(|p| !p.is_empty()).collect();
+    if pairs.len() > MAX_PAIRS {
+        notices.push(Notice::TooLong { len: pairs.len() });
+        return Decoded { state, notices };
+    }
+    let mut seen: Vec<String> = Vec::new();
+    for pair in pairs {
+        let (k, v) = pair.split_once('=').unwrap_or((pair, ""));
+        let key = percent_decode(k);
+        let value = percent_decode(v);
+        if seen.contains(&key) {
+            if !notices
+                .iter()
+                .any(|n| matches!(n, Notice::Repeated { key: r } if *r == key))
+            {
+                notices.push(Notice::Repeated { key: clip(&key) });
+            }
+        } else if seen.len() < MAX_PAIRS {
+            seen.push(key.clone());
+        }
+        if let Err(n) = apply(&mut state, &key, &value) {
+            notices.push(n);
+        }
+    }
+    Decoded { state, notices }
+}
+
+/// Applies one pair, or says why not (leaving the state as it was).
+fn apply(state: &mut LinkState, key: &str, value: &str) -> Result<(), Notice> {
+    let invalid = |message: String, kept: String| Notice::Invalid {
+        key: clip(key),
+        value: clip(value.trim()),
+        message,
+        kept,
+    };
+    if let Some(sp) = spec(key) {
+        let kept = fmt_num((sp.get)(&state.params));
+        let v = sp.parse(value).map_err(|e| invalid(e.message, kept))?;
+        (sp.set)(&mut state.params, v);
+        return Ok(());
+    }
+    match key {
+        "ver" => {
+            if value.trim() != FORMAT_VERSION.to_string() {
+                return Err(Notice::Version { given: clip(value) });
+            }
+        }
+        "bend_len" => {
+            let kept = state.params.bend_len.key().to_string();
+            state.params.bend_len =
+                BendLength::parse(value.trim()).map_err(|e| invalid(e.message, kept))?;
+        }
+        "effects" => {
+            let kept = state.scene.keys();
+            state.scene = Scene::parse(value).map_err(|m| invalid(m, kept))?;
+        }
+        "vmax" => {
+            let kept = fmt_num(state.view.vmax);
+            state.view.vmax =
+                parse_f64_in(value, VMAX_RANGE, "kV").map_err(|m| invalid(m, kept))?;
+        }
+        "npts" => {
+            let kept = state.view.npts.to_string();
+            state.view.npts = parse_count(value, NPTS_RANGE).map_err(|m| invalid(m, kept))?;
+        }
+        "nth" => {
+            let kept = state.view.nth.to_string();
+            state.view.nth = parse_count(value, NTH_RANGE).map_err(|m| invalid(m, kept))?;
+        }
+        "tol" => {
+            let kept = fmt_num(state.view.tol);
+            state.view.tol = parse_f64_in(value, solver::Options::TOL_RANGE, "")
+                .map_err(|m| invalid(m, kept))?;
+        }
+        "method" => {
+            let kept = state.view.method.key().to_string();
+            state.view.method = Method::parse(value.trim())
+                .ok_or_else(|| invalid("must be `newton` or `bisection`".into(), kept))?;
+        }
+        _ => return Err(Notice::UnknownKey { key: clip(key) }),
+    }
+    Ok(())
+}
+
+fn parse_f64_in(text: &str, (lo, hi): (f64, f64), unit: &str) -> Result<f64, String> {
+    let unit = if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" {unit}")
+    };
+    let range = format!("must be ≥ {} and ≤ {}{unit}", fmt_num(lo), fmt_num(hi));
+    match text.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v >= lo && v <= hi => Ok(v),
+        Ok(_) => Err(range),
+        Err(_) => Err(format!("not a number; {range}")),
+    }
+}
+
+fn parse_count(text: &str, (lo, hi): (usize, usize)) -> Result<usize, String> {
+    let range = format!("must be a whole number ≥ {lo} and ≤ {hi}");
+    match text.trim().parse::<usize>() {
+        Ok(v) if v >= lo && v <= hi => Ok(v),
+        _ => Err(range),
+    }
+}
+
+/// Encodes a state as a query string (without `?`): `ver` first, then only
+/// the values that differ from the version-1 defaults.
+pub fn encode(state: &LinkState) -> String {
+    let d = &V1_DEFAULTS;
+    let mut out = vec![format!("ver={FORMAT_VERSION}")];
+    for sp in SPECS {
+        let v = (sp.get)(&state.params);
+        if v.to_bits() != (sp.get)(&d.params).to_bits() {
+            out.push(format!("{}={}", sp.key, fmt_num(v)));
+        }
+    }
+    if state.params.bend_len != d.params.bend_len {
+        out.push(format!("bend_len={}", state.params.bend_len.key()));
+    }
+    if state.scene != d.scene {
+        out.push(format!("effects={}", percent_encode(&state.scene.keys())));
+    }
+    let v = &state.view;
+    if v.vmax.to_bits() != d.view.vmax.to_bits() {
+        out.push(format!("vmax={}", fmt_num(v.vmax)));
+    }
+    if v.npts != d.view.npts {
+        out.push(format!("npts={}", v.npts));
+    }
+    if v.nth != d.view.nth {
+        out.push(format!("nth={}", v.nth));
+    }
+    if v.tol.to_bits() != d.view.tol.to_bits() {
+        out.push(format!("tol={}", fmt_num(v.tol)));
+    }
+    if v.method != d.view.method {
+        out.push(format!("method={}", v.method.key()));
+    }
+    out.join("&")
+}
+
+impl LinkState {
+    /// Solver options from the view settings.
+    pub fn solver_options(&self) -> solver::Options {
+        solver::Options {
+            tol: self.view.tol,
+            method: self.view.method,
+            ..solver::Options::default()
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn full_links_and_bare_queries_read_the_same() {
+        let a = decode("https://example.org/dea/?V=6.5&h_a0=0.4&bend_len=opp#top");
+        let b = decode("V=6.5&h_a0=0.4&bend_len=opp");
+        let c = decode("?V=6.5&h_a0=0.4&bend_len=opp");
+        assert_eq!(a, b);
+        assert_eq!(b, c);
+        assert!(a.notices.is_empty(), "{:?}", a.notices);
+        assert_eq!(a.state.params.v_kv, 6.5);
+        assert_eq!(a.state.params.bend_len, BendLength::Opp);
+        assert_eq!(decode("https://example.org/").state, V1_DEFAULTS);
+    }
+
+    #[test]
+    fn bad_values_are_named_and_the_rest_applies() {
+        let d = decode("h_a0=-3&V=7&zzz=1&bend_len=arc");
+        assert_eq!(d.state.params.v_kv, 7.0);
+        assert_eq!(d.state.params.h_a0, 0.5);
+        let texts: Vec<String> = d.notices.iter().map(|n| n.to_string()).collect();
+        assert_eq!(
+            texts,
+            [
+                "h_a0 = -3: must be ≥ 0.001 and ≤ 5 mm; kept 0.5",
+                "unknown key `zzz` ignored",
+                "bend_len = arc: must be `deformed` or `opp`; kept deformed",
+            ]
+        );
+    }
+
+    #[test]
+    fn encoding_writes_only_changes() {
+        assert_eq!(encode(&V1_DEFAULTS), "ver=1");
+        let mut s = V1_DEFAULTS;
+        s.params.v_kv = 6.5;
+        s.params.bend_len = BendLength::Opp;
+        s.view.npts = 500;
+        assert_eq!(encode(&s), "ver=1&V=6.5&bend_len=opp&npts=500");
+        assert_eq!(decode(&encode(&s)).state, s);
+    }
+
+    #[test]
+    fn percent_escapes() {
+        assert_eq!(percent_decode("%3Cscript%3E+x"), "<script> x");
+        assert_eq!(percent_decode("%"), "%");
+        assert_eq!(percent_decode("%4"), "%4");
+        assert_eq!(percent_decode("%zz1"), "%zz1");
+        assert_eq!(percent_decode("%C3%A9"), "é");
+        assert_eq!(percent_decode("%FF"), "\u{FFFD}");
+    }
+
+    #[test]
+    fn hostile_links_are_capped() {
+        let long = format!("V={}", "1".repeat(MAX_LINK_LEN));
+        let d = decode(&long);
+        assert_eq!(d.state, V1_DEFAULTS);
+        assert!(matches!(d.notices[..], [Notice::TooLong { .. }]));
+        let many = vec!["V=1"; MAX_PAIRS + 1].join("&");
+        assert!(matches!(
+            decode(&many).notices[..],
+            [Notice::TooLong { .. }]
+        ));
+        let d = decode("npts=100000000&vmax=1e300");
+        assert_eq!(d.state.view, V1_DEFAULTS.view);
+        assert_eq!(d.notices.len(), 2);
+    }
+}
