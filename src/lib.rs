@@ -3,5 +3,8 @@
 //! bracketed 1-D solver. The web UI and the `dea` CLI are thin layers on top.
 
 pub mod model;
+pub mod plot;
 pub mod share;
 pub mod solver;
+#[cfg(target_arch = "wasm32")]
+pub mod ui;

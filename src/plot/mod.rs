@@ -1,0 +1,136 @@
+//! Chart drawing as pure functions over any plotters [`DrawingBackend`].
+//!
+//! Start here: each chart is one module with a *data* type, computed from
+//! the model and cheap to compare (the UI keeps it in a memo), and a `draw`
+//! function that paints it onto a drawing area:
+//!
+//! * [`theta_v`]: bending angle against voltage along the stable branch,
+//!   ending at the fold (pull-in);
+//! * [`energy`]: the energy terms against θ at one voltage, with the
+//!   equilibrium marked;
+//! * [`shape`]: the actuator drawn to scale in its bent state.
+//!
+//! Nothing here knows the DOM: the web UI draws on a `<canvas>`, the tests
+//! (and an SVG export) draw on plotters' SVG backend. Text is laid out
+//! without measuring it (fixed offsets), because the browser font backend
+//! measures text by forcing a page layout, which is slow.
+//!
+//! [`DrawingBackend`]: plotters::prelude::DrawingBackend
+
+pub mod energy;
+pub mod shape;
+pub mod theta_v;
+
+use plotters::prelude::*;
+use plotters::style::RGBColor;
+
+/// The Okabe–Ito palette: distinguishable with every common colour-vision
+/// deficiency.
+pub mod palette {
+    use plotters::style::RGBColor;
+    pub const ORANGE: RGBColor = RGBColor(0xE6, 0x9F, 0x00);
+    pub const SKY_BLUE: RGBColor = RGBColor(0x56, 0xB4, 0xE9);
+    pub const BLUISH_GREEN: RGBColor = RGBColor(0x00, 0x9E, 0x73);
+    pub const YELLOW: RGBColor = RGBColor(0xF0, 0xE4, 0x42);
+    pub const BLUE: RGBColor = RGBColor(0x00, 0x72, 0xB2);
+    pub const VERMILLION: RGBColor = RGBColor(0xD5, 0x5E, 0x00);
+    pub const REDDISH_PURPLE: RGBColor = RGBColor(0xCC, 0x79, 0xA7);
+    pub const BLACK: RGBColor = RGBColor(0x00, 0x00, 0x00);
+}
+
+/// Text colour and the light grid colour shared by every chart.
+pub(crate) const INK: RGBColor = RGBColor(0x22, 0x22, 0x2a);
+pub(crate) const GRID: RGBColor = RGBColor(0xe4, 0xe6, 0xea);
+/// Font family used for all chart text.
+pub(crate) const FONT: &str = "sans-serif";
+
+/// The error a chart's `draw` returns: whatever the backend reports.
+pub type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
+
+/// A "nice" upper axis limit ≥ `v`: 1, 2, 2.5 or 5 times a power of ten.
+pub fn nice_ceil(v: f64) -> f64 {
+    if !(v.is_finite() && v > 0.0) {
+        return 1.0;
+    }
+    let p = 10f64.powf(v.log10().floor());
+    for m in [1.0, 1.2, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0] {
+        if m * p >= v * (1.0 - 1e-12) {
+            return m * p;
+        }
+    }
+    10.0 * p
+}
+
+/// An energy unit chosen so that `max_abs` (J) reads between 1 and 1000.
+pub fn energy_unit(max_abs: f64) -> (&'static str, f64) {
+    if max_abs >= 1.0 {
+        ("J", 1.0)
+    } else if max_abs >= 1e-3 {
+        ("mJ", 1e3)
+    } else if max_abs >= 1e-6 {
+        ("µJ", 1e6)
+    } else {
+        ("nJ", 1e9)
+    }
+}
+
+/// Draws a legend at the top-left corner of the plotting area: one short
+/// line sample and label per row, at fixed offsets (no text measuring).
+pub(crate) fn legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    origin: (i32, i32),
+    rows: &[(String, ShapeStyle)],
+) -> DrawResult<DB> {
+    let font = (FONT, 13).into_font().color(&INK);
+    let row_h = 18;
+    let longest = rows.iter().map(|r| r.0.chars().count()).max().unwrap_or(0) as i32;
+    let w = 34 + longest * 7 + 8;
+    let (x0, y0) = origin;
+    area.draw(&Rectangle::new(
+        [(x0, y0), (x0 + w, y0 + 6 + row_h * rows.len() as i32)],
+        WHITE.mix(0.85).filled(),
+    ))?;
+    for (i, (label, style)) in rows.iter().enumerate() {
+        let y = y0 + 12 + row_h * i as i32;
+        area.draw(&PathElement::new(vec![(x0 + 6, y), (x0 + 28, y)], *style))?;
+        area.draw(&Text::new(label.clone(), (x0 + 34, y - 7), font.clone()))?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+pub(crate) mod test_util {
+    use plotters::prelude::*;
+
+    /// Renders with `f` into an SVG string of the given size.
+    pub fn svg(
+        w: u32,
+        h: u32,
+        f: impl FnOnce(&DrawingArea<SVGBackend, plotters::coord::Shift>),
+    ) -> String {
+        let mut out = String::new();
+        {
+            let root = SVGBackend::with_string(&mut out, (w, h)).into_drawing_area();
+            f(&root);
+            root.present().unwrap();
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nice_limits() {
+        assert_eq!(nice_ceil(41.3), 50.0);
+        assert_eq!(nice_ceil(3100.0), 4000.0);
+        assert_eq!(nice_ceil(1.0), 1.0);
+        assert_eq!(nice_ceil(0.0), 1.0);
+        assert_eq!(nice_ceil(f64::NAN), 1.0);
+        assert_eq!(energy_unit(2e-5), ("µJ", 1e6));
+        assert_eq!(energy_unit(8e-4), ("µJ", 1e6));
+        assert_eq!(energy_unit(2e-3), ("mJ", 1e3));
+    }
+}

@@ -1,0 +1,354 @@
+//! The actuator drawn to scale in its bent state (side view).
+//!
+//! The OPP film (inextensible, length l_opp) is clamped at the origin,
+//! flat along +x, and bends towards +y into an arc of radius R = l_opp/θ
+//! about (0, R). The layers lie on the convex side, at depth d below the
+//! film: top layer [0, h_p0], chamber layer [h_p0, h_B0] (water in the
+//! chamber), active layer [h_B0, h_B0 + h_a] with h_a = h_a0/λ1 (Eq. 3).
+//! A point at arc length s and depth d is (0, R) + (R + d)(sin φ, −cos φ),
+//! φ = s/R, so the mid-plane of the active layer has length
+//! (R + h_B0 + h_a/2)θ = l, as in Eq. 4.
+//!
+//! Past one turn (θ > 360°) the arc would lie on itself; the model has no
+//! self-contact. It is then drawn as a coil: each turn is moved outwards
+//! by the laminate thickness so the turns can be counted, with a note.
+
+use plotters::coord::Shift;
+use plotters::element::DashedPathElement;
+use plotters::prelude::*;
+
+use super::palette::{ORANGE, SKY_BLUE};
+use super::{nice_ceil, DrawResult, FONT, INK};
+use crate::model::params::Geometry;
+
+const MM: f64 = 1e3;
+const PASSIVE: RGBColor = RGBColor(0xc9, 0xcd, 0xd4);
+const FILM: RGBColor = RGBColor(0x2b, 0x2d, 0x42);
+const CLAMP: RGBColor = RGBColor(0x6b, 0x6f, 0x7a);
+
+/// What the drawing needs, in millimetres and radians.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Shape {
+    /// Bending angle θ, rad (≥ 0).
+    pub theta_rad: f64,
+    /// Film length l_opp, mm.
+    pub l_opp: f64,
+    /// Top and chamber layer thickness, mm.
+    pub h_p0: f64,
+    pub h_c0: f64,
+    /// Deformed active-layer thickness h_a = h_a0/λ1, mm.
+    pub h_a: f64,
+}
+
+impl Shape {
+    /// The shape at angle θ with stretch λ1 (from the model's state).
+    pub fn new(g: &Geometry, theta_rad: f64, lambda1: f64) -> Self {
+        let theta_rad = if theta_rad.is_finite() {
+            theta_rad.max(0.0)
+        } else {
+            0.0
+        };
+        let lambda1 = if lambda1.is_finite() && lambda1 > 0.0 {
+            lambda1
+        } else {
+            1.0
+        };
+        Shape {
+            theta_rad,
+            l_opp: g.l_opp * MM,
+            h_p0: g.h_p0 * MM,
+            h_c0: g.h_c0 * MM,
+            h_a: g.h_a0 * MM / lambda1,
+        }
+    }
+
+    /// The flat, unpowered actuator.
+    pub fn flat(g: &Geometry) -> Self {
+        Shape::new(g, 0.0, 1.0)
+    }
+
+    /// Total laminate thickness, mm.
+    pub fn thickness(&self) -> f64 {
+        self.h_p0 + self.h_c0 + self.h_a
+    }
+
+    /// Number of full turns, θ/2π.
+    pub fn turns(&self) -> f64 {
+        self.theta_rad / std::f64::consts::TAU
+    }
+
+    /// Whether the drawing is a coil (θ > 360°).
+    pub fn coiled(&self) -> bool {
+        self.theta_rad > std::f64::consts::TAU
+    }
+
+    /// Radius of the film arc, mm; None when flat.
+    pub fn radius(&self) -> Option<f64> {
+        (self.theta_rad > 1e-9).then(|| self.l_opp / self.theta_rad)
+    }
+
+    /// The point at arc length `s` (mm, along the film) and depth `d` (mm,
+    /// below the film), including the coil offset when coiled.
+    pub fn point(&self, s: f64, d: f64) -> (f64, f64) {
+        match self.radius() {
+            None => (s, -d),
+            Some(r) => {
+                let phi = s / r;
+                let coil = if self.coiled() {
+                    self.thickness() * phi / std::f64::consts::TAU
+                } else {
+                    0.0
+                };
+                let rr = r + d + coil;
+                (rr * phi.sin(), r - rr * phi.cos())
+            }
+        }
+    }
+
+    /// Samples along the length: enough for a smooth arc, bounded for speed.
+    fn samples(&self) -> usize {
+        ((self.theta_rad.to_degrees() * 1.5) as usize).clamp(24, 4000)
+    }
+
+    /// Outline of the band between depths `d0` < `d1`, as a closed polygon.
+    pub fn band(&self, d0: f64, d1: f64) -> Vec<(f64, f64)> {
+        let n = self.samples();
+        let mut pts = Vec::with_capacity(2 * n + 2);
+        for i in 0..=n {
+            pts.push(self.point(self.l_opp * i as f64 / n as f64, d0));
+        }
+        for i in (0..=n).rev() {
+            pts.push(self.point(self.l_opp * i as f64 / n as f64, d1));
+        }
+        pts
+    }
+
+    /// The tip of the film, mm.
+    pub fn tip(&self) -> (f64, f64) {
+        self.point(self.l_opp, 0.0)
+    }
+
+    /// Words under the drawing: the angle, radius and, when coiled, how
+    /// it is drawn.
+    pub fn note(&self) -> String {
+        let deg = self.theta_rad.to_degrees();
+        match self.radius() {
+            None => "flat (θ = 0), drawn to scale".to_string(),
+            Some(r) if self.coiled() => format!(
+                "θ = {deg:.0}° ≈ {:.1} turns (R = {r:.2} mm). The model has no self-contact: \
+                 drawn as a coil, each turn moved out by the laminate thickness ({:.2} mm)",
+                self.turns(),
+                self.thickness()
+            ),
+            Some(r) => format!("θ = {deg:.1}°, R = {r:.1} mm, drawn to scale"),
+        }
+    }
+}
+
+/// Draws the clamp, the flat outline, the layers, the film and the tip, a
+/// scale bar and the note.
+pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, shape: &Shape) -> DrawResult<DB> {
+    area.fill(&WHITE)?;
+    let t = shape.thickness();
+    let t0 = shape.h_p0 + shape.h_c0 + shape.h_a;
+    let clamp = [
+        (-0.06 * shape.l_opp, 0.4 * t0 + 1.0),
+        (0.0, -(1.4 * t0) - 1.0),
+    ];
+    let hb = shape.h_p0 + shape.h_c0;
+    let layers = [
+        (0.0, shape.h_p0, PASSIVE),
+        (shape.h_p0, hb, SKY_BLUE),
+        (hb, hb + shape.h_a, ORANGE),
+    ];
+    let polys: Vec<(Vec<(f64, f64)>, RGBColor)> = layers
+        .iter()
+        .map(|&(d0, d1, c)| (shape.band(d0, d1), c))
+        .collect();
+
+    // Bounding box of everything drawn, in mm.
+    let (mut x0, mut x1, mut y0, mut y1) = (clamp[0].0, shape.l_opp, clamp[1].1, clamp[0].1);
+    for (p, _) in &polys {
+        for &(x, y) in p {
+            x0 = x0.min(x);
+            x1 = x1.max(x);
+            y0 = y0.min(y);
+            y1 = y1.max(y);
+        }
+    }
+    // Room for the note and legend (top) and the scale bar (bottom).
+    let (w_px, h_px) = area.dim_in_pixel();
+    let (w_px, h_px) = (
+        (w_px as f64 - 20.0).max(10.0),
+        (h_px as f64 - 80.0).max(10.0),
+    );
+    let pad = 0.04 * (x1 - x0).max(y1 - y0);
+    let (mut x0, mut x1, mut y0, mut y1) = (x0 - pad, x1 + pad, y0 - pad, y1 + pad);
+    // Equal scale on both axes: widen the short side.
+    let scale = ((x1 - x0) / w_px).max((y1 - y0) / h_px);
+    let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
+    x0 = cx - 0.5 * scale * w_px;
+    x1 = cx + 0.5 * scale * w_px;
+    y0 = cy - 0.5 * scale * h_px;
+    y1 = cy + 0.5 * scale * h_px;
+
+    let mut chart = ChartBuilder::on(area)
+        .margin_left(10)
+        .margin_right(10)
+        .margin_top(50)
+        .margin_bottom(30)
+        .build_cartesian_2d(x0..x1, y0..y1)?;
+
+    // The unpowered actuator, for comparison.
+    chart.draw_series(std::iter::once(DashedPathElement::new(
+        vec![
+            (0.0, 0.0),
+            (shape.l_opp, 0.0),
+            (shape.l_opp, -t0),
+            (0.0, -t0),
+        ],
+        4,
+        4,
+        INK.mix(0.45).stroke_width(1),
+    )))?;
+    for (p, c) in &polys {
+        chart.draw_series(std::iter::once(Polygon::new(p.clone(), c.filled())))?;
+    }
+    // Film: a line on the concave side (its 20 µm thickness is neglected).
+    let n = shape.samples();
+    chart.draw_series(std::iter::once(PathElement::new(
+        (0..=n)
+            .map(|i| shape.point(shape.l_opp * i as f64 / n as f64, 0.0))
+            .collect::<Vec<_>>(),
+        FILM.stroke_width(2),
+    )))?;
+    chart.draw_series(std::iter::once(Rectangle::new(clamp, CLAMP.filled())))?;
+    let tip = shape.tip();
+    chart.draw_series(std::iter::once(Circle::new(tip, 5, INK.filled())))?;
+    let (tx, ty) = chart.backend_coord(&tip);
+    let font = (FONT, 13).into_font().color(&INK);
+    area.draw(&Text::new(
+        "tip".to_string(),
+        (tx + 8, ty - 16),
+        font.clone(),
+    ))?;
+
+    // Scale bar: a round length near a fifth of the view width.
+    let bar = {
+        let target = 0.2 * (x1 - x0);
+        let c = nice_ceil(target);
+        if c > 1.5 * target {
+            c / 2.0
+        } else {
+            c
+        }
+    };
+    let (bx0, by) = chart.backend_coord(&(x1 - pad - bar, y0));
+    let (bx1, _) = chart.backend_coord(&(x1 - pad, y0));
+    let by = by + 14;
+    area.draw(&PathElement::new(
+        vec![(bx0, by), (bx1, by)],
+        INK.stroke_width(3),
+    ))?;
+    area.draw(&Text::new(
+        format!("{bar} mm"),
+        (bx0, by - 18),
+        font.clone(),
+    ))?;
+
+    // Legend swatches and the note, top-left, at fixed offsets.
+    let items = [
+        (FILM, "OPP film"),
+        (PASSIVE, "passive elastomer"),
+        (SKY_BLUE, "chamber (water)"),
+        (ORANGE, "active layer"),
+    ];
+    let mut x = 12;
+    for (c, label) in items {
+        area.draw(&Rectangle::new([(x, 8), (x + 14, 20)], c.filled()))?;
+        area.draw(&Text::new(label.to_string(), (x + 19, 7), font.clone()))?;
+        x += 30 + 7 * label.chars().count() as i32;
+    }
+    let note = shape.note();
+    // Split the note into lines of about 90 characters.
+    let mut lines = vec![String::new()];
+    for word in note.split(' ') {
+        if lines.last().map_or(0, |l| l.chars().count()) + word.chars().count() > 90 {
+            lines.push(String::new());
+        }
+        let l = lines.last_mut().expect("non-empty");
+        if !l.is_empty() {
+            l.push(' ');
+        }
+        l.push_str(word);
+    }
+    for (i, l) in lines.iter().take(2).enumerate() {
+        area.draw(&Text::new(
+            l.clone(),
+            (12, 27 + 15 * i as i32),
+            (FONT, 12).into_font().color(&INK),
+        ))?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::Params;
+    use crate::plot::test_util::svg;
+
+    fn geom() -> Geometry {
+        Params::default().validate().unwrap().geometry
+    }
+
+    #[test]
+    fn film_keeps_its_length_and_the_tip_matches_the_model() {
+        let g = geom();
+        for theta in [0.0, 0.72, 3.0, 6.0] {
+            let s = Shape::new(&g, theta, 1.0);
+            let (x, y) = s.tip();
+            let (mx, my, _) = crate::model::kinematics::tip(&g, theta);
+            assert!(
+                (x - mx * MM).abs() < 1e-9 && (y - my * MM).abs() < 1e-9,
+                "θ={theta}"
+            );
+            // Polyline length of the film ≈ l_opp.
+            let n = 2000;
+            let len: f64 = (0..n)
+                .map(|i| {
+                    let a = s.point(s.l_opp * i as f64 / n as f64, 0.0);
+                    let b = s.point(s.l_opp * (i + 1) as f64 / n as f64, 0.0);
+                    (b.0 - a.0).hypot(b.1 - a.1)
+                })
+                .sum();
+            assert!((len - 60.0).abs() < 1e-3, "{len}");
+        }
+    }
+
+    #[test]
+    fn active_midplane_length_is_eq4() {
+        // At the equilibrium the drawn active mid-plane has length l(θ).
+        let p = Params::default();
+        let m = p.model(Default::default()).unwrap();
+        let st = m.solve(&Default::default()).state().cloned().unwrap();
+        let s = Shape::new(&m.design.geometry, st.theta_rad, st.lambda1);
+        let d = s.h_p0 + s.h_c0 + 0.5 * s.h_a;
+        let arc = (s.radius().unwrap() + d) * st.theta_rad;
+        assert!((arc - st.l_m * MM).abs() < 1e-9, "{arc} vs {}", st.l_m * MM);
+    }
+
+    #[test]
+    fn coil_note_and_drawing() {
+        let g = geom();
+        let s = Shape::new(&g, 3100f64.to_radians(), 1.9);
+        assert!(s.coiled());
+        assert!(s.note().contains("8.6 turns"), "{}", s.note());
+        let out = svg(640, 360, |a| draw(a, &s).unwrap());
+        assert!(out.contains("self-contact") && out.contains("<polygon"));
+        assert!(!out.contains("NaN"));
+        let flat = svg(640, 360, |a| draw(a, &Shape::flat(&g)).unwrap());
+        assert!(flat.contains("flat (θ = 0)"));
+        assert!(!flat.contains("NaN"));
+    }
+}

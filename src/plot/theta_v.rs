@@ -1,0 +1,239 @@
+//! Bending angle θ against voltage V along the stable branch from V = 0.
+//!
+//! The curve comes from one continuation sweep ([`Model::sweep`]) and ends
+//! where the branch ends: at a fold (pull-in) the last points approach it
+//! geometrically in V, so the steep final rise θ ∝ θ_f − c√(V_f − V) is
+//! drawn, not cut off at the last grid voltage.
+
+use plotters::coord::Shift;
+use plotters::element::DashedPathElement;
+use plotters::prelude::*;
+
+use super::palette::{BLUE, VERMILLION};
+use super::{nice_ceil, DrawResult, FONT, GRID, INK};
+use crate::model::{BranchEnd, Model};
+use crate::solver::Options;
+
+/// Points of the θ–V curve, in the units shown (kV, degrees).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ThetaCurve {
+    /// Right end of the V axis, kV.
+    pub v_max_kv: f64,
+    /// (V, θ) along the stable branch, in increasing V, kV and degrees.
+    pub points: Vec<(f64, f64)>,
+    /// Where the branch ends, if that is inside 0..=v_max: (V kV, θ deg).
+    pub end: Option<(f64, f64)>,
+    /// How the branch ends (whether inside the range or not).
+    pub branch_end: BranchEnd,
+    /// Solver cost of the whole curve.
+    pub iterations: u32,
+    pub evaluations: u32,
+}
+
+impl ThetaCurve {
+    /// Sweeps `steps` voltages over 0..=v_max_kv (≥ 2) and, if the branch
+    /// ends inside, adds 24 points closing in on the end.
+    pub fn compute(model: &Model, v_max_kv: f64, steps: usize, opts: &Options) -> Self {
+        let v_max_kv = if v_max_kv.is_finite() && v_max_kv > 0.0 {
+            v_max_kv
+        } else {
+            1.0
+        };
+        let sweep = model.sweep(0.0, v_max_kv, steps.max(2), opts);
+        let mut iterations = sweep.iterations;
+        let mut evaluations = sweep.evaluations;
+        let mut points: Vec<(f64, f64)> = sweep
+            .points
+            .iter()
+            .map_while(|(v, st)| st.as_ref().map(|s| (*v, s.theta_deg)))
+            .collect();
+        let v_end = sweep.end.v_kv();
+        let end_in_range = match sweep.end {
+            BranchEnd::Fold { .. } | BranchEnd::StretchLimit { .. } => v_end <= v_max_kv,
+            _ => false,
+        };
+        let end = if end_in_range {
+            let theta_end = sweep.end.theta_rad().to_degrees();
+            if let Some(&(v_last, _)) = points.last() {
+                // Close in on the end: V_k = V_end − (V_end − V_last)·2^−k.
+                let gap = v_end - v_last;
+                let mut m = *model;
+                for k in 1..=24 {
+                    let v = v_end - gap * 0.5f64.powi(k);
+                    if v <= v_last {
+                        continue;
+                    }
+                    m.design.voltage = v * 1e3;
+                    let sol = m.solve(opts);
+                    match sol.state() {
+                        Some(st) if st.theta_deg <= theta_end => {
+                            iterations += st.iterations;
+                            evaluations += st.evaluations;
+                            points.push((v, st.theta_deg));
+                        }
+                        _ => break,
+                    }
+                }
+            }
+            points.push((v_end, theta_end));
+            Some((v_end, theta_end))
+        } else {
+            None
+        };
+        ThetaCurve {
+            v_max_kv,
+            points,
+            end,
+            branch_end: sweep.end,
+            iterations,
+            evaluations,
+        }
+    }
+
+    /// Top of the θ axis: a round number above the largest angle, ≥ 10°.
+    pub fn theta_axis_max(&self) -> f64 {
+        let m = self.points.iter().map(|p| p.1).fold(0.0, f64::max);
+        nice_ceil((m * 1.05).max(10.0))
+    }
+}
+
+/// Draws the curve, the fold, and the current voltage (with its angle if
+/// there is an equilibrium).
+pub fn draw<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    curve: &ThetaCurve,
+    current_v_kv: f64,
+    current_theta_deg: Option<f64>,
+) -> DrawResult<DB> {
+    area.fill(&WHITE)?;
+    let y_max = curve.theta_axis_max();
+    let mut chart = ChartBuilder::on(area)
+        .margin_top(14)
+        .margin_right(18)
+        .x_label_area_size(40)
+        .y_label_area_size(58)
+        .build_cartesian_2d(0.0..curve.v_max_kv, 0.0..y_max)?;
+    chart
+        .configure_mesh()
+        .light_line_style(GRID)
+        .bold_line_style(GRID)
+        .axis_style(INK)
+        .x_labels(7)
+        .y_labels(6)
+        .label_style((FONT, 13).into_font().color(&INK))
+        .axis_desc_style((FONT, 14).into_font().color(&INK))
+        .x_desc("V (kV)")
+        .y_desc("θ (deg)")
+        .draw()?;
+
+    let font = (FONT, 13).into_font().color(&INK);
+    if let Some((v_end, theta_end)) = curve.end {
+        // Past the end: no equilibrium. Shade it.
+        chart.draw_series(std::iter::once(Rectangle::new(
+            [(v_end, 0.0), (curve.v_max_kv, y_max)],
+            RGBColor(0xf3, 0xf0, 0xec).filled(),
+        )))?;
+        let label = match curve.branch_end {
+            BranchEnd::Fold { .. } => format!("pull-in {v_end:.2} kV"),
+            _ => format!("runaway {v_end:.2} kV"),
+        };
+        let (px, py) = chart.backend_coord(&(v_end, theta_end));
+        area.draw(&Text::new(label, (px - 120, py.max(4) + 4), font.clone()))?;
+        let (px, _) = chart.backend_coord(&(v_end, 0.0));
+        let (_, ptop) = chart.backend_coord(&(0.0, y_max));
+        area.draw(&Text::new(
+            "no equilibrium".to_string(),
+            (px + 6, ptop + 6),
+            font.clone(),
+        ))?;
+    }
+    chart.draw_series(LineSeries::new(
+        curve.points.iter().copied(),
+        BLUE.stroke_width(2),
+    ))?;
+    if let Some(end) = curve.end {
+        chart.draw_series(std::iter::once(Circle::new(end, 5, VERMILLION.filled())))?;
+    }
+    // Current voltage.
+    let v = current_v_kv.clamp(0.0, curve.v_max_kv);
+    chart.draw_series(std::iter::once(DashedPathElement::new(
+        vec![(v, 0.0), (v, y_max)],
+        5,
+        4,
+        INK.stroke_width(1),
+    )))?;
+    if let Some(t) = current_theta_deg.filter(|t| t.is_finite()) {
+        chart.draw_series(std::iter::once(Circle::new(
+            (v, t.min(y_max)),
+            6,
+            INK.stroke_width(2),
+        )))?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{Params, Scene};
+    use crate::plot::test_util::svg;
+
+    fn curve(v_max: f64) -> ThetaCurve {
+        let m = Params::default().model(Scene::default()).unwrap();
+        ThetaCurve::compute(&m, v_max, 241, &Options::default())
+    }
+
+    #[test]
+    fn ends_at_the_fold() {
+        let c = curve(25.0);
+        let (v_end, theta_end) = c.end.expect("fold at 20.05 kV is inside 0..25");
+        assert!((v_end - 20.05).abs() < 0.01, "{v_end}");
+        assert!(theta_end > 3000.0 && theta_end < 3200.0, "{theta_end}");
+        assert_eq!(*c.points.last().unwrap(), (v_end, theta_end));
+        // ≥ 200 points on the branch, V and θ both increasing.
+        assert!(c.points.len() >= 200, "{}", c.points.len());
+        for w in c.points.windows(2) {
+            assert!(w[1].0 > w[0].0 && w[1].1 >= w[0].1, "{w:?}");
+        }
+        // The point at 5 kV is the cold solve's 41.3°.
+        let p = c.points.iter().find(|p| (p.0 - 5.0).abs() < 1e-9).unwrap();
+        assert!((p.1 - 41.333).abs() < 0.01);
+        // The closing-in points get within 1% of the fold angle.
+        let before = c.points[c.points.len() - 2];
+        assert!(before.1 > 0.9 * theta_end, "{before:?}");
+    }
+
+    #[test]
+    fn below_the_fold_no_end_is_drawn() {
+        let c = curve(10.0);
+        assert!(c.end.is_none());
+        assert_eq!(c.points.len(), 241);
+        assert_eq!(c.theta_axis_max(), 200.0);
+    }
+
+    #[test]
+    fn no_electric_term_gives_a_flat_line() {
+        let m = Params::default()
+            .model(Scene::of(&[
+                crate::model::Effect::Strain,
+                crate::model::Effect::Bending,
+            ]))
+            .unwrap();
+        let c = ThetaCurve::compute(&m, 25.0, 200, &Options::default());
+        assert!(c.end.is_none());
+        assert!(c.points.iter().all(|p| p.1 == 0.0));
+    }
+
+    #[test]
+    fn draws_svg() {
+        let c = curve(25.0);
+        let s = svg(640, 360, |a| draw(a, &c, 5.0, Some(41.3)).unwrap());
+        assert!(s.contains("pull-in 20.05 kV"));
+        assert!(s.contains("θ (deg)"));
+        assert!(s.contains("<polyline"));
+        assert!(!s.contains("NaN"));
+        // Past the fold: marker without angle.
+        let s = svg(640, 360, |a| draw(a, &c, 22.0, None).unwrap());
+        assert!(s.contains("no equilibrium"));
+    }
+}
