@@ -224,7 +224,12 @@ impl Model {
                     h *= 0.5;
                     continue;
                 }
-                return March::End(self.locate_fold(a, b, opts, cost));
+                let (end, fold) = self.locate_fold(a, b, opts, cost);
+                if target < fold.s && fold.theta > a.theta {
+                    // The target lies between the last sample and the fold.
+                    return March::Bracket { lo: a, hi: fold };
+                }
+                return March::End(end);
             }
             if h > h_min && may_dip(&a, &b) {
                 h *= 0.5;
@@ -252,7 +257,7 @@ impl Model {
         b: LoadPoint,
         opts: &solver::Options,
         cost: &mut Cost,
-    ) -> BranchEnd {
+    ) -> (BranchEnd, LoadPoint) {
         let psi = |theta: f64| -> Probe {
             let ev = self.evaluate(Dual3_64::from_re(theta).derivative());
             let t = ev.split();
@@ -274,14 +279,15 @@ impl Model {
             cost.evaluations += r.evaluations;
             r.x
         };
-        let at = self.load_point(theta, cost);
+        let mut at = self.load_point(theta, cost);
         // The fold voltage is the largest s on the branch: guard against a
         // rounding-level dip of the located point below the last rising one.
-        let s = at.s.max(a.s);
-        BranchEnd::Fold {
+        at.s = at.s.max(a.s).max(0.0);
+        let end = BranchEnd::Fold {
             theta_rad: theta,
-            v_kv: s.max(0.0).sqrt() * 1e-3,
-        }
+            v_kv: at.s.sqrt() * 1e-3,
+        };
+        (end, at)
     }
 
     /// The end of the branch from θ = 0 (marches all the way).
