@@ -1,0 +1,168 @@
+//! Property tests over the whole valid parameter space.
+//!
+//! Lengths and moduli are drawn log-uniformly across their full valid
+//! ranges (1 µm … 5 mm thicknesses, 1 mm … 1 m lengths, six decades of
+//! moduli), because failures hide at the extremes, not in the middle.
+//! Case counts are bounded so the suite stays under a few seconds.
+
+use dea::model::params::{spec, SPECS};
+use dea::model::{BendLength, Effect, Params, Scene, Solution};
+use dea::share::{decode, encode, LinkState, View};
+use dea::solver::{Method, Options};
+use proptest::prelude::*;
+
+fn log_uniform(lo: f64, hi: f64) -> impl Strategy<Value = f64> {
+    (lo.ln()..hi.ln()).prop_map(f64::exp)
+}
+
+/// Either zero or log-uniform in [lo, hi], with either sign if `signed`.
+fn modulus(lo: f64, hi: f64, signed: bool) -> impl Strategy<Value = f64> {
+    let sign = if signed {
+        prop_oneof![Just(1.0), Just(-1.0)].boxed()
+    } else {
+        Just(1.0).boxed()
+    };
+    prop_oneof![1 => Just(0.0), 6 => (log_uniform(lo, hi), sign).prop_map(|(m, s)| m * s)]
+}
+
+fn params() -> impl Strategy<Value = Params> {
+    (
+        (
+            prop_oneof![1 => Just(0.0), 8 => log_uniform(1e-4, 100.0)],
+            log_uniform(1.0, 1000.0),
+            log_uniform(0.001, 5.0),
+            log_uniform(0.001, 5.0),
+            log_uniform(0.001, 5.0),
+            log_uniform(0.1, 1000.0),
+        ),
+        prop_oneof![Just(0.0), log_uniform(0.01, 1000.0)],
+        log_uniform(1.0, 100.0),
+        modulus(1e-5, 10.0, false),
+        modulus(1e-7, 1.0, true),
+        modulus(1e-9, 0.1, true),
+        modulus(1e-4, 100.0, false),
+        prop_oneof![Just(BendLength::Deformed), Just(BendLength::Opp)],
+    )
+        .prop_map(
+            |((v_kv, l_opp, h_p0, h_c0, h_a0, w_c0), w_m0, eps_r, c1, c2, c3, y, bend_len)| {
+                Params {
+                    v_kv,
+                    l_opp,
+                    h_p0,
+                    h_c0,
+                    h_a0,
+                    w_c0,
+                    w_m0,
+                    eps_r,
+                    c1,
+                    c2,
+                    c3,
+                    y,
+                    bend_len,
+                }
+            },
+        )
+}
+
+fn scene() -> impl Strategy<Value = Scene> {
+    proptest::collection::vec(any::<bool>(), Effect::ALL.len()).prop_map(|on| {
+        let chosen: Vec<Effect> = Effect::ALL
+            .iter()
+            .zip(on)
+            .filter(|(_, b)| *b)
+            .map(|(e, _)| *e)
+            .collect();
+        Scene::of(&chosen)
+    })
+}
+
+fn options() -> impl Strategy<Value = Options> {
+    (
+        prop_oneof![Just(1e-12), Just(1e-6), Just(1e-3), Just(1e-14)],
+        prop_oneof![3 => Just(Method::Newton), 1 => Just(Method::Bisection)],
+    )
+        .prop_map(|(tol, method)| Options {
+            tol,
+            method,
+            ..Options::default()
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 20_000, ..ProptestConfig::default() })]
+
+    /// Never a panic, never NaN/inf; every `ok` is a strictly stable
+    /// equilibrium with |dU/dθ| ≤ tol·scale; every branch end is finite.
+    #[test]
+    fn solve_is_total_and_stable(p in params(), sc in scene(), o in options()) {
+        let m = p.model(sc).unwrap();
+        match m.solve(&o) {
+            Solution::Ok(st) => {
+                let nums = [st.theta_rad, st.theta_deg, st.lambda1, st.l_m, st.curvature_per_m,
+                    st.tip_x_m, st.tip_y_m, st.tip_displacement_m, st.u_total_j, st.capacitance_f,
+                    st.field_v_per_m, st.residual, st.residual_scale, st.stiffness];
+                prop_assert!(nums.iter().all(|x| x.is_finite()), "{st:?}");
+                for u in [st.u_strain_j, st.u_electric_j, st.u_bending_j].into_iter().flatten() {
+                    prop_assert!(u.is_finite());
+                }
+                prop_assert!(st.theta_rad >= 0.0 && st.lambda1 >= 1.0);
+                prop_assert!(st.stiffness > 0.0, "{st:?}");
+                // BracketCollapsed means f64 can do no better; the residual
+                // is then rounding noise of the summed terms (~1e-15·scale).
+                let tol = if st.stop == dea::solver::Stop::BracketCollapsed { o.tol.max(1e-13) } else { o.tol };
+                prop_assert!(st.residual.abs() <= tol * st.residual_scale, "{st:?}");
+                prop_assert!(st.radius_m.map_or(true, f64::is_finite));
+            }
+            Solution::NoEquilibrium { end, .. } => {
+                prop_assert!(end.v_kv().is_finite() && end.v_kv() <= p.v_kv, "{end:?} at {}", p.v_kv);
+                prop_assert!(end.theta_rad().is_finite());
+            }
+        }
+    }
+
+    /// A sweep never leaves the branch: θ rises with V, every point is
+    /// stable, and points stop exactly at the branch end.
+    #[test]
+    fn sweeps_follow_the_branch(p in params()) {
+        let m = p.model(Scene::default()).unwrap();
+        let sw = m.sweep(0.0, p.v_kv.max(0.01), 25, &Options::default());
+        let vend = sw.end.v_kv();
+        let mut last = -1.0;
+        for (v, pt) in &sw.points {
+            match pt {
+                Some(st) => {
+                    prop_assert!(st.theta_rad > last || (st.theta_rad == 0.0 && last <= 0.0));
+                    prop_assert!(st.stiffness > 0.0 && *v < vend.max(1e-300) || *v == 0.0);
+                    last = st.theta_rad;
+                }
+                None => prop_assert!(*v >= vend || (*v == 0.0), "V={v} end={vend}"),
+            }
+        }
+    }
+
+    /// Every invalid value is rejected with its own key named.
+    #[test]
+    fn errors_name_the_key(p in params(), which in 0..SPECS.len(),
+                           bad in prop_oneof![Just(f64::NAN), Just(f64::INFINITY), Just(-1e300), Just(1e300), Just(-1e-9)]) {
+        let sp = &SPECS[which];
+        let mut q = p;
+        (sp.set)(&mut q, bad);
+        if sp.check(bad).is_err() {
+            let e = q.validate().unwrap_err();
+            prop_assert_eq!(e.key.as_str(), sp.key);
+            prop_assert!(e.to_string().starts_with(sp.key));
+        }
+    }
+
+    /// Links: encode → decode restores the state bit for bit.
+    #[test]
+    fn link_round_trip(p in params(), sc in scene(), vmax in 0.1f64..100.0, npts in 2usize..5000,
+                       nth in 10usize..5000, o in options()) {
+        let state = LinkState { params: p, scene: sc, view: View { vmax, npts, nth, tol: o.tol, method: o.method } };
+        let link = format!("https://example.org/app/?{}", encode(&state));
+        let d = decode(&link);
+        prop_assert!(d.notices.is_empty(), "{:?}", d.notices);
+        prop_assert_eq!(d.state, state);
+        prop_assert!(spec("V").is_some());
+    }
+}
