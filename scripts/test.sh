@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# The test command (README): native model/CLI/link tests, the wasm build,
+# and the browser tests in headless Chromium. Run scripts/setup.sh first
+# (.ci/run does).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+step() { printf '\n== %s\n' "$*"; }
+
+step "native tests (model, solver, links, CLI, plots)"
+cargo test --release
+
+step "benchmarks compile and run once (criterion test mode)"
+cargo test --release --benches
+
+step "model and app build for wasm32-unknown-unknown"
+cargo build --release --lib --target wasm32-unknown-unknown
+
+if [ -f tests/e2e/run.sh ]; then
+  step "browser tests (trunk build, headless Chromium)"
+  bash tests/e2e/run.sh
+fi
+step "all tests passed"
