@@ -375,6 +375,61 @@ pub fn encode(state: &LinkState) -> String {
     out.join("&")
 }
 
+/// The full state as JSON with the link keys and a `ver` key: every value
+/// written, defaults included, so the file documents itself.
+pub fn to_json(state: &LinkState) -> String {
+    let mut m = serde_json::Map::new();
+    m.insert("ver".into(), FORMAT_VERSION.into());
+    for sp in SPECS {
+        m.insert(sp.key.into(), (sp.get)(&state.params).into());
+    }
+    m.insert("bend_len".into(), state.params.bend_len.key().into());
+    m.insert("effects".into(), state.scene.keys().into());
+    let v = &state.view;
+    m.insert("vmax".into(), v.vmax.into());
+    m.insert("npts".into(), v.npts.into());
+    m.insert("nth".into(), v.nth.into());
+    m.insert("tol".into(), v.tol.into());
+    m.insert("method".into(), v.method.key().into());
+    serde_json::to_string_pretty(&serde_json::Value::Object(m)).unwrap_or_default()
+}
+
+/// Reads JSON written by [`to_json`] (or by hand) through the same rules
+/// as a link: each value checked by key, unknown keys and bad values
+/// reported, the rest applied. Only a document that is not a JSON object
+/// is an error.
+pub fn from_json(text: &str) -> Result<Decoded, String> {
+    if text.len() > 64 * MAX_LINK_LEN {
+        return Err(format!("file too large ({} bytes)", text.len()));
+    }
+    let value: serde_json::Value =
+        serde_json::from_str(text).map_err(|e| format!("not JSON: {e}"))?;
+    let obj = value
+        .as_object()
+        .ok_or("expected a JSON object of parameters")?;
+    let mut state = V1_DEFAULTS;
+    let mut notices = Vec::new();
+    for (k, v) in obj.iter().take(MAX_PAIRS) {
+        let text = match v {
+            serde_json::Value::String(s) => s.clone(),
+            serde_json::Value::Number(n) => n.to_string(),
+            serde_json::Value::Array(a) if k == "effects" => a
+                .iter()
+                .map(|x| x.as_str().unwrap_or("?").to_string())
+                .collect::<Vec<_>>()
+                .join(","),
+            other => other.to_string(),
+        };
+        if let Err(n) = apply(&mut state, k, &text) {
+            notices.push(n);
+        }
+    }
+    if obj.len() > MAX_PAIRS {
+        notices.push(Notice::TooLong { len: obj.len() });
+    }
+    Ok(Decoded { state, notices })
+}
+
 impl LinkState {
     /// Solver options from the view settings.
     pub fn solver_options(&self) -> solver::Options {
@@ -428,6 +483,24 @@ mod tests {
         s.view.npts = 500;
         assert_eq!(encode(&s), "ver=1&V=6.5&bend_len=opp&npts=500");
         assert_eq!(decode(&encode(&s)).state, s);
+    }
+
+    #[test]
+    fn json_round_trip_and_checks() {
+        let mut s = V1_DEFAULTS;
+        s.params.h_a0 = 0.123456789;
+        s.scene = Scene::of(&[crate::model::Effect::Electric]);
+        s.view.method = Method::Bisection;
+        let d = from_json(&to_json(&s)).unwrap();
+        assert!(d.notices.is_empty(), "{:?}", d.notices);
+        assert_eq!(d.state, s);
+        let d = from_json(r#"{"V": -2, "Y": "0.5", "x": 1}"#).unwrap();
+        assert_eq!(d.state.params.y, 0.5);
+        assert_eq!(d.state.params.v_kv, 5.0);
+        assert_eq!(d.notices[0].key(), Some("V"));
+        assert_eq!(d.notices[1], Notice::UnknownKey { key: "x".into() });
+        assert!(from_json("[1,2]").is_err());
+        assert!(from_json("{").is_err());
     }
 
     #[test]

@@ -209,30 +209,9 @@ fn sweep(args: &[String]) -> ExitCode {
         Err(e) => return emit_invalid(invalid(&e.key, &e.to_string())),
     };
     let sw = model.sweep(from, to, steps, &state.solver_options());
-    let stdout = io::stdout();
-    let mut w = BufWriter::with_capacity(1 << 16, stdout.lock());
-    let opt = |x: Option<f64>| x.map(|v| v.to_string()).unwrap_or_default();
-    let mut write = || -> io::Result<()> {
-        writeln!(w, "V_kV,theta_deg,lambda1,U_strain_J,U_electric_J,U_bending_J,U_total_J,field_V_per_m,status")?;
-        for (v, p) in &sw.points {
-            match p {
-                Some(s) => writeln!(
-                    w,
-                    "{v},{},{},{},{},{},{},{},ok",
-                    s.theta_deg,
-                    s.lambda1,
-                    opt(s.u_strain_j),
-                    opt(s.u_electric_j),
-                    opt(s.u_bending_j),
-                    s.u_total_j,
-                    s.field_v_per_m
-                )?,
-                None => writeln!(w, "{v},,,,,,,,no_equilibrium")?,
-            }
-        }
-        w.flush()
-    };
-    if let Err(e) = write() {
+    let csv = dea::export::sweep_csv(&sw);
+    let mut w = BufWriter::new(io::stdout().lock());
+    if let Err(e) = w.write_all(csv.as_bytes()).and_then(|_| w.flush()) {
         if e.kind() != io::ErrorKind::BrokenPipe {
             eprintln!("dea: {e}");
             return ExitCode::FAILURE;
