@@ -12,7 +12,7 @@ use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 
 use super::palette::{BLACK, BLUE, BLUISH_GREEN, VERMILLION};
-use super::{energy_unit, legend, DrawResult, FONT, GRID, INK};
+use super::{energy_unit, legend, tick, DrawResult, FONT, GRID, INK};
 use crate::model::{BranchEnd, Effect, Model, State};
 
 /// One plotted energy series.
@@ -165,8 +165,10 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, c: &EnergyCurves)
     let y_desc = format!("ΔU ({unit}), relative to θ = 0");
     chart
         .configure_mesh()
-        .light_line_style(GRID)
+        .light_line_style(TRANSPARENT)
         .bold_line_style(GRID)
+        .x_label_formatter(&|v| tick(*v))
+        .y_label_formatter(&|v| tick(*v))
         .axis_style(INK)
         .x_labels(7)
         .y_labels(6)

@@ -18,6 +18,7 @@
 //! [`DrawingBackend`]: plotters::prelude::DrawingBackend
 
 pub mod energy;
+pub mod format;
 pub mod shape;
 pub mod theta_v;
 
@@ -59,6 +60,16 @@ pub fn nice_ceil(v: f64) -> f64 {
         }
     }
     10.0 * p
+}
+
+/// An axis tick label: the value without trailing zeros ("2.5", "4000").
+pub fn tick(v: f64) -> String {
+    let r = (v * 1e6).round() / 1e6;
+    if r == 0.0 {
+        "0".into()
+    } else {
+        format!("{r}")
+    }
 }
 
 /// An energy unit chosen so that `max_abs` (J) reads between 1 and 1000.
@@ -129,6 +140,9 @@ mod tests {
         assert_eq!(nice_ceil(1.0), 1.0);
         assert_eq!(nice_ceil(0.0), 1.0);
         assert_eq!(nice_ceil(f64::NAN), 1.0);
+        assert_eq!(tick(4000.0), "4000");
+        assert_eq!(tick(2.5000000001), "2.5");
+        assert_eq!(tick(-0.0), "0");
         assert_eq!(energy_unit(2e-5), ("µJ", 1e6));
         assert_eq!(energy_unit(8e-4), ("µJ", 1e6));
         assert_eq!(energy_unit(2e-3), ("mJ", 1e3));

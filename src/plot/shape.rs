@@ -149,7 +149,6 @@ impl Shape {
 /// scale bar and the note.
 pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, shape: &Shape) -> DrawResult<DB> {
     area.fill(&WHITE)?;
-    let t = shape.thickness();
     let t0 = shape.h_p0 + shape.h_c0 + shape.h_a;
     let clamp = [
         (-0.06 * shape.l_opp, 0.4 * t0 + 1.0),

@@ -10,7 +10,7 @@ use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 
 use super::palette::{BLUE, VERMILLION};
-use super::{nice_ceil, DrawResult, FONT, GRID, INK};
+use super::{nice_ceil, tick, DrawResult, FONT, GRID, INK};
 use crate::model::{BranchEnd, Model};
 use crate::solver::Options;
 
@@ -115,8 +115,10 @@ pub fn draw<DB: DrawingBackend>(
         .build_cartesian_2d(0.0..curve.v_max_kv, 0.0..y_max)?;
     chart
         .configure_mesh()
-        .light_line_style(GRID)
+        .light_line_style(TRANSPARENT)
         .bold_line_style(GRID)
+        .x_label_formatter(&|v| tick(*v))
+        .y_label_formatter(&|v| tick(*v))
         .axis_style(INK)
         .x_labels(7)
         .y_labels(6)
@@ -140,12 +142,16 @@ pub fn draw<DB: DrawingBackend>(
         let (px, py) = chart.backend_coord(&(v_end, theta_end));
         area.draw(&Text::new(label, (px - 120, py.max(4) + 4), font.clone()))?;
         let (px, _) = chart.backend_coord(&(v_end, 0.0));
-        let (_, ptop) = chart.backend_coord(&(0.0, y_max));
-        area.draw(&Text::new(
-            "no equilibrium".to_string(),
-            (px + 6, ptop + 6),
-            font.clone(),
-        ))?;
+        let (pright, ptop) = chart.backend_coord(&(curve.v_max_kv, y_max));
+        // "no equilibrium" in the shaded band if it fits, else left of it.
+        let text = "no equilibrium";
+        let text_w = 7 * text.chars().count() as i32;
+        let x = if pright - px >= text_w + 10 {
+            px + 6
+        } else {
+            px - text_w - 6
+        };
+        area.draw(&Text::new(text.to_string(), (x, ptop + 6), font.clone()))?;
     }
     chart.draw_series(LineSeries::new(
         curve.points.iter().copied(),

@@ -1,0 +1,183 @@
+//! The solver accuracy panel: tolerance and method, and what they cost:
+//! iterations, evaluations and measured time per solve, with the error in
+//! θ against a tight reference solve.
+
+use std::time::Duration;
+
+use leptos::prelude::*;
+
+use super::state::{now_ms, Accuracy, Derived};
+use crate::model::{Model, Solution};
+use crate::plot::format::{sig, tol as fmt_tol};
+use crate::solver::{Method, Options};
+
+/// Measured cost of one solve at the current settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Timing {
+    /// Mean wall time per solve, µs.
+    micros: f64,
+    /// Solves averaged.
+    reps: u32,
+    /// |θ − θ_ref|, degrees, against tol = 1e-14 Newton (None without an equilibrium).
+    theta_err_deg: Option<f64>,
+}
+
+/// Repeats the solve for about 5 ms (the page clock is coarse, ~0.1 ms).
+fn measure(m: &Model, o: &Options) -> Timing {
+    let t0 = now_ms();
+    let mut reps = 0u32;
+    let mut sol = None;
+    while reps < 100_000 {
+        sol = Some(std::hint::black_box(m.solve(o)));
+        reps += 1;
+        if reps % 8 == 0 && now_ms() - t0 > 5.0 {
+            break;
+        }
+    }
+    let micros = (now_ms() - t0) * 1e3 / f64::from(reps);
+    let reference = m.solve(&Options {
+        tol: 1e-14,
+        method: Method::Newton,
+        ..*o
+    });
+    let theta_err_deg = match (sol.as_ref().and_then(Solution::state), reference.state()) {
+        (Some(a), Some(b)) => Some((a.theta_deg - b.theta_deg).abs()),
+        _ => None,
+    };
+    Timing {
+        micros,
+        reps,
+        theta_err_deg,
+    }
+}
+
+/// Tolerance (as a power of ten) and method, with the cost of the current
+/// solve: iterations and evaluations (from the solver's report), time per
+/// solve (measured after input settles, so it never slows dragging) and
+/// the time of the whole θ–V curve.
+#[component]
+pub fn AccuracyPanel() -> impl IntoView {
+    let Accuracy(opts) = expect_context::<Accuracy>();
+    let derived = expect_context::<Derived>();
+    let exponent = move || opts.with(|o| o.tol.log10().round() as i32);
+    let on_tol = move |ev: leptos::ev::Event| {
+        if let Ok(e) = event_target_value(&ev).parse::<i32>() {
+            let e = e.clamp(-14, -2);
+            opts.update(|o| o.tol = 10f64.powi(e));
+        }
+    };
+    let on_method = move |ev: leptos::ev::Event| {
+        if let Some(m) = Method::parse(&event_target_value(&ev)) {
+            opts.update(|o| o.method = m);
+        }
+    };
+    let counts = move || {
+        derived.solution.with(|s| match s {
+            Ok(Solution::Ok(st)) => (st.iterations, st.evaluations),
+            Ok(Solution::NoEquilibrium {
+                iterations,
+                evaluations,
+                ..
+            }) => (*iterations, *evaluations),
+            Err(_) => (0, 0),
+        })
+    };
+
+    // Timing runs 150 ms after the last change, and is cancelled by a new one.
+    let timing = RwSignal::new(None::<Timing>);
+    let pending = StoredValue::new(None::<TimeoutHandle>);
+    Effect::new(move |_| {
+        let m = derived.model.get();
+        let o = opts.get();
+        if let Some(h) = pending.get_value() {
+            h.clear();
+        }
+        timing.set(None);
+        let Ok(m) = m else { return };
+        let h = set_timeout_with_handle(
+            move || timing.set(Some(measure(&m, &o))),
+            Duration::from_millis(150),
+        )
+        .ok();
+        pending.set_value(h);
+    });
+
+    view! {
+        <fieldset class="group">
+            <legend>"Solver accuracy"</legend>
+            <div class="field">
+                <div class="field-head">
+                    <label for="tol-exp"><span class="key">"tol"</span></label>
+                    <span class="desc">"Stop when |dU/dθ| ≤ tol · Σ|dU_i/dθ|"</span>
+                </div>
+                <div class="field-row">
+                    <input
+                        type="range"
+                        id="tol-exp"
+                        data-testid="tol"
+                        aria-label="tol (power of ten)"
+                        aria-valuetext=move || fmt_tol(10f64.powi(exponent()))
+                        min="-14"
+                        max="-2"
+                        step="1"
+                        prop:value=move || exponent().to_string()
+                        on:input=on_tol
+                    />
+                    <output data-testid="tol-value" for="tol-exp">
+                        {move || fmt_tol(10f64.powi(exponent()))}
+                    </output>
+                </div>
+            </div>
+            <div class="field">
+                <div class="field-head">
+                    <label for="method"><span class="key">"method"</span></label>
+                    <span class="desc">"Newton (safeguarded) or bisection"</span>
+                </div>
+                <select
+                    id="method"
+                    data-testid="method"
+                    prop:value=move || opts.with(|o| o.method.key())
+                    on:change=on_method
+                >
+                    <option value="newton">"newton"</option>
+                    <option value="bisection">"bisection"</option>
+                </select>
+            </div>
+            <dl class="cost">
+                <dt>"iterations"</dt>
+                <dd data-testid="iterations">{move || counts().0}</dd>
+                <dt>"evaluations"</dt>
+                <dd data-testid="evaluations">{move || counts().1}</dd>
+                <dt>"time per solve"</dt>
+                <dd data-testid="solve-time">
+                    {move || match timing.get() {
+                        Some(t) => format!("{} µs (mean of {})", sig(t.micros, 3), t.reps),
+                        None => "measuring…".to_string(),
+                    }}
+                </dd>
+                <dt>"θ error vs tol 1e-14"</dt>
+                <dd data-testid="theta-error">
+                    {move || match timing.get() {
+                        Some(Timing { theta_err_deg: Some(e), .. }) => {
+                            if e == 0.0 { "0° (identical)".to_string() } else { format!("{}°", sig(e, 2)) }
+                        }
+                        Some(_) => "no equilibrium".to_string(),
+                        None => "measuring…".to_string(),
+                    }}
+                </dd>
+                <dt>"θ–V curve"</dt>
+                <dd data-testid="sweep-time">
+                    {move || derived.curve.with(|c| match c {
+                        Some(c) => format!(
+                            "{} points, {} evaluations, {} ms",
+                            c.value.points.len(),
+                            c.value.evaluations,
+                            sig(c.ms, 2)
+                        ),
+                        None => "—".to_string(),
+                    })}
+                </dd>
+            </dl>
+        </fieldset>
+    }
+}

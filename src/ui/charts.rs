@@ -1,0 +1,171 @@
+//! The three charts on `<canvas>`, each redrawn by its own effect, so only
+//! a chart whose data changed is drawn again. The drawing itself is
+//! [`crate::plot`]'s, shared with the SVG tests.
+
+use leptos::html::Canvas;
+use leptos::prelude::*;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters_canvas::CanvasBackend;
+use web_sys::HtmlCanvasElement;
+
+use super::state::{Derived, Viewport};
+use crate::model::Solution;
+use crate::plot;
+
+/// Size of a canvas's CSS box, px, measured only when the viewport
+/// changes (measuring forces a layout, which is slow while dragging).
+fn canvas_size(node: NodeRef<Canvas>) -> ReadSignal<(u32, u32)> {
+    let Viewport(viewport) = expect_context::<Viewport>();
+    let (size, set_size) = signal((0u32, 0u32));
+    Effect::new(move |_| {
+        viewport.track();
+        if let Some(c) = node.get() {
+            let w = c.client_width().max(0) as u32;
+            let h = c.client_height().max(0) as u32;
+            if (w, h) != size.get_untracked() {
+                set_size.set((w, h));
+            }
+        }
+    });
+    size
+}
+
+/// Paints with `f` on `canvas`, resized to `size` first if needed.
+fn paint(
+    canvas: &HtmlCanvasElement,
+    size: (u32, u32),
+    f: impl FnOnce(&DrawingArea<CanvasBackend, Shift>),
+) {
+    let (w, h) = size;
+    if w == 0 || h == 0 {
+        return;
+    }
+    if canvas.width() != w {
+        canvas.set_width(w);
+    }
+    if canvas.height() != h {
+        canvas.set_height(h);
+    }
+    if let Some(backend) = CanvasBackend::with_canvas_object(canvas.clone()) {
+        let root = backend.into_drawing_area();
+        f(&root);
+        let _ = root.present();
+    }
+}
+
+/// θ against V, from 0 to V_max, with the fold and the current V.
+#[component]
+pub fn ThetaVChart() -> impl IntoView {
+    let d = expect_context::<Derived>();
+    let node = NodeRef::<Canvas>::new();
+    let size = canvas_size(node);
+    // The marker: current V and its θ (if any). A memo, so changes
+    // elsewhere in the solution do not redraw this chart.
+    let marker = Memo::new(move |_| {
+        d.solution.with(|s| match s {
+            Ok(Solution::Ok(st)) => Some((st.v_kv, Some(st.theta_deg))),
+            Ok(Solution::NoEquilibrium { .. }) => d
+                .model
+                .with(|m| m.as_ref().ok().map(|m| (m.design.voltage * 1e-3, None))),
+            Err(_) => None,
+        })
+    });
+    Effect::new(move |_| {
+        let size = size.get();
+        let Some((v, theta)) = marker.get() else {
+            return;
+        };
+        let Some(canvas) = node.get() else { return };
+        d.curve.with(|c| {
+            if let Some(c) = c {
+                paint(&canvas, size, |a| {
+                    let _ = plot::theta_v::draw(a, &c.value, v, theta);
+                });
+            }
+        });
+    });
+    view! {
+        <figure class="chart">
+            <figcaption>"Bending angle θ against voltage V"</figcaption>
+            <canvas
+                node_ref=node
+                data-testid="chart-theta-v"
+                role="img"
+                aria-label="Bending angle against voltage along the stable branch, ending at pull-in"
+            ></canvas>
+        </figure>
+    }
+}
+
+/// The energy terms against θ at the current V.
+#[component]
+pub fn EnergyChart() -> impl IntoView {
+    let d = expect_context::<Derived>();
+    let node = NodeRef::<Canvas>::new();
+    let size = canvas_size(node);
+    Effect::new(move |_| {
+        let size = size.get();
+        let Some(canvas) = node.get() else { return };
+        d.energy.with(|e| {
+            if let Some(e) = e {
+                paint(&canvas, size, |a| {
+                    let _ = plot::energy::draw(a, e);
+                });
+            }
+        });
+    });
+    view! {
+        <figure class="chart">
+            <figcaption>"Energy terms against θ at the current V"</figcaption>
+            <canvas
+                node_ref=node
+                data-testid="chart-energy"
+                role="img"
+                aria-label="Strain, electric, bending and total energy against bending angle, equilibrium marked"
+            ></canvas>
+        </figure>
+    }
+}
+
+/// The actuator to scale in its bent state.
+#[component]
+pub fn ShapeChart() -> impl IntoView {
+    let d = expect_context::<Derived>();
+    let node = NodeRef::<Canvas>::new();
+    let size = canvas_size(node);
+    Effect::new(move |_| {
+        let size = size.get();
+        let Some(canvas) = node.get() else { return };
+        d.shape.with(|s| {
+            if let Some(s) = s {
+                paint(&canvas, size, |a| {
+                    let _ = plot::shape::draw(a, s);
+                });
+            }
+        });
+    });
+    let caption = move || {
+        let past = d
+            .solution
+            .with(|s| matches!(s, Ok(Solution::NoEquilibrium { .. })));
+        let note = d.shape.with(|s| s.map(|s| s.note()).unwrap_or_default());
+        if past {
+            format!("No equilibrium: drawn at the end of the branch. {note}")
+        } else {
+            note
+        }
+    };
+    view! {
+        <figure class="chart chart-shape">
+            <figcaption>"The actuator, side view"</figcaption>
+            <canvas
+                node_ref=node
+                data-testid="chart-shape"
+                role="img"
+                aria-label="Side view of the bent actuator, drawn to scale"
+            ></canvas>
+            <p class="note" data-testid="shape-note">{caption}</p>
+        </figure>
+    }
+}

@@ -1,0 +1,134 @@
+//! The numbers of the current equilibrium. Every value comes from the
+//! model's [`State`]; without an equilibrium the branch end is described
+//! in words instead.
+
+use leptos::prelude::*;
+
+use super::state::Derived;
+use crate::model::{Solution, State};
+use crate::plot::format::{eng, sig};
+
+/// One readout: test id, label, and how to show it from a state.
+struct Row {
+    testid: &'static str,
+    label: &'static str,
+    show: fn(&State) -> String,
+}
+
+fn energy(u: Option<f64>) -> String {
+    u.map_or_else(|| "off".to_string(), |u| eng(u, "J", 4))
+}
+
+const ROWS: &[Row] = &[
+    Row {
+        testid: "theta-deg",
+        label: "θ",
+        show: |s| format!("{}°", sig(s.theta_deg, 4)),
+    },
+    Row {
+        testid: "lambda1",
+        label: "λ1",
+        show: |s| sig(s.lambda1, 5),
+    },
+    Row {
+        testid: "radius",
+        label: "R",
+        show: |s| {
+            s.radius_m
+                .map_or("∞ (flat)".to_string(), |r| eng(r, "m", 4))
+        },
+    },
+    Row {
+        testid: "tip",
+        label: "tip displacement",
+        show: |s| eng(s.tip_displacement_m, "m", 4),
+    },
+    Row {
+        testid: "field",
+        label: "field V/h_a",
+        show: |s| format!("{} V/µm", sig(s.field_v_per_m * 1e-6, 4)),
+    },
+    Row {
+        testid: "capacitance",
+        label: "C",
+        show: |s| eng(s.capacitance_f, "F", 4),
+    },
+    Row {
+        testid: "u-strain",
+        label: "U_strain",
+        show: |s| energy(s.u_strain_j),
+    },
+    Row {
+        testid: "u-electric",
+        label: "U_electric",
+        show: |s| energy(s.u_electric_j),
+    },
+    Row {
+        testid: "u-bend",
+        label: "U_bend",
+        show: |s| energy(s.u_bending_j),
+    },
+    Row {
+        testid: "u-total",
+        label: "U_total",
+        show: |s| eng(s.u_total_j, "J", 4),
+    },
+];
+
+/// The status line and the grid of readouts.
+#[component]
+pub fn Readouts() -> impl IntoView {
+    let derived = expect_context::<Derived>();
+    let sol = derived.solution;
+    let status = move || {
+        sol.with(|s| match s {
+            Ok(Solution::Ok(st)) => {
+                let coil = if st.coiled {
+                    format!(" The film coils {:.1} turns.", st.theta_deg / 360.0)
+                } else {
+                    String::new()
+                };
+                format!(
+                    "Stable equilibrium at {} kV ({}).{coil}",
+                    sig(st.v_kv, 4),
+                    st.stop.describe()
+                )
+            }
+            Ok(Solution::NoEquilibrium { end, .. }) => {
+                let mut t = end.describe();
+                if let Some(c) = t.get_mut(0..1) {
+                    c.make_ascii_uppercase();
+                }
+                format!("No equilibrium: {t}.")
+            }
+            Err(e) => format!("Invalid design: {e}"),
+        })
+    };
+    let ok = move || sol.with(|s| matches!(s, Ok(Solution::Ok(_))));
+    let rows = ROWS
+        .iter()
+        .map(|r| {
+            let show = r.show;
+            let value = move || {
+                sol.with(|s| match s {
+                    Ok(Solution::Ok(st)) => show(st),
+                    _ => "no equilibrium".to_string(),
+                })
+            };
+            view! {
+                <div class="readout">
+                    <dt>{r.label}</dt>
+                    <dd data-testid=r.testid>{value}</dd>
+                </div>
+            }
+        })
+        .collect_view();
+    view! {
+        <section class="readouts" aria-label="Equilibrium">
+            <p class="status" class:warn=move || !ok() data-testid="status" role="status">
+                {status}
+            </p>
+            <dl class="readout-grid">{rows}</dl>
+        </section>
+    }
+}

@@ -1,0 +1,192 @@
+//! The teaching panel: Eq. 4, 6, 7, 16 and 17 with the current numbers
+//! substituted, so a student can follow one evaluation by hand. Every
+//! result shown is the model's; the substituted inputs are the design's.
+
+use leptos::prelude::*;
+
+use super::state::Derived;
+use crate::model::kinematics::Kinematics;
+use crate::model::params::{BendLength, EPS0};
+use crate::model::{Model, Solution, State};
+use crate::plot::format::{eng, sig};
+
+/// Millimetres, 4 significant figures.
+fn mm(x_m: f64) -> String {
+    format!("{} mm", sig(x_m * 1e3, 4))
+}
+
+fn mpa(x_pa: f64) -> String {
+    format!("{} MPa", sig(x_pa * 1e-6, 4))
+}
+
+/// The lines of each equation block for model `m` at state `st`.
+fn blocks(m: &Model, st: &State) -> Vec<(&'static str, &'static str, Vec<String>)> {
+    let d = &m.design;
+    let g = &d.geometry;
+    let k = Kinematics::at(g, st.theta_rad);
+    let th = st.theta_rad;
+    let v = d.voltage;
+    let lam = st.lambda1;
+    let j = k.i1_minus_3;
+    let [c1, c2, c3] = d.yeoh;
+    let bend_l = match d.bend_len {
+        BendLength::Deformed => st.l_m,
+        BendLength::Opp => g.l_opp,
+    };
+    let big_k = d.y * d.section.inertia_u / bend_l;
+    let off = |u: Option<f64>| u.map_or("off (not in the sum)".to_string(), |u| eng(u, "J", 4));
+    vec![
+        (
+            "Eq. 4",
+            "l² − {l_opp + (h_p0 + h_c0) θ} l − ½ h_a0 l_0 θ = 0",
+            vec![
+                format!(
+                    "l² − {{{} + {} × {} rad}} l − ½ × {} × {} × {} rad = 0",
+                    mm(g.l_opp),
+                    mm(g.h_b0()),
+                    sig(th, 5),
+                    mm(g.h_a0),
+                    mm(g.l0()),
+                    sig(th, 5)
+                ),
+                format!(
+                    "l = {},  λ1 = l / l_0 = {},  λ3 = 1/λ1 = {}",
+                    mm(st.l_m),
+                    sig(lam, 6),
+                    sig(1.0 / lam, 6)
+                ),
+            ],
+        ),
+        (
+            "Eq. 6",
+            "U_strain = l_0 w_c0 h_a0 Σ C_i (λ1² + λ2² + λ3² − 3)^i",
+            vec![
+                format!("I1 − 3 = λ1² + 1 + λ3² − 3 = {}", sig(j, 5)),
+                format!(
+                    "U_strain = {} × {} × {} × ({} × {} + ({}) × ({})² + {} × ({})³)",
+                    mm(g.l0()),
+                    mm(g.w_c0),
+                    mm(g.h_a0),
+                    mpa(c1),
+                    sig(j, 4),
+                    mpa(c2),
+                    sig(j, 4),
+                    mpa(c3),
+                    sig(j, 4)
+                ),
+                format!("U_strain = {}", off(st.u_strain_j)),
+            ],
+        ),
+        (
+            "Eq. 7",
+            "U_electric = −½ C V² = −½ ε0 εr l_0 w_c0 λ1² V² / h_a0",
+            vec![
+                format!(
+                    "C = {} F/m × {} × {} × {} × {}² / {} = {}",
+                    sig(EPS0, 3),
+                    sig(d.eps_r, 4),
+                    mm(g.l0()),
+                    mm(g.w_c0),
+                    sig(lam, 6),
+                    mm(g.h_a0),
+                    eng(st.capacitance_f, "F", 4)
+                ),
+                format!(
+                    "U_electric = −½ × {} × ({} kV)² = {}",
+                    eng(st.capacitance_f, "F", 4),
+                    sig(v * 1e-3, 4),
+                    off(st.u_electric_j)
+                ),
+            ],
+        ),
+        (
+            "Eq. 16",
+            "U_bend = ½ K θ² = ½ (Y I_U / L) θ²",
+            vec![
+                format!(
+                    "I_U = {} mm⁴ (Eq. 8–15),  L = {} ({})",
+                    sig(d.section.inertia_u * 1e12, 4),
+                    mm(bend_l),
+                    match d.bend_len {
+                        BendLength::Deformed => "l(θ), as printed",
+                        BendLength::Opp => "l_opp",
+                    }
+                ),
+                format!(
+                    "K = {} × {} mm⁴ / {} = {} N·m/rad",
+                    mpa(d.y),
+                    sig(d.section.inertia_u * 1e12, 4),
+                    mm(bend_l),
+                    sig(big_k, 4)
+                ),
+                format!(
+                    "U_bend = ½ × {} × ({} rad)² = {}",
+                    sig(big_k, 4),
+                    sig(th, 5),
+                    off(st.u_bending_j)
+                ),
+            ],
+        ),
+        (
+            "Eq. 17",
+            "U_total = U_strain + U_electric + U_bend",
+            vec![
+                format!(
+                    "U_total = {} + ({}) + {} = {}",
+                    st.u_strain_j.map_or("0".into(), |u| eng(u, "J", 4)),
+                    st.u_electric_j.map_or("0".into(), |u| eng(u, "J", 4)),
+                    st.u_bending_j.map_or("0".into(), |u| eng(u, "J", 4)),
+                    eng(st.u_total_j, "J", 4)
+                ),
+                format!(
+                    "at the minimum (Eq. 18): dU/dθ = {} J/rad (scale {} J/rad), d²U/dθ² = {} J/rad² > 0",
+                    sig(st.residual, 2),
+                    sig(st.residual_scale, 2),
+                    sig(st.stiffness, 3)
+                ),
+            ],
+        ),
+    ]
+}
+
+/// Eq. 4, 6, 7, 16, 17 with the current numbers.
+#[component]
+pub fn TeachingPanel() -> impl IntoView {
+    let derived = expect_context::<Derived>();
+    let body = move || {
+        let m = derived.model.get().ok();
+        derived.solution.with(|s| match (m, s) {
+            (Some(m), Ok(Solution::Ok(st))) => blocks(&m, st)
+                .into_iter()
+                .map(|(eq, formula, lines)| {
+                    view! {
+                        <div class="eq">
+                            <h3>{eq}</h3>
+                            <p class="formula">{formula}</p>
+                            {lines
+                                .into_iter()
+                                .map(|l| view! { <p class="subst">{l}</p> })
+                                .collect_view()}
+                        </div>
+                    }
+                })
+                .collect_view()
+                .into_any(),
+            (_, Ok(Solution::NoEquilibrium { end, .. })) => view! {
+                <p>"No equilibrium to substitute: " {end.describe()} "."</p>
+            }
+            .into_any(),
+            _ => view! { <p>"The design is invalid."</p> }.into_any(),
+        })
+    };
+    view! {
+        <section class="teach" aria-labelledby="teach-h" data-testid="teaching">
+            <h2 id="teach-h">"The model, step by step"</h2>
+            <p class="hint">
+                "Supplementary Note 1 evaluated at the current equilibrium θ. "
+                "Lengths in mm, moduli in MPa; results straight from the model."
+            </p>
+            {body}
+        </section>
+    }
+}

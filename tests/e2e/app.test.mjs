@@ -1,0 +1,180 @@
+// Browser tests of the designer in real headless chromium.
+// Run from the repo root with tests/e2e/run.sh (builds dist/ first).
+import { test, before, after, beforeEach, afterEach } from 'node:test';
+import assert from 'node:assert/strict';
+import { serve, launch, Designer } from './harness.mjs';
+
+let server;
+let browser;
+let app;
+
+before(async () => {
+  server = await serve();
+  browser = await launch();
+});
+
+after(async () => {
+  await browser?.close();
+  await server?.close();
+});
+
+beforeEach(async () => {
+  app = new Designer(await browser.context.newPage());
+  await app.open(server.url);
+});
+
+afterEach(async () => {
+  const text = await app.bodyText();
+  await app.page.close();
+  assert.deepEqual(app.errors, [], 'no page or console errors');
+  assert.ok(!/NaN|Infinity/.test(text), 'no NaN or Infinity on the page');
+});
+
+// Table 2 values as the number fields show them.
+const TABLE2 = {
+  V: '5', l_opp: '60', h_p0: '0.5', h_c0: '0.5', h_a0: '0.5', w_c0: '20', w_m0: '5',
+  eps_r: '3.21', c1: '0.01407', c2: '-0.00018493', c3: '0.000004042', Y: '0.26',
+};
+
+test('page loads with the default θ shown', async () => {
+  assert.equal(await app.text('theta-deg'), '41.33°');
+  assert.equal(await app.text('lambda1'), '1.0150');
+  assert.match(await app.text('status'), /^Stable equilibrium at 5\.000 kV/);
+  assert.equal(await app.text('u-total'), '-864.9 µJ');
+  assert.equal(await app.text('capacitance'), '70.24 pF');
+  assert.equal(await app.text('field'), '10.15 V/µm');
+  for (const [key, v] of Object.entries(TABLE2)) {
+    assert.equal(await app.byId(`param-${key}`).inputValue(), v, key);
+  }
+  // Accessible labels carry key and unit.
+  assert.equal(await app.page.getByLabel('V (kV)').first().getAttribute('data-testid'), 'slider-V');
+  assert.equal(await app.page.getByRole('textbox', { name: 'V (kV)' }).getAttribute('data-testid'), 'param-V');
+  assert.ok(Number(await app.text('iterations')) > 0);
+  assert.ok(Number(await app.text('evaluations')) > 0);
+});
+
+test('moving the V slider changes the θ readout and every plot', async () => {
+  const before = await app.allPixels();
+  await app.slide('V', '10');
+  assert.equal(await app.byId('param-V').inputValue(), '10');
+  assert.equal(await app.text('theta-deg'), '186.6°');
+  const after = await app.allPixels();
+  assert.notEqual(after.thetaV, before.thetaV, 'θ–V chart redrawn (marker moved)');
+  assert.notEqual(after.energy, before.energy, 'energy chart redrawn');
+  assert.notEqual(after.shape, before.shape, 'shape redrawn');
+  // Back again: the same pixels as at first (drawing is deterministic).
+  await app.slide('V', '5');
+  assert.equal(await app.text('theta-deg'), '41.33°');
+  assert.equal(await app.pixels('chart-theta-v'), before.thetaV);
+});
+
+test('typing a value into a number field applies it', async () => {
+  await app.type('V', '18');
+  assert.equal(await app.text('theta-deg'), '1091°');
+  assert.equal(await app.byId('slider-V').inputValue(), '18');
+  assert.match(await app.text('status'), /coils 3\.0 turns/);
+  assert.match(await app.text('shape-note'), /turns/);
+  await app.type('h_a0', '0.25');
+  assert.equal(await app.byId('slider-h_a0').inputValue(), '0.25');
+  assert.equal(await app.byId('param-h_a0').getAttribute('aria-invalid'), 'false');
+  assert.notEqual(await app.text('theta-deg'), '1091°');
+});
+
+test('an invalid typed value is flagged and not applied', async () => {
+  for (const bad of ['abc', '150', '-1']) {
+    await app.type('V', bad);
+    const field = app.byId('param-V');
+    assert.equal(await field.getAttribute('aria-invalid'), 'true', bad);
+    const msg = await app.text('error-V');
+    assert.match(msg, /must be ≥ 0 and ≤ 100 kV/, bad);
+    assert.ok(msg.startsWith('V = '), msg);
+    assert.equal(await app.text('theta-deg'), '41.33°', `${bad} not applied`);
+    assert.equal(await app.byId('slider-V').inputValue(), '5');
+  }
+  // Escape restores the applied value and clears the flag.
+  await app.byId('param-V').press('Escape');
+  await app.settle();
+  assert.equal(await app.byId('param-V').inputValue(), '5');
+  assert.equal(await app.byId('param-V').getAttribute('aria-invalid'), 'false');
+  assert.ok(await app.byId('error-V').isHidden());
+  // A thickness of zero is out of range too.
+  await app.type('h_a0', '0');
+  assert.equal(await app.byId('param-h_a0').getAttribute('aria-invalid'), 'true');
+  assert.match(await app.text('error-h_a0'), /must be ≥ 0\.001 and ≤ 5 mm/);
+  assert.equal(await app.text('theta-deg'), '41.33°');
+});
+
+test('a preset restores Table 2', async () => {
+  await app.type('V', '12');
+  await app.slide('l_opp', '100');
+  await app.type('Y', '0.5');
+  await app.byId('param-bend_len').selectOption('opp');
+  await app.settle();
+  assert.notEqual(await app.text('theta-deg'), '41.33°');
+  await app.byId('preset').selectOption('table2');
+  await app.settle();
+  for (const [key, v] of Object.entries(TABLE2)) {
+    assert.equal(await app.byId(`param-${key}`).inputValue(), v, key);
+  }
+  assert.equal(await app.byId('param-bend_len').inputValue(), 'deformed');
+  assert.equal(await app.text('theta-deg'), '41.33°');
+  // The menu goes back to its placeholder, so the preset can be chosen again.
+  assert.equal(await app.byId('preset').inputValue(), '');
+  // Another preset changes the design; Reset goes back.
+  await app.byId('preset').selectOption('thin-active');
+  await app.settle();
+  assert.equal(await app.byId('param-h_a0').inputValue(), '0.25');
+  await app.byId('reset').click();
+  await app.settle();
+  assert.equal(await app.byId('param-h_a0').inputValue(), '0.5');
+  assert.equal(await app.text('theta-deg'), '41.33°');
+});
+
+test('past pull-in the branch end is described in words', async () => {
+  await app.type('V', '22');
+  assert.match(await app.text('status'), /No equilibrium: The branch ends at 20\.05 kV .*pull-in/);
+  assert.equal(await app.text('theta-deg'), 'no equilibrium');
+  assert.equal(await app.text('u-total'), 'no equilibrium');
+  assert.match(await app.text('shape-note'), /end of the branch/);
+});
+
+test('switching an effect off changes the model', async () => {
+  await app.byId('effect-electric').uncheck();
+  await app.settle();
+  assert.equal(await app.text('theta-deg'), '0°');
+  assert.equal(await app.text('u-electric'), 'off');
+  await app.byId('effect-electric').check();
+  await app.byId('effect-bending').uncheck();
+  await app.settle();
+  assert.equal(await app.text('u-bend'), 'off');
+  assert.ok((await app.theta()) > 41.33);
+});
+
+test('keyboard: arrow keys move a slider one step', async () => {
+  await app.byId('slider-V').focus();
+  for (let i = 0; i < 10; i++) await app.page.keyboard.press('ArrowRight');
+  await app.settle();
+  assert.equal(await app.byId('param-V').inputValue(), '5.1');
+  assert.ok((await app.theta()) > 41.33);
+});
+
+test('accuracy panel: bisection costs more iterations than Newton', async () => {
+  const newton = Number(await app.text('iterations'));
+  await app.byId('method').selectOption('bisection');
+  await app.settle();
+  const bisection = Number(await app.text('iterations'));
+  assert.ok(bisection > newton + 10, `${bisection} vs ${newton}`);
+  // Loose tolerance: fewer iterations, θ still close.
+  await app.byId('tol').evaluate((el) => {
+    el.value = '-2';
+    el.dispatchEvent(new Event('input', { bubbles: true }));
+  });
+  await app.settle();
+  assert.equal(await app.text('tol-value'), '1e-2');
+  assert.ok(Number(await app.text('iterations')) < bisection);
+  assert.ok(Math.abs((await app.theta()) - 41.33) < 1);
+  // The time per solve is measured once input settles.
+  await app.page.waitForFunction(
+    () => /µs/.test(document.querySelector('[data-testid="solve-time"]').textContent),
+  );
+});

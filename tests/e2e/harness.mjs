@@ -1,0 +1,148 @@
+// Shared by the browser tests and the latency benchmark: a static server
+// for dist/, headless Debian chromium through playwright-core, and a page
+// object for the designer. Nothing here downloads anything.
+import { createServer } from 'node:http';
+import { readFile, mkdtemp, rm } from 'node:fs/promises';
+import { extname, join, normalize, resolve } from 'node:path';
+import { tmpdir } from 'node:os';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+
+const HERE = fileURLToPath(new URL('.', import.meta.url));
+export const DIST = resolve(process.env.DIST_DIR ?? join(HERE, '..', '..', 'dist'));
+
+const TYPES = {
+  '.html': 'text/html; charset=utf-8',
+  '.js': 'text/javascript; charset=utf-8',
+  '.wasm': 'application/wasm',
+  '.css': 'text/css; charset=utf-8',
+  '.png': 'image/png',
+  '.svg': 'image/svg+xml',
+};
+
+/** Serves `root` on a free loopback port. Resolves to { url, close }. */
+export async function serve(root = DIST) {
+  const server = createServer(async (req, res) => {
+    try {
+      const path = decodeURIComponent(new URL(req.url, 'http://x').pathname);
+      let file = normalize(join(root, path));
+      if (!file.startsWith(root)) throw new Error('outside root');
+      if (path.endsWith('/')) file = join(file, 'index.html');
+      const body = await readFile(file);
+      res.writeHead(200, { 'content-type': TYPES[extname(file)] ?? 'application/octet-stream' });
+      res.end(body);
+    } catch {
+      res.writeHead(404, { 'content-type': 'text/plain' });
+      res.end('not found');
+    }
+  });
+  await new Promise((ok) => server.listen(0, '127.0.0.1', ok));
+  const { port } = server.address();
+  return { url: `http://127.0.0.1:${port}/`, close: () => new Promise((ok) => server.close(ok)) };
+}
+
+/** Launch flags from TOOLCHAIN.md: no sandbox, no GPU, no background networking. */
+export const CHROMIUM_ARGS = [
+  '--no-sandbox',
+  '--disable-gpu',
+  '--disable-quic',
+  '--no-first-run',
+  '--disable-background-networking',
+  '--disable-component-update',
+  '--disable-sync',
+];
+
+/** Starts chromium with a throw-away profile. Resolves to { context, close }. */
+export async function launch({ width = 1280, height = 900 } = {}) {
+  const dir = await mkdtemp(join(tmpdir(), 'dea-e2e-'));
+  const context = await chromium.launchPersistentContext(dir, {
+    executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
+    headless: true,
+    args: CHROMIUM_ARGS,
+    viewport: { width, height },
+  });
+  return {
+    context,
+    close: async () => {
+      await context.close();
+      await rm(dir, { recursive: true, force: true });
+    },
+  };
+}
+
+/** Page object: finds everything by data-testid, records page errors. */
+export class Designer {
+  constructor(page) {
+    this.page = page;
+    /** Every pageerror and console error seen; tests assert it stays empty. */
+    this.errors = [];
+    page.on('pageerror', (e) => this.errors.push(`pageerror: ${e.message}`));
+    page.on('console', (m) => {
+      if (m.type() === 'error') this.errors.push(`console.error: ${m.text()}`);
+    });
+  }
+
+  /** Opens the app and waits until the first equilibrium is shown and drawn. */
+  async open(url) {
+    await this.page.goto(url);
+    await this.page.getByTestId('theta-deg').waitFor();
+    await this.page.waitForFunction(() => {
+      const t = document.querySelector('[data-testid="theta-deg"]')?.textContent ?? '';
+      const c = document.querySelector('[data-testid="chart-theta-v"]');
+      return /\d/.test(t) && c && c.width > 0;
+    });
+    await this.settle();
+  }
+
+  byId(id) {
+    return this.page.getByTestId(id);
+  }
+
+  async text(id) {
+    return (await this.byId(id).textContent()).trim();
+  }
+
+  /** Waits for effects (microtasks) and one painted frame. */
+  async settle() {
+    await this.page.evaluate(
+      () => new Promise((ok) => setTimeout(() => requestAnimationFrame(() => setTimeout(ok, 0)), 0)),
+    );
+  }
+
+  /** Moves a slider the way a drag does: set value, fire `input`. */
+  async slide(key, value) {
+    await this.byId(`slider-${key}`).evaluate((el, v) => {
+      el.value = v;
+      el.dispatchEvent(new Event('input', { bubbles: true }));
+    }, String(value));
+    await this.settle();
+  }
+
+  /** Replaces the text in a number field (fires `input`). */
+  async type(key, text) {
+    await this.byId(`param-${key}`).fill(text);
+    await this.settle();
+  }
+
+  /** The canvas as a PNG data URL: any change in the drawing changes it. */
+  async pixels(id) {
+    return this.byId(id).evaluate((c) => c.toDataURL());
+  }
+
+  async allPixels() {
+    return {
+      thetaV: await this.pixels('chart-theta-v'),
+      energy: await this.pixels('chart-energy'),
+      shape: await this.pixels('chart-shape'),
+    };
+  }
+
+  /** θ readout in degrees, or NaN if it is not a number. */
+  async theta() {
+    return Number.parseFloat((await this.text('theta-deg')).replace('°', ''));
+  }
+
+  async bodyText() {
+    return this.page.evaluate(() => document.body.innerText);
+  }
+}
