@@ -76,7 +76,7 @@ impl BranchEnd {
                 theta_rad.to_degrees()
             ),
             BranchEnd::Unrestrained => {
-                "nothing restores the actuator (all stiffness zero): no equilibrium for V > 0"
+                "nothing restores the actuator at θ = 0 (no positive stiffness): no equilibrium"
                     .into()
             }
             BranchEnd::StretchLimit { v_kv, .. } => format!(
@@ -487,26 +487,25 @@ impl Model {
                     None,
                 )
             } else {
-                let (lo, hi, x0) = match prev {
-                    Some((t, sp, dtds)) if s > sp => (t, end_theta, t + dtds * (s - sp)),
-                    Some((t, sp, dtds)) => (0.0, t, t + dtds * (s - sp)),
-                    None => (0.0, end_theta, f64::NAN),
-                };
-                let x0 = if x0.is_finite() { x0 } else { 0.5 * (lo + hi) };
-                if lo < hi {
-                    self.root_in(v, lo, hi, x0, opts, Cost::default())
-                } else {
-                    (self.solve_at(v, opts), None)
+                match prev {
+                    // Warm start: bracket between the previous point and the
+                    // branch end (or θ = 0), tangent predictor as first guess.
+                    Some((t, sp, dtds)) if t > 0.0 || s > sp => {
+                        let (lo, hi) = if s > sp { (t, end_theta) } else { (0.0, t) };
+                        let x0 = t + dtds * (s - sp);
+                        self.root_in(v, lo, hi, x0, opts, Cost::default())
+                    }
+                    _ => (self.solve_at(v, opts), None),
                 }
             };
             match sol {
                 Solution::Ok(st) => {
                     out.iterations += st.iterations;
                     out.evaluations += st.evaluations;
-                    let dtds = match slope {
-                        Some(sl) if st.stiffness > 0.0 => -sl.per_v2_d1 / st.stiffness,
-                        _ => 0.0,
-                    };
+                    // Cold solves and θ = 0 come without a slope: one more
+                    // evaluation, at most once per sweep in practice.
+                    let sl = slope.unwrap_or_else(|| self.slope(st.theta_rad));
+                    let dtds = -sl.per_v2_d1 / st.stiffness;
                     prev = Some((st.theta_rad, s, dtds));
                     out.points.push((v_kv, Some(st)));
                 }
