@@ -105,9 +105,10 @@ impl Shape {
         }
     }
 
-    /// Samples along the length: enough for a smooth arc, bounded for speed.
+    /// Samples along the length: one per 2° of arc (a chord error below
+    /// 0.02 % of R), at least 24, at most 1500, so drawing stays fast.
     fn samples(&self) -> usize {
-        ((self.theta_rad.to_degrees() * 1.5) as usize).clamp(24, 4000)
+        ((self.theta_rad.to_degrees() * 0.5) as usize).clamp(24, 1500)
     }
 
     /// Outline of the band between depths `d0` < `d1`, as a closed polygon.

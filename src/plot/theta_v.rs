@@ -5,6 +5,7 @@
 //! geometrically in V, so the steep final rise θ ∝ θ_f − c√(V_f − V) is
 //! drawn, not cut off at the last grid voltage.
 
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
@@ -97,22 +98,43 @@ impl ThetaCurve {
     }
 }
 
-/// Draws the curve, the fold, and the current voltage (with its angle if
-/// there is an equilibrium).
+/// The chart's coordinate system on `area`: shared by the base layer and
+/// the marker overlay, so both map (V, θ) to the same pixels.
+fn frame<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    curve: &ThetaCurve,
+) -> Result<
+    ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    DrawingAreaErrorKind<DB::ErrorType>,
+> {
+    ChartBuilder::on(area)
+        .margin_top(14)
+        .margin_right(18)
+        .x_label_area_size(40)
+        .y_label_area_size(58)
+        .build_cartesian_2d(0.0..curve.v_max_kv, 0.0..curve.theta_axis_max())
+}
+
+/// Draws the whole chart: [`draw_base`] then [`draw_marker`].
 pub fn draw<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     curve: &ThetaCurve,
     current_v_kv: f64,
     current_theta_deg: Option<f64>,
 ) -> DrawResult<DB> {
+    draw_base(area, curve)?;
+    draw_marker(area, curve, current_v_kv, current_theta_deg)
+}
+
+/// The layer that depends only on the curve: axes, the branch, the fold
+/// and the region without equilibrium.
+pub fn draw_base<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    curve: &ThetaCurve,
+) -> DrawResult<DB> {
     area.fill(&WHITE)?;
     let y_max = curve.theta_axis_max();
-    let mut chart = ChartBuilder::on(area)
-        .margin_top(14)
-        .margin_right(18)
-        .x_label_area_size(40)
-        .y_label_area_size(58)
-        .build_cartesian_2d(0.0..curve.v_max_kv, 0.0..y_max)?;
+    let mut chart = frame(area, curve)?;
     chart
         .configure_mesh()
         .light_line_style(TRANSPARENT)
@@ -160,7 +182,20 @@ pub fn draw<DB: DrawingBackend>(
     if let Some(end) = curve.end {
         chart.draw_series(std::iter::once(Circle::new(end, 5, VERMILLION.filled())))?;
     }
-    // Current voltage.
+    Ok(())
+}
+
+/// The layer that follows the slider: a dashed line at the current V and,
+/// if there is an equilibrium, a ring at its θ. Draws nothing else, so it
+/// can go on a transparent canvas over [`draw_base`].
+pub fn draw_marker<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    curve: &ThetaCurve,
+    current_v_kv: f64,
+    current_theta_deg: Option<f64>,
+) -> DrawResult<DB> {
+    let y_max = curve.theta_axis_max();
+    let mut chart = frame(area, curve)?;
     let v = current_v_kv.clamp(0.0, curve.v_max_kv);
     chart.draw_series(std::iter::once(DashedPathElement::new(
         vec![(v, 0.0), (v, y_max)],

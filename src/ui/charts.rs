@@ -7,6 +7,7 @@ use leptos::prelude::*;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters_canvas::CanvasBackend;
+use wasm_bindgen::JsCast;
 use web_sys::HtmlCanvasElement;
 
 use super::state::{Derived, Viewport};
@@ -31,10 +32,13 @@ fn canvas_size(node: NodeRef<Canvas>) -> ReadSignal<(u32, u32)> {
     size
 }
 
-/// Paints with `f` on `canvas`, resized to `size` first if needed.
+/// Paints with `f` on `canvas`, resized to `size` first if needed. An
+/// overlay (`clear`) is wiped to transparent first; other charts paint
+/// their own background.
 fn paint(
     canvas: &HtmlCanvasElement,
     size: (u32, u32),
+    clear: bool,
     f: impl FnOnce(&DrawingArea<CanvasBackend, Shift>),
 ) {
     let (w, h) = size;
@@ -47,6 +51,16 @@ fn paint(
     if canvas.height() != h {
         canvas.set_height(h);
     }
+    if clear {
+        if let Some(ctx) = canvas
+            .get_context("2d")
+            .ok()
+            .flatten()
+            .and_then(|c| c.dyn_into::<web_sys::CanvasRenderingContext2d>().ok())
+        {
+            ctx.clear_rect(0.0, 0.0, f64::from(w), f64::from(h));
+        }
+    }
     if let Some(backend) = CanvasBackend::with_canvas_object(canvas.clone()) {
         let root = backend.into_drawing_area();
         f(&root);
@@ -54,14 +68,17 @@ fn paint(
     }
 }
 
-/// θ against V, from 0 to V_max, with the fold and the current V.
+/// θ against V, from 0 to V_max, with the fold and the current V. Two
+/// stacked canvases: the curve is redrawn only when the curve changes, the
+/// marker layer on every voltage change.
 #[component]
 pub fn ThetaVChart() -> impl IntoView {
     let d = expect_context::<Derived>();
-    let node = NodeRef::<Canvas>::new();
-    let size = canvas_size(node);
+    let base = NodeRef::<Canvas>::new();
+    let overlay = NodeRef::<Canvas>::new();
+    let size = canvas_size(base);
     // The marker: current V and its θ (if any). A memo, so changes
-    // elsewhere in the solution do not redraw this chart.
+    // elsewhere in the solution do not redraw it.
     let marker = Memo::new(move |_| {
         d.solution.with(|s| match s {
             Ok(Solution::Ok(st)) => Some((st.v_kv, Some(st.theta_deg))),
@@ -73,14 +90,25 @@ pub fn ThetaVChart() -> impl IntoView {
     });
     Effect::new(move |_| {
         let size = size.get();
+        let Some(canvas) = base.get() else { return };
+        d.curve.with(|c| {
+            if let Some(c) = c {
+                paint(&canvas, size, false, |a| {
+                    let _ = plot::theta_v::draw_base(a, &c.value);
+                });
+            }
+        });
+    });
+    Effect::new(move |_| {
+        let size = size.get();
         let Some((v, theta)) = marker.get() else {
             return;
         };
-        let Some(canvas) = node.get() else { return };
+        let Some(canvas) = overlay.get() else { return };
         d.curve.with(|c| {
             if let Some(c) = c {
-                paint(&canvas, size, |a| {
-                    let _ = plot::theta_v::draw(a, &c.value, v, theta);
+                paint(&canvas, size, true, |a| {
+                    let _ = plot::theta_v::draw_marker(a, &c.value, v, theta);
                 });
             }
         });
@@ -88,12 +116,20 @@ pub fn ThetaVChart() -> impl IntoView {
     view! {
         <figure class="chart">
             <figcaption>"Bending angle θ against voltage V"</figcaption>
-            <canvas
-                node_ref=node
-                data-testid="chart-theta-v"
-                role="img"
-                aria-label="Bending angle against voltage along the stable branch, ending at pull-in"
-            ></canvas>
+            <div class="stack">
+                <canvas
+                    node_ref=base
+                    data-testid="chart-theta-v"
+                    role="img"
+                    aria-label="Bending angle against voltage along the stable branch, ending at pull-in"
+                ></canvas>
+                <canvas
+                    node_ref=overlay
+                    class="overlay"
+                    data-testid="chart-theta-v-marker"
+                    aria-hidden="true"
+                ></canvas>
+            </div>
         </figure>
     }
 }
@@ -109,7 +145,7 @@ pub fn EnergyChart() -> impl IntoView {
         let Some(canvas) = node.get() else { return };
         d.energy.with(|e| {
             if let Some(e) = e {
-                paint(&canvas, size, |a| {
+                paint(&canvas, size, false, |a| {
                     let _ = plot::energy::draw(a, e);
                 });
             }
@@ -139,7 +175,7 @@ pub fn ShapeChart() -> impl IntoView {
         let Some(canvas) = node.get() else { return };
         d.shape.with(|s| {
             if let Some(s) = s {
-                paint(&canvas, size, |a| {
+                paint(&canvas, size, false, |a| {
                     let _ = plot::shape::draw(a, s);
                 });
             }

@@ -19,8 +19,27 @@ fn mpa(x_pa: f64) -> String {
     format!("{} MPa", sig(x_pa * 1e-6, 4))
 }
 
-/// The lines of each equation block for model `m` at state `st`.
-fn blocks(m: &Model, st: &State) -> Vec<(&'static str, &'static str, Vec<String>)> {
+/// The equations shown: number and the formula as printed in the SI.
+const EQS: [(&str, &str); 5] = [
+    (
+        "Eq. 4",
+        "l² − {l_opp + (h_p0 + h_c0) θ} l − ½ h_a0 l_0 θ = 0",
+    ),
+    (
+        "Eq. 6",
+        "U_strain = l_0 w_c0 h_a0 Σ C_i (λ1² + λ2² + λ3² − 3)^i",
+    ),
+    (
+        "Eq. 7",
+        "U_electric = −½ C V² = −½ ε0 εr l_0 w_c0 λ1² V² / h_a0",
+    ),
+    ("Eq. 16", "U_bend = ½ K θ² = ½ (Y I_U / L) θ²"),
+    ("Eq. 17", "U_total = U_strain + U_electric + U_bend"),
+];
+
+/// The substituted lines of each of [`EQS`] for model `m` at state `st`,
+/// one string per equation (lines separated by newlines).
+fn substitutions(m: &Model, st: &State) -> Vec<String> {
     let d = &m.design;
     let g = &d.geometry;
     let k = Kinematics::at(g, st.theta_rad);
@@ -36,10 +55,7 @@ fn blocks(m: &Model, st: &State) -> Vec<(&'static str, &'static str, Vec<String>
     let big_k = d.y * d.section.inertia_u / bend_l;
     let off = |u: Option<f64>| u.map_or("off (not in the sum)".to_string(), |u| eng(u, "J", 4));
     vec![
-        (
-            "Eq. 4",
-            "l² − {l_opp + (h_p0 + h_c0) θ} l − ½ h_a0 l_0 θ = 0",
-            vec![
+        [
                 format!(
                     "l² − {{{} + {} × {} rad}} l − ½ × {} × {} × {} rad = 0",
                     mm(g.l_opp),
@@ -55,12 +71,9 @@ fn blocks(m: &Model, st: &State) -> Vec<(&'static str, &'static str, Vec<String>
                     sig(lam, 6),
                     sig(1.0 / lam, 6)
                 ),
-            ],
-        ),
-        (
-            "Eq. 6",
-            "U_strain = l_0 w_c0 h_a0 Σ C_i (λ1² + λ2² + λ3² − 3)^i",
-            vec![
+        ]
+        .join("\n"),
+        [
                 format!("I1 − 3 = λ1² + 1 + λ3² − 3 = {}", sig(j, 5)),
                 format!(
                     "U_strain = {} × {} × {} × ({} × {} + ({}) × ({})² + {} × ({})³)",
@@ -75,12 +88,9 @@ fn blocks(m: &Model, st: &State) -> Vec<(&'static str, &'static str, Vec<String>
                     sig(j, 4)
                 ),
                 format!("U_strain = {}", off(st.u_strain_j)),
-            ],
-        ),
-        (
-            "Eq. 7",
-            "U_electric = −½ C V² = −½ ε0 εr l_0 w_c0 λ1² V² / h_a0",
-            vec![
+        ]
+        .join("\n"),
+        [
                 format!(
                     "C = {} F/m × {} × {} × {} × {}² / {} = {}",
                     sig(EPS0, 3),
@@ -97,12 +107,9 @@ fn blocks(m: &Model, st: &State) -> Vec<(&'static str, &'static str, Vec<String>
                     sig(v * 1e-3, 4),
                     off(st.u_electric_j)
                 ),
-            ],
-        ),
-        (
-            "Eq. 16",
-            "U_bend = ½ K θ² = ½ (Y I_U / L) θ²",
-            vec![
+        ]
+        .join("\n"),
+        [
                 format!(
                     "I_U = {} mm⁴ (Eq. 8–15),  L = {} ({})",
                     sig(d.section.inertia_u * 1e12, 4),
@@ -125,12 +132,9 @@ fn blocks(m: &Model, st: &State) -> Vec<(&'static str, &'static str, Vec<String>
                     sig(th, 5),
                     off(st.u_bending_j)
                 ),
-            ],
-        ),
-        (
-            "Eq. 17",
-            "U_total = U_strain + U_electric + U_bend",
-            vec![
+        ]
+        .join("\n"),
+        [
                 format!(
                     "U_total = {} + ({}) + {} = {}",
                     st.u_strain_j.map_or("0".into(), |u| eng(u, "J", 4)),
@@ -144,41 +148,44 @@ fn blocks(m: &Model, st: &State) -> Vec<(&'static str, &'static str, Vec<String>
                     sig(st.residual_scale, 2),
                     sig(st.stiffness, 3)
                 ),
-            ],
-        ),
+        ]
+        .join("\n"),
     ]
 }
 
-/// Eq. 4, 6, 7, 16, 17 with the current numbers.
+/// Eq. 4, 6, 7, 16, 17 with the current numbers. The blocks are built
+/// once; only their text changes as the design does (no DOM rebuilding
+/// while a slider is dragged).
 #[component]
 pub fn TeachingPanel() -> impl IntoView {
     let derived = expect_context::<Derived>();
-    let body = move || {
-        let m = derived.model.get().ok();
+    // Substituted lines, or why there are none.
+    let lines = Memo::new(move |_| {
+        let m = derived.model.get();
         derived.solution.with(|s| match (m, s) {
-            (Some(m), Ok(Solution::Ok(st))) => blocks(&m, st)
-                .into_iter()
-                .map(|(eq, formula, lines)| {
-                    view! {
-                        <div class="eq">
-                            <h3>{eq}</h3>
-                            <p class="formula">{formula}</p>
-                            {lines
-                                .into_iter()
-                                .map(|l| view! { <p class="subst">{l}</p> })
-                                .collect_view()}
-                        </div>
-                    }
-                })
-                .collect_view()
-                .into_any(),
-            (_, Ok(Solution::NoEquilibrium { end, .. })) => view! {
-                <p>"No equilibrium to substitute: " {end.describe()} "."</p>
+            (Ok(m), Ok(Solution::Ok(st))) => Ok(substitutions(&m, st)),
+            (_, Ok(Solution::NoEquilibrium { end, .. })) => {
+                Err(format!("No equilibrium to substitute: {}.", end.describe()))
             }
-            .into_any(),
-            _ => view! { <p>"The design is invalid."</p> }.into_any(),
+            (Err(e), _) => Err(format!("The design is invalid: {e}")),
+            (_, Err(e)) => Err(format!("The design is invalid: {e}")),
         })
-    };
+    });
+    let blocks = EQS
+        .iter()
+        .enumerate()
+        .map(|(i, (eq, formula))| {
+            let text = move || lines.with(|l| l.as_ref().map(|l| l[i].clone()).unwrap_or_default());
+            view! {
+                <div class="eq">
+                    <h3>{*eq}</h3>
+                    <p class="formula">{*formula}</p>
+                    <p class="subst" data-testid=format!("eq-{}", &eq[4..])>{text}</p>
+                </div>
+            }
+        })
+        .collect_view();
+    let message = move || lines.with(|l| l.as_ref().err().cloned());
     view! {
         <section class="teach" aria-labelledby="teach-h" data-testid="teaching">
             <h2 id="teach-h">"The model, step by step"</h2>
@@ -186,7 +193,12 @@ pub fn TeachingPanel() -> impl IntoView {
                 "Supplementary Note 1 evaluated at the current equilibrium θ. "
                 "Lengths in mm, moduli in MPa; results straight from the model."
             </p>
-            {body}
+            <p class="status warn" hidden=move || message().is_none()>
+                {move || message().unwrap_or_default()}
+            </p>
+            <div class="eqs" hidden=move || message().is_some()>
+                {blocks}
+            </div>
         </section>
     }
 }

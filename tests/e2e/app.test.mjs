@@ -59,13 +59,17 @@ test('moving the V slider changes the θ readout and every plot', async () => {
   assert.equal(await app.byId('param-V').inputValue(), '10');
   assert.equal(await app.text('theta-deg'), '186.6°');
   const after = await app.allPixels();
-  assert.notEqual(after.thetaV, before.thetaV, 'θ–V chart redrawn (marker moved)');
+  assert.notEqual(after.marker, before.marker, 'θ–V marker moved');
+  assert.equal(after.thetaV, before.thetaV, 'θ–V curve not redrawn: it does not depend on V');
   assert.notEqual(after.energy, before.energy, 'energy chart redrawn');
   assert.notEqual(after.shape, before.shape, 'shape redrawn');
   // Back again: the same pixels as at first (drawing is deterministic).
   await app.slide('V', '5');
   assert.equal(await app.text('theta-deg'), '41.33°');
-  assert.equal(await app.pixels('chart-theta-v'), before.thetaV);
+  assert.equal(await app.pixels('chart-theta-v-marker'), before.marker);
+  // Another design changes the curve itself.
+  await app.slide('h_a0', '0.3');
+  assert.notEqual(await app.pixels('chart-theta-v'), before.thetaV);
 });
 
 test('typing a value into a number field applies it', async () => {
