@@ -150,6 +150,16 @@ impl EnergyCurves {
 
 /// Draws every series, a legend, and the equilibrium on the total.
 pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, c: &EnergyCurves) -> DrawResult<DB> {
+    draw_with(area, c, true)
+}
+
+/// [`draw`], with the legend only if `legend` (the web page shows it in
+/// HTML instead, which screen readers read and which costs no redraw).
+pub fn draw_with<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    c: &EnergyCurves,
+    legend_on: bool,
+) -> DrawResult<DB> {
     area.fill(&WHITE)?;
     let (lo, hi) = c.value_range();
     let (unit, k) = energy_unit(lo.abs().max(hi.abs()));
@@ -206,6 +216,9 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, c: &EnergyCurves)
             (px + 8, py + 8),
             (FONT, 13).into_font().color(&INK),
         ))?;
+    }
+    if !legend_on {
+        return Ok(());
     }
     let (ox, oy) = chart.backend_coord(&(0.0, y1));
     let rows: Vec<(String, ShapeStyle)> = c

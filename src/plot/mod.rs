@@ -39,6 +39,11 @@ pub mod palette {
     pub const BLACK: RGBColor = RGBColor(0x00, 0x00, 0x00);
 }
 
+/// A colour as CSS hex, `#rrggbb` (for legends drawn in HTML).
+pub fn css_hex(c: RGBColor) -> String {
+    format!("#{:02x}{:02x}{:02x}", c.0, c.1, c.2)
+}
+
 /// Text colour and the light grid colour shared by every chart.
 pub(crate) const INK: RGBColor = RGBColor(0x22, 0x22, 0x2a);
 pub(crate) const GRID: RGBColor = RGBColor(0xe4, 0xe6, 0xea);
@@ -140,6 +145,7 @@ mod tests {
         assert_eq!(nice_ceil(1.0), 1.0);
         assert_eq!(nice_ceil(0.0), 1.0);
         assert_eq!(nice_ceil(f64::NAN), 1.0);
+        assert_eq!(css_hex(palette::VERMILLION), "#d55e00");
         assert_eq!(tick(4000.0), "4000");
         assert_eq!(tick(2.5000000001), "2.5");
         assert_eq!(tick(-0.0), "0");

@@ -105,10 +105,11 @@ impl Shape {
         }
     }
 
-    /// Samples along the length: one per 2° of arc (a chord error below
-    /// 0.02 % of R), at least 24, at most 1500, so drawing stays fast.
+    /// Samples along the length: one per 5° of arc (the chord strays from
+    /// the arc by R(1 − cos 2.5°) < 0.1 % of R, under a pixel at any scale
+    /// this view uses), at least 32, at most 720, so drawing stays fast.
     fn samples(&self) -> usize {
-        ((self.theta_rad.to_degrees() * 0.5) as usize).clamp(24, 1500)
+        ((self.theta_rad.to_degrees() / 5.0) as usize).clamp(32, 720)
     }
 
     /// Outline of the band between depths `d0` < `d1`, as a closed polygon.
@@ -146,9 +147,27 @@ impl Shape {
     }
 }
 
+/// The layers' colours and names, film first, as the legend shows them.
+pub const LAYERS: [(RGBColor, &str); 4] = [
+    (FILM, "OPP film"),
+    (PASSIVE, "passive elastomer"),
+    (SKY_BLUE, "chamber (water)"),
+    (ORANGE, "active layer"),
+];
+
 /// Draws the clamp, the flat outline, the layers, the film and the tip, a
-/// scale bar and the note.
+/// scale bar, and the legend and note.
 pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, shape: &Shape) -> DrawResult<DB> {
+    draw_with(area, shape, true)
+}
+
+/// [`draw`], with the legend and note only if `annotate` (the web page
+/// shows both in HTML).
+pub fn draw_with<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    shape: &Shape,
+    annotate: bool,
+) -> DrawResult<DB> {
     area.fill(&WHITE)?;
     let t0 = shape.h_p0 + shape.h_c0 + shape.h_a;
     let clamp = [
@@ -178,9 +197,10 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, shape: &Shape) ->
     }
     // Room for the note and legend (top) and the scale bar (bottom).
     let (w_px, h_px) = area.dim_in_pixel();
+    let top = if annotate { 50 } else { 12 };
     let (w_px, h_px) = (
         (w_px as f64 - 20.0).max(10.0),
-        (h_px as f64 - 80.0).max(10.0),
+        (h_px as f64 - 30.0 - f64::from(top)).max(10.0),
     );
     let pad = 0.04 * (x1 - x0).max(y1 - y0);
     let (mut x0, mut x1, mut y0, mut y1) = (x0 - pad, x1 + pad, y0 - pad, y1 + pad);
@@ -195,7 +215,7 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, shape: &Shape) ->
     let mut chart = ChartBuilder::on(area)
         .margin_left(10)
         .margin_right(10)
-        .margin_top(50)
+        .margin_top(top)
         .margin_bottom(30)
         .build_cartesian_2d(x0..x1, y0..y1)?;
 
@@ -256,15 +276,12 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, shape: &Shape) ->
         font.clone(),
     ))?;
 
+    if !annotate {
+        return Ok(());
+    }
     // Legend swatches and the note, top-left, at fixed offsets.
-    let items = [
-        (FILM, "OPP film"),
-        (PASSIVE, "passive elastomer"),
-        (SKY_BLUE, "chamber (water)"),
-        (ORANGE, "active layer"),
-    ];
     let mut x = 12;
-    for (c, label) in items {
+    for (c, label) in LAYERS {
         area.draw(&Rectangle::new([(x, 8), (x + 14, 20)], c.filled()))?;
         area.draw(&Text::new(label.to_string(), (x + 19, 7), font.clone()))?;
         x += 30 + 7 * label.chars().count() as i32;

@@ -92,7 +92,9 @@ pub fn AccuracyPanel() -> impl IntoView {
         if let Some(h) = pending.get_value() {
             h.clear();
         }
-        timing.set(None);
+        if timing.with_untracked(Option::is_some) {
+            timing.set(None);
+        }
         let Ok(m) = m else { return };
         let h = set_timeout_with_handle(
             move || timing.set(Some(measure(&m, &o))),

@@ -10,7 +10,7 @@ use plotters_canvas::CanvasBackend;
 use wasm_bindgen::JsCast;
 use web_sys::HtmlCanvasElement;
 
-use super::state::{Derived, Viewport};
+use super::state::{Derived, Effects, Viewport};
 use crate::model::Solution;
 use crate::plot;
 
@@ -146,7 +146,7 @@ pub fn EnergyChart() -> impl IntoView {
         d.energy.with(|e| {
             if let Some(e) = e {
                 paint(&canvas, size, false, |a| {
-                    let _ = plot::energy::draw(a, e);
+                    let _ = plot::energy::draw_with(a, e, false);
                 });
             }
         });
@@ -160,6 +160,7 @@ pub fn EnergyChart() -> impl IntoView {
                 role="img"
                 aria-label="Strain, electric, bending and total energy against bending angle, equilibrium marked"
             ></canvas>
+            <EnergyLegend />
         </figure>
     }
 }
@@ -176,7 +177,7 @@ pub fn ShapeChart() -> impl IntoView {
         d.shape.with(|s| {
             if let Some(s) = s {
                 paint(&canvas, size, false, |a| {
-                    let _ = plot::shape::draw(a, s);
+                    let _ = plot::shape::draw_with(a, s, false);
                 });
             }
         });
@@ -201,7 +202,51 @@ pub fn ShapeChart() -> impl IntoView {
                 role="img"
                 aria-label="Side view of the bent actuator, drawn to scale"
             ></canvas>
+            <ul class="legend" aria-label="Layers">
+                {plot::shape::LAYERS
+                    .iter()
+                    .map(|(c, name)| {
+                        view! {
+                            <li>
+                                <span class="swatch" style=format!("background:{}", plot::css_hex(*c))></span>
+                                {*name}
+                            </li>
+                        }
+                    })
+                    .collect_view()}
+            </ul>
             <p class="note" data-testid="shape-note">{caption}</p>
         </figure>
     }
+}
+
+/// The energy chart's legend in HTML: one entry per enabled effect and the
+/// total, in the series' colours.
+#[component]
+fn EnergyLegend() -> impl IntoView {
+    let Effects(scene) = expect_context::<Effects>();
+    let items = move || {
+        let scene = scene.get();
+        scene
+            .effects()
+            .map(Some)
+            .chain(std::iter::once(None))
+            .map(|e| {
+                let style = plot::energy::series_style(e);
+                let (r, g, b) = style.color.rgb();
+                let css = format!(
+                    "background:{};height:{}px",
+                    plot::css_hex(RGBColor(r, g, b)),
+                    style.stroke_width
+                );
+                view! {
+                    <li>
+                        <span class="line" style=css></span>
+                        {plot::energy::series_label(e)}
+                    </li>
+                }
+            })
+            .collect_view()
+    };
+    view! { <ul class="legend" aria-label="Series">{items}</ul> }
 }

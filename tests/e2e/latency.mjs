@@ -10,6 +10,9 @@
 import { serve, launch, Designer } from './harness.mjs';
 
 const MOVES = Number(process.env.MOVES ?? 240);
+// Moves before measuring: the wasm is first run by the baseline compiler
+// and tiered up while the user starts dragging; report the steady state.
+const WARMUP = Number(process.env.WARMUP ?? 20);
 
 function stats(xs) {
   const s = [...xs].sort((a, b) => a - b);
@@ -27,7 +30,7 @@ try {
   const sizes = await app.page.evaluate(() => ({
     curve: document.querySelector('[data-testid="sweep-time"]').textContent,
   }));
-  const samples = await app.page.evaluate(async (moves) => {
+  const samples = await app.page.evaluate(async ([moves, warmup]) => {
     const el = document.querySelector('[data-testid="slider-V"]');
     const macrotask = () =>
       new Promise((ok) => {
@@ -37,9 +40,9 @@ try {
       });
     const frame = () => new Promise((ok) => requestAnimationFrame(() => ok()));
     const out = [];
-    for (let i = 0; i < moves; i++) {
+    for (let i = -warmup; i < moves; i++) {
       // Sweep 2 → 19 kV and back in 0.07 kV steps: θ from 7° to 1400°.
-      const k = i % 486;
+      const k = (i + 486) % 486;
       const v = k < 243 ? 2 + 0.07 * k : 2 + 0.07 * (485 - k);
       // Start after a frame has been painted, as a user's input arrives.
       await frame();
@@ -52,14 +55,14 @@ try {
       await frame();
       await macrotask();
       const t2 = performance.now();
-      out.push({ work: t1 - t0, frame: t2 - t0 });
+      if (i >= 0) out.push({ work: t1 - t0, frame: t2 - t0 });
     }
     return out;
-  }, MOVES);
+  }, [MOVES, WARMUP]);
   const work = stats(samples.map((s) => s.work));
   const frame = stats(samples.map((s) => s.frame));
   const f = (x) => x.toFixed(2);
-  console.log(`moves: ${samples.length}; θ–V curve: ${sizes.curve}; energy plot: 401 θ points`);
+  console.log(`moves: ${samples.length} (after ${WARMUP} warm-up moves); θ–V curve: ${sizes.curve}; energy plot: 401 θ points`);
   console.log(`work per input   (ms): median ${f(work.median)}  p95 ${f(work.p95)}  max ${f(work.max)}  target p95 ≤ 8`);
   console.log(`input → frame    (ms): median ${f(frame.median)}  p95 ${f(frame.p95)}  max ${f(frame.max)}  target p95 ≤ 33`);
   if (app.errors.length) {
