@@ -185,6 +185,44 @@ pub fn draw_base<DB: DrawingBackend>(
     Ok(())
 }
 
+/// Where the marker goes on a `size` px chart: the x of the current V, the
+/// top and bottom of the plotting area, and the ring at (V, θ) if any.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MarkerPx {
+    pub x: i32,
+    pub y_top: i32,
+    pub y_bottom: i32,
+    pub ring: Option<(i32, i32)>,
+}
+
+/// The marker's pixels, from the same chart frame as [`draw_marker`], for
+/// an overlay that moves without redrawing any canvas.
+pub fn marker_px(
+    curve: &ThetaCurve,
+    size: (u32, u32),
+    current_v_kv: f64,
+    current_theta_deg: Option<f64>,
+) -> Option<MarkerPx> {
+    // Build the same frame on a throw-away SVG backend: nothing is drawn,
+    // but the mapping is exactly the canvas chart's.
+    let mut sink = String::new();
+    let area = SVGBackend::with_string(&mut sink, size).into_drawing_area();
+    let chart = frame(&area, curve).ok()?;
+    let y_max = curve.theta_axis_max();
+    let v = current_v_kv.clamp(0.0, curve.v_max_kv);
+    let (x, y_bottom) = chart.backend_coord(&(v, 0.0));
+    let (_, y_top) = chart.backend_coord(&(v, y_max));
+    let ring = current_theta_deg
+        .filter(|t| t.is_finite())
+        .map(|t| chart.backend_coord(&(v, t.min(y_max))));
+    Some(MarkerPx {
+        x,
+        y_top,
+        y_bottom,
+        ring,
+    })
+}
+
 /// The layer that follows the slider: a dashed line at the current V and,
 /// if there is an equilibrium, a ring at its θ. Draws nothing else, so it
 /// can go on a transparent canvas over [`draw_base`].
@@ -263,6 +301,22 @@ mod tests {
         let c = ThetaCurve::compute(&m, 25.0, 200, &Options::default());
         assert!(c.end.is_none());
         assert!(c.points.iter().all(|p| p.1 == 0.0));
+    }
+
+    #[test]
+    fn marker_pixels_match_the_drawing() {
+        let c = curve(25.0);
+        let m = marker_px(&c, (640, 360), 0.0, Some(0.0)).unwrap();
+        // V = 0 is the left edge of the plotting area (58 px label area),
+        // θ = 0 its bottom (40 px label area).
+        assert_eq!(m.x, 58);
+        assert_eq!(m.ring, Some((58, m.y_bottom)));
+        assert!(m.y_top == 14 && m.y_bottom > 300 && m.y_bottom < 321, "{m:?}");
+        let m5 = marker_px(&c, (640, 360), 5.0, None).unwrap();
+        assert!(m5.x > m.x && m5.ring.is_none());
+        // The drawn marker: the dashed line sits at the same x.
+        let s = svg(640, 360, |a| draw_marker(a, &c, 5.0, None).unwrap());
+        assert!(s.contains(&format!("{},", m5.x)) || s.contains(&format!("x1=\"{}\"", m5.x)), "{s}");
     }
 
     #[test]

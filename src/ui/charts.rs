@@ -7,7 +7,6 @@ use leptos::prelude::*;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters_canvas::CanvasBackend;
-use wasm_bindgen::JsCast;
 use web_sys::HtmlCanvasElement;
 
 use super::state::{Derived, Effects, Viewport};
@@ -32,13 +31,11 @@ fn canvas_size(node: NodeRef<Canvas>) -> ReadSignal<(u32, u32)> {
     size
 }
 
-/// Paints with `f` on `canvas`, resized to `size` first if needed. An
-/// overlay (`clear`) is wiped to transparent first; other charts paint
-/// their own background.
+/// Paints with `f` on `canvas`, resized to `size` first if needed. Every
+/// chart paints its own opaque background.
 fn paint(
     canvas: &HtmlCanvasElement,
     size: (u32, u32),
-    clear: bool,
     f: impl FnOnce(&DrawingArea<CanvasBackend, Shift>),
 ) {
     let (w, h) = size;
@@ -51,16 +48,6 @@ fn paint(
     if canvas.height() != h {
         canvas.set_height(h);
     }
-    if clear {
-        if let Some(ctx) = canvas
-            .get_context("2d")
-            .ok()
-            .flatten()
-            .and_then(|c| c.dyn_into::<web_sys::CanvasRenderingContext2d>().ok())
-        {
-            ctx.clear_rect(0.0, 0.0, f64::from(w), f64::from(h));
-        }
-    }
     if let Some(backend) = CanvasBackend::with_canvas_object(canvas.clone()) {
         let root = backend.into_drawing_area();
         f(&root);
@@ -68,17 +55,17 @@ fn paint(
     }
 }
 
-/// θ against V, from 0 to V_max, with the fold and the current V. Two
-/// stacked canvases: the curve is redrawn only when the curve changes, the
-/// marker layer on every voltage change.
+/// θ against V, from 0 to V_max, with the fold and the current V. The
+/// curve is a canvas redrawn only when the curve changes; the marker is an
+/// SVG overlay placed with the chart's own pixel mapping, so dragging V
+/// moves two elements and redraws nothing.
 #[component]
 pub fn ThetaVChart() -> impl IntoView {
     let d = expect_context::<Derived>();
     let base = NodeRef::<Canvas>::new();
-    let overlay = NodeRef::<Canvas>::new();
     let size = canvas_size(base);
     // The marker: current V and its θ (if any). A memo, so changes
-    // elsewhere in the solution do not redraw it.
+    // elsewhere in the solution do not move it.
     let marker = Memo::new(move |_| {
         d.solution.with(|s| match s {
             Ok(Solution::Ok(st)) => Some((st.v_kv, Some(st.theta_deg))),
@@ -93,26 +80,22 @@ pub fn ThetaVChart() -> impl IntoView {
         let Some(canvas) = base.get() else { return };
         d.curve.with(|c| {
             if let Some(c) = c {
-                paint(&canvas, size, false, |a| {
+                paint(&canvas, size, |a| {
                     let _ = plot::theta_v::draw_base(a, &c.value);
                 });
             }
         });
     });
-    Effect::new(move |_| {
+    let px = Memo::new(move |_| {
         let size = size.get();
-        let Some((v, theta)) = marker.get() else {
-            return;
-        };
-        let Some(canvas) = overlay.get() else { return };
+        let (v, theta) = marker.get()?;
         d.curve.with(|c| {
-            if let Some(c) = c {
-                paint(&canvas, size, true, |a| {
-                    let _ = plot::theta_v::draw_marker(a, &c.value, v, theta);
-                });
-            }
-        });
+            c.as_ref()
+                .and_then(|c| plot::theta_v::marker_px(&c.value, size, v, theta))
+        })
     });
+    let x = move || px.get().map_or(-100, |p| p.x).to_string();
+    let ring = move || px.get().and_then(|p| p.ring);
     view! {
         <figure class="chart">
             <figcaption>"Bending angle θ against voltage V"</figcaption>
@@ -123,12 +106,30 @@ pub fn ThetaVChart() -> impl IntoView {
                     role="img"
                     aria-label="Bending angle against voltage along the stable branch, ending at pull-in"
                 ></canvas>
-                <canvas
-                    node_ref=overlay
+                <svg
                     class="overlay"
                     data-testid="chart-theta-v-marker"
                     aria-hidden="true"
-                ></canvas>
+                    viewBox=move || format!("0 0 {} {}", size.get().0.max(1), size.get().1.max(1))
+                >
+                    <line
+                        x1=x
+                        x2=x
+                        y1=move || px.get().map_or(0, |p| p.y_top).to_string()
+                        y2=move || px.get().map_or(0, |p| p.y_bottom).to_string()
+                        stroke="#22222a"
+                        stroke-width="1"
+                        stroke-dasharray="5 4"
+                    ></line>
+                    <circle
+                        cx=move || ring().map_or(-100, |r| r.0).to_string()
+                        cy=move || ring().map_or(-100, |r| r.1).to_string()
+                        r="6"
+                        fill="none"
+                        stroke="#22222a"
+                        stroke-width="2"
+                    ></circle>
+                </svg>
             </div>
         </figure>
     }
@@ -145,7 +146,7 @@ pub fn EnergyChart() -> impl IntoView {
         let Some(canvas) = node.get() else { return };
         d.energy.with(|e| {
             if let Some(e) = e {
-                paint(&canvas, size, false, |a| {
+                paint(&canvas, size, |a| {
                     let _ = plot::energy::draw_with(a, e, false);
                 });
             }
@@ -176,7 +177,7 @@ pub fn ShapeChart() -> impl IntoView {
         let Some(canvas) = node.get() else { return };
         d.shape.with(|s| {
             if let Some(s) = s {
-                paint(&canvas, size, false, |a| {
+                paint(&canvas, size, |a| {
                     let _ = plot::shape::draw_with(a, s, false);
                 });
             }

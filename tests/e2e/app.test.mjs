@@ -66,7 +66,7 @@ test('moving the V slider changes the θ readout and every plot', async () => {
   // Back again: the same pixels as at first (drawing is deterministic).
   await app.slide('V', '5');
   assert.equal(await app.text('theta-deg'), '41.33°');
-  assert.equal(await app.pixels('chart-theta-v-marker'), before.marker);
+  assert.equal((await app.allPixels()).marker, before.marker);
   // Another design changes the curve itself.
   await app.slide('h_a0', '0.3');
   assert.notEqual(await app.pixels('chart-theta-v'), before.thetaV);

@@ -132,7 +132,7 @@ export class Designer {
   async allPixels() {
     return {
       thetaV: await this.pixels('chart-theta-v'),
-      marker: await this.pixels('chart-theta-v-marker'),
+      marker: await this.byId('chart-theta-v-marker').evaluate((e) => e.outerHTML),
       energy: await this.pixels('chart-energy'),
       shape: await this.pixels('chart-shape'),
     };

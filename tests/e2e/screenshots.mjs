@@ -1,0 +1,36 @@
+// Saves screenshots of the default page and of a high-voltage state
+// (V = 18 kV, the film coils about three turns) under docs/.
+// Run after a build: node tests/e2e/screenshots.mjs
+import { mkdir } from 'node:fs/promises';
+import { join, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { serve, launch, Designer } from './harness.mjs';
+
+const DOCS = resolve(fileURLToPath(new URL('.', import.meta.url)), '..', '..', 'docs');
+await mkdir(DOCS, { recursive: true });
+const server = await serve();
+const browser = await launch({ width: 1280, height: 900 });
+let failed = false;
+try {
+  const app = new Designer(await browser.context.newPage());
+  await app.open(server.url);
+  await app.page.screenshot({ path: join(DOCS, 'screenshot-default.png') });
+  await app.page.screenshot({ path: join(DOCS, 'screenshot-default-full.png'), fullPage: true });
+  await app.type('V', '18');
+  await app.page.screenshot({ path: join(DOCS, 'screenshot-high-v.png') });
+  // A tablet in portrait: one column.
+  await app.page.setViewportSize({ width: 820, height: 1180 });
+  await app.page.evaluate(() => window.dispatchEvent(new Event('resize')));
+  await app.settle();
+  await app.type('V', '5');
+  await app.page.screenshot({ path: join(DOCS, 'screenshot-tablet.png') });
+  if (app.errors.length) {
+    console.error(app.errors.join('\n'));
+    failed = true;
+  }
+} finally {
+  await browser.close();
+  await server.close();
+}
+console.log(`screenshots in ${DOCS}`);
+process.exit(failed ? 1 : 0);
