@@ -8,7 +8,6 @@
 //! of ΔU_total on the branch is the equilibrium θ.
 
 use plotters::coord::Shift;
-use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 
 use super::palette::{BLACK, BLUE, BLUISH_GREEN, VERMILLION};
@@ -180,8 +179,8 @@ pub fn draw_with<DB: DrawingBackend>(
         .x_label_formatter(&|v| tick(*v))
         .y_label_formatter(&|v| tick(*v))
         .axis_style(INK)
-        .x_labels(7)
-        .y_labels(6)
+        .x_labels(6)
+        .y_labels(5)
         .label_style((FONT, 13).into_font().color(&INK))
         .axis_desc_style((FONT, 14).into_font().color(&INK))
         .x_desc("θ (deg)")
@@ -203,11 +202,10 @@ pub fn draw_with<DB: DrawingBackend>(
         ))?;
     }
     if let Some((t, u)) = c.equilibrium {
-        chart.draw_series(std::iter::once(DashedPathElement::new(
+        // Solid and light rather than dashed: one canvas path, not dozens.
+        chart.draw_series(std::iter::once(PathElement::new(
             vec![(t, y0), (t, y1)],
-            5,
-            4,
-            INK.stroke_width(1),
+            INK.mix(0.45).stroke_width(1),
         )))?;
         chart.draw_series(std::iter::once(Circle::new((t, u * k), 6, INK.filled())))?;
         let (px, py) = chart.backend_coord(&(t, u * k));

@@ -14,7 +14,6 @@
 //! by the laminate thickness so the turns can be counted, with a note.
 
 use plotters::coord::Shift;
-use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 
 use super::palette::{ORANGE, SKY_BLUE};
@@ -220,16 +219,17 @@ pub fn draw_with<DB: DrawingBackend>(
         .build_cartesian_2d(x0..x1, y0..y1)?;
 
     // The unpowered actuator, for comparison.
-    chart.draw_series(std::iter::once(DashedPathElement::new(
+    // A solid hairline, not dashed: plotters strokes every dash as its own
+    // path, which costs a hundred canvas calls per redraw.
+    chart.draw_series(std::iter::once(PathElement::new(
         vec![
             (0.0, 0.0),
             (shape.l_opp, 0.0),
             (shape.l_opp, -t0),
             (0.0, -t0),
+            (0.0, 0.0),
         ],
-        4,
-        4,
-        INK.mix(0.45).stroke_width(1),
+        INK.mix(0.3).stroke_width(1),
     )))?;
     for (p, c) in &polys {
         chart.draw_series(std::iter::once(Polygon::new(p.clone(), c.filled())))?;

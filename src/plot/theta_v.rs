@@ -311,12 +311,18 @@ mod tests {
         // θ = 0 its bottom (40 px label area).
         assert_eq!(m.x, 58);
         assert_eq!(m.ring, Some((58, m.y_bottom)));
-        assert!(m.y_top == 14 && m.y_bottom > 300 && m.y_bottom < 321, "{m:?}");
+        assert!(
+            m.y_top == 14 && m.y_bottom > 300 && m.y_bottom < 321,
+            "{m:?}"
+        );
         let m5 = marker_px(&c, (640, 360), 5.0, None).unwrap();
         assert!(m5.x > m.x && m5.ring.is_none());
         // The drawn marker: the dashed line sits at the same x.
         let s = svg(640, 360, |a| draw_marker(a, &c, 5.0, None).unwrap());
-        assert!(s.contains(&format!("{},", m5.x)) || s.contains(&format!("x1=\"{}\"", m5.x)), "{s}");
+        assert!(
+            s.contains(&format!("{},", m5.x)) || s.contains(&format!("x1=\"{}\"", m5.x)),
+            "{s}"
+        );
     }
 
     #[test]

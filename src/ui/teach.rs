@@ -153,14 +153,52 @@ fn substitutions(m: &Model, st: &State) -> Vec<String> {
     ]
 }
 
+/// Whether the element is (partly) in the viewport, from an
+/// IntersectionObserver; false until the first report.
+fn on_screen(node: NodeRef<leptos::html::Section>) -> ReadSignal<bool> {
+    use web_sys::wasm_bindgen::closure::Closure;
+    use web_sys::wasm_bindgen::JsCast;
+    use web_sys::{js_sys, IntersectionObserver, IntersectionObserverEntry};
+    let (visible, set_visible) = signal(false);
+    Effect::new(move |_| {
+        let Some(el) = node.get() else { return };
+        let cb = Closure::<dyn FnMut(js_sys::Array)>::new(move |entries: js_sys::Array| {
+            if let Some(e) = entries.iter().last() {
+                set_visible.set(
+                    e.unchecked_into::<IntersectionObserverEntry>()
+                        .is_intersecting(),
+                );
+            }
+        });
+        match IntersectionObserver::new(cb.as_ref().unchecked_ref()) {
+            Ok(obs) => {
+                obs.observe(&el);
+                // The observer and its callback live as long as the page.
+                cb.forget();
+            }
+            // No observer: always visible.
+            Err(_) => set_visible.set(true),
+        }
+    });
+    visible
+}
+
 /// Eq. 4, 6, 7, 16, 17 with the current numbers. The blocks are built
 /// once; only their text changes as the design does (no DOM rebuilding
 /// while a slider is dragged).
 #[component]
 pub fn TeachingPanel() -> impl IntoView {
     let derived = expect_context::<Derived>();
-    // Substituted lines, or why there are none.
-    let lines = Memo::new(move |_| {
+    let section = NodeRef::<leptos::html::Section>::new();
+    let visible = on_screen(section);
+    // Substituted lines, or why there are none. Off screen nothing is
+    // tracked or formatted; the lines catch up when the panel scrolls in.
+    let lines = Memo::new(move |prev: Option<&Result<Vec<String>, String>>| {
+        if !visible.get() {
+            return prev
+                .cloned()
+                .unwrap_or_else(|| Ok(vec![String::new(); EQS.len()]));
+        }
         let m = derived.model.get();
         derived.solution.with(|s| match (m, s) {
             (Ok(m), Ok(Solution::Ok(st))) => Ok(substitutions(&m, st)),
@@ -187,7 +225,7 @@ pub fn TeachingPanel() -> impl IntoView {
         .collect_view();
     let message = move || lines.with(|l| l.as_ref().err().cloned());
     view! {
-        <section class="teach" aria-labelledby="teach-h" data-testid="teaching">
+        <section class="teach" aria-labelledby="teach-h" data-testid="teaching" node_ref=section>
             <h2 id="teach-h">"The model, step by step"</h2>
             <p class="hint">
                 "Supplementary Note 1 evaluated at the current equilibrium θ. "

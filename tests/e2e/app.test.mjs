@@ -53,6 +53,19 @@ test('page loads with the default θ shown', async () => {
   assert.ok(Number(await app.text('evaluations')) > 0);
 });
 
+test('teaching panel substitutes the current numbers', async () => {
+  await app.byId('teaching').scrollIntoViewIfNeeded();
+  await app.page.waitForFunction(() => /l = 60\.90 mm/.test(document.querySelector('[data-testid="eq-4"]').textContent));
+  assert.match(await app.text('eq-6'), /U_strain = 7\.471 µJ/);
+  assert.match(await app.text('eq-7'), /C = .* = 70\.24 pF/);
+  assert.match(await app.text('eq-16'), /U_bend = ½ × .* = 5\.571 µJ/);
+  assert.match(await app.text('eq-17'), /U_total = 7\.471 µJ \+ \(-878\.0 µJ\) \+ 5\.571 µJ = -864\.9 µJ/);
+  // While visible it follows the design.
+  await app.type('V', '10');
+  await app.page.waitForFunction(() => !/l = 60\.90 mm/.test(document.querySelector('[data-testid="eq-4"]').textContent));
+  assert.match(await app.text('eq-7'), /\(10\.00 kV\)²/);
+});
+
 test('moving the V slider changes the θ readout and every plot', async () => {
   const before = await app.allPixels();
   await app.slide('V', '10');
