@@ -231,6 +231,8 @@ pub fn draw_with<DB: DrawingBackend>(
         ],
         INK.mix(0.3).stroke_width(1),
     )))?;
+    // The clamp first: a coil that winds back over the base is drawn on top.
+    chart.draw_series(std::iter::once(Rectangle::new(clamp, CLAMP.filled())))?;
     for (p, c) in &polys {
         chart.draw_series(std::iter::once(Polygon::new(p.clone(), c.filled())))?;
     }
@@ -242,7 +244,6 @@ pub fn draw_with<DB: DrawingBackend>(
             .collect::<Vec<_>>(),
         FILM.stroke_width(2),
     )))?;
-    chart.draw_series(std::iter::once(Rectangle::new(clamp, CLAMP.filled())))?;
     let tip = shape.tip();
     chart.draw_series(std::iter::once(Circle::new(tip, 5, INK.filled())))?;
     let (tx, ty) = chart.backend_coord(&tip);

@@ -34,7 +34,7 @@ pub struct Viewport(pub RwSignal<u32>);
 /// Default right end of the θ–V chart, kV.
 pub const V_MAX_DEFAULT: f64 = 25.0;
 /// Voltages on the θ–V curve (plus up to 24 closing in on a fold).
-pub const CURVE_STEPS: usize = 241;
+pub const CURVE_STEPS: usize = 301;
 /// θ samples on the energy chart.
 pub const ENERGY_SAMPLES: usize = 401;
 
