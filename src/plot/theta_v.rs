@@ -98,15 +98,15 @@ impl ThetaCurve {
     }
 }
 
+/// A chart with (V kV, θ deg) axes.
+type Frame<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
 /// The chart's coordinate system on `area`: shared by the base layer and
 /// the marker overlay, so both map (V, θ) to the same pixels.
 fn frame<'a, DB: DrawingBackend>(
     area: &'a DrawingArea<DB, Shift>,
     curve: &ThetaCurve,
-) -> Result<
-    ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
-    DrawingAreaErrorKind<DB::ErrorType>,
-> {
+) -> Result<Frame<'a, DB>, DrawingAreaErrorKind<DB::ErrorType>> {
     ChartBuilder::on(area)
         .margin_top(14)
         .margin_right(18)

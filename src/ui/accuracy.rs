@@ -14,6 +14,9 @@ use crate::solver::{Method, Options};
 /// Measured cost of one solve at the current settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Timing {
+    /// Iterations and evaluations of one solve (the solver's report).
+    iterations: u32,
+    evaluations: u32,
     /// Mean wall time per solve, µs.
     micros: f64,
     /// Solves averaged.
@@ -22,15 +25,16 @@ struct Timing {
     theta_err_deg: Option<f64>,
 }
 
-/// Repeats the solve for about 5 ms (the page clock is coarse, ~0.1 ms).
-fn measure(m: &Model, o: &Options) -> Timing {
+/// Repeats the solve for about `budget_ms` (the page clock is coarse,
+/// ~0.1 ms, so one solve cannot be timed alone).
+fn measure(m: &Model, o: &Options, budget_ms: f64) -> Timing {
     let t0 = now_ms();
     let mut reps = 0u32;
     let mut sol = None;
     while reps < 100_000 {
         sol = Some(std::hint::black_box(m.solve(o)));
         reps += 1;
-        if reps % 8 == 0 && now_ms() - t0 > 5.0 {
+        if reps.is_multiple_of(8) && now_ms() - t0 > budget_ms {
             break;
         }
     }
@@ -44,7 +48,18 @@ fn measure(m: &Model, o: &Options) -> Timing {
         (Some(a), Some(b)) => Some((a.theta_deg - b.theta_deg).abs()),
         _ => None,
     };
+    let (iterations, evaluations) = match &sol {
+        Some(Solution::Ok(st)) => (st.iterations, st.evaluations),
+        Some(Solution::NoEquilibrium {
+            iterations,
+            evaluations,
+            ..
+        }) => (*iterations, *evaluations),
+        None => (0, 0),
+    };
     Timing {
+        iterations,
+        evaluations,
         micros,
         reps,
         theta_err_deg,
@@ -97,12 +112,60 @@ pub fn AccuracyPanel() -> impl IntoView {
         }
         let Ok(m) = m else { return };
         let h = set_timeout_with_handle(
-            move || timing.set(Some(measure(&m, &o))),
+            move || timing.set(Some(measure(&m, &o, 5.0))),
             Duration::from_millis(150),
         )
         .ok();
         pending.set_value(h);
     });
+
+    // The comparison table, on request (it takes ~35 ms).
+    let table = RwSignal::new(None::<Vec<(f64, Timing, Timing)>>);
+    let compare = move |_| {
+        let Ok(m) = derived.model.get_untracked() else {
+            return;
+        };
+        let o = opts.get_untracked();
+        // One untimed pass first: the browser compiles hot wasm code in
+        // tiers, and the first row would otherwise pay for it.
+        for method in [Method::Newton, Method::Bisection] {
+            measure(
+                &m,
+                &Options {
+                    tol: 1e-8,
+                    method,
+                    ..o
+                },
+                3.0,
+            );
+        }
+        let rows = [1e-2, 1e-4, 1e-6, 1e-8, 1e-10, 1e-12, 1e-14]
+            .into_iter()
+            .map(|tol| {
+                let at = |method| measure(&m, &Options { tol, method, ..o }, 2.0);
+                (tol, at(Method::Newton), at(Method::Bisection))
+            })
+            .collect();
+        table.set(Some(rows));
+    };
+    // A stale table would mislead: drop it when the design changes.
+    Effect::new(move |_| {
+        derived.model.track();
+        table.set(None);
+    });
+    let cell = |t: &Timing| {
+        format!(
+            "{} / {} · {} µs · {}",
+            t.iterations,
+            t.evaluations,
+            sig(t.micros, 2),
+            t.theta_err_deg.map_or("—".to_string(), |e| if e == 0.0 {
+                "0°".into()
+            } else {
+                format!("{}°", sig(e, 1))
+            })
+        )
+    };
 
     view! {
         <fieldset class="group">
@@ -180,6 +243,43 @@ pub fn AccuracyPanel() -> impl IntoView {
                     })}
                 </dd>
             </dl>
+            <button type="button" class="compare" data-testid="compare" on:click=compare>
+                "Compare tolerances"
+            </button>
+            {move || {
+                table
+                    .get()
+                    .map(|rows| {
+                        view! {
+                            <table class="compare-table" data-testid="compare-table">
+                                <caption>
+                                    "iterations / evaluations · time per solve · |θ − θ(1e-14)|"
+                                </caption>
+                                <thead>
+                                    <tr>
+                                        <th scope="col">"tol"</th>
+                                        <th scope="col">"newton"</th>
+                                        <th scope="col">"bisection"</th>
+                                    </tr>
+                                </thead>
+                                <tbody>
+                                    {rows
+                                        .iter()
+                                        .map(|(tol, n, b)| {
+                                            view! {
+                                                <tr>
+                                                    <th scope="row">{fmt_tol(*tol)}</th>
+                                                    <td>{cell(n)}</td>
+                                                    <td>{cell(b)}</td>
+                                                </tr>
+                                            }
+                                        })
+                                        .collect_view()}
+                                </tbody>
+                            </table>
+                        }
+                    })
+            }}
         </fieldset>
     }
 }
