@@ -200,3 +200,29 @@ test('accuracy panel: bisection costs more iterations than Newton', async () => 
     () => /µs/.test(document.querySelector('[data-testid="solve-time"]').textContent),
   );
 });
+
+test('every slider at either end: no NaN, no error, words where numbers fail', async () => {
+  const keys = Object.keys(TABLE2);
+  for (const key of keys) {
+    const slider = app.byId(`slider-${key}`);
+    for (const end of ['min', 'max']) {
+      const v = await slider.getAttribute(end);
+      await app.slide(key, v);
+      const text = await app.bodyText();
+      assert.ok(!/NaN|Infinity/.test(text), `${key} at ${end} = ${v}`);
+      const status = await app.text('status');
+      assert.match(status, /^(Stable equilibrium|No equilibrium: )/, `${key}=${v}: ${status}`);
+    }
+    await app.byId('reset').click();
+    await app.settle();
+  }
+});
+
+test('a design nothing restores says so', async () => {
+  for (const key of ['Y', 'c1', 'c2', 'c3']) await app.type(key, '0');
+  assert.match(await app.text('status'), /nothing restores the actuator/i);
+  assert.equal(await app.text('theta-deg'), 'no equilibrium');
+  // V_max is validated like a parameter.
+  await app.type('V_max', '0.5');
+  assert.equal(await app.byId('param-V_max').getAttribute('aria-invalid'), 'true');
+});
