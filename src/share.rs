@@ -81,8 +81,8 @@ pub const V1_DEFAULTS: LinkState = LinkState {
     scene: Scene::ALL,
     view: View {
         vmax: 25.0,
-        npts: 240,
-        nth: 400,
+        npts: 301,
+        nth: 401,
         tol: 1e-12,
         method: Method::Newton,
     },
