@@ -11,10 +11,11 @@ step "native tests (model, solver, links, CLI, plots)"
 cargo test --release
 
 step "benchmarks compile and run once (criterion test mode)"
-cargo test --release --benches
+cargo test --release --bench solve
 
 step "model and app build for wasm32-unknown-unknown"
-cargo build --release --lib --target wasm32-unknown-unknown
+# Same profile as trunk's build (index.html), so the browser tests reuse it.
+cargo build --profile wasm-release --lib --target wasm32-unknown-unknown
 
 if [ -f tests/e2e/run.sh ]; then
   step "browser tests (trunk build, headless Chromium)"
