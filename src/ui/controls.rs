@@ -4,10 +4,10 @@
 use leptos::prelude::*;
 
 use super::presets::PRESETS;
-use super::state::{Accuracy, Design, Effects, VMax, V_MAX_DEFAULT};
+use super::state::{Design, Effects, LinkSignals, VMax};
 use crate::model::params::{fmt_num, BendLength, Group, ParamSpec, SPECS};
-use crate::model::{Effect as PhysEffect, Params, Scene};
-use crate::solver::Options;
+use crate::model::Effect as PhysEffect;
+use crate::share::V1_DEFAULTS;
 
 /// Accessible label of a parameter: "V (kV)", or the bare key if unitless.
 pub fn field_label(spec: &ParamSpec) -> String {
@@ -273,13 +273,12 @@ pub fn EffectsPanel() -> impl IntoView {
 }
 
 /// Preset menu and Reset. Choosing a preset replaces the design; Reset
-/// also restores all effects, the solver options and V_max.
+/// restores everything a link holds (design, effects, solver options, V_max
+/// and the plot resolutions) to the link format's defaults.
 #[component]
 pub fn PresetBar() -> impl IntoView {
     let Design(design) = expect_context::<Design>();
-    let Effects(scene) = expect_context::<Effects>();
-    let Accuracy(opts) = expect_context::<Accuracy>();
-    let VMax(v_max) = expect_context::<VMax>();
+    let link = expect_context::<LinkSignals>();
     let chosen = RwSignal::new(String::new());
     let on_change = move |ev: leptos::ev::Event| {
         let key = event_target_value(&ev);
@@ -289,12 +288,7 @@ pub fn PresetBar() -> impl IntoView {
         // Back to the placeholder, so the same preset can be chosen again.
         chosen.set(String::new());
     };
-    let reset = move |_| {
-        design.set(Params::default());
-        scene.set(Scene::default());
-        opts.set(Options::default());
-        v_max.set(V_MAX_DEFAULT);
-    };
+    let reset = move |_| link.set(&V1_DEFAULTS);
     view! {
         <div class="presets">
             <label for="preset" class="visually-hidden">"Preset"</label>

@@ -7,6 +7,8 @@
 pub mod accuracy;
 pub mod charts;
 pub mod controls;
+pub mod export;
+pub mod link;
 pub mod presets;
 pub mod readouts;
 pub mod state;
@@ -15,13 +17,13 @@ pub mod teach;
 use leptos::prelude::*;
 
 use crate::model::params::Group;
-use crate::model::{Params, Scene};
-use crate::solver::Options;
 use accuracy::AccuracyPanel;
 use charts::{EnergyChart, ShapeChart, ThetaVChart};
 use controls::{BendLenField, EffectsPanel, ParamGroup, PresetBar, VMaxField};
+use export::ExportPanel;
+use link::{NoticeArea, Notices, ShareButton};
 use readouts::Readouts;
-use state::{Accuracy, Derived, Design, Effects, VMax, Viewport, V_MAX_DEFAULT};
+use state::{Derived, LinkSignals, Viewport};
 use teach::TeachingPanel;
 
 /// Mounts the app on `<body>`.
@@ -34,17 +36,20 @@ pub fn mount() {
 /// (readouts, charts, teaching panel) on the right.
 #[component]
 pub fn App() -> impl IntoView {
-    let design = Design(RwSignal::new(Params::default()));
-    let effects = Effects(RwSignal::new(Scene::default()));
-    let accuracy = Accuracy(RwSignal::new(Options::default()));
-    let v_max = VMax(RwSignal::new(V_MAX_DEFAULT));
+    // The link seeds the state once; from then on the state writes the link.
+    let seed = link::initial();
+    let state = LinkSignals::new(&seed.state);
+    state.provide();
+    let notices = Notices(RwSignal::new(None));
+    notices.show(
+        "Some values in the link could not be applied as given:".into(),
+        &seed,
+    );
+    provide_context(notices);
+    link::sync_url(state);
     let viewport = Viewport(RwSignal::new(0));
-    provide_context(design);
-    provide_context(effects);
-    provide_context(accuracy);
-    provide_context(v_max);
     provide_context(viewport);
-    provide_context(Derived::new(design, effects, accuracy, v_max));
+    provide_context(Derived::new(state));
     let resize = window_event_listener(leptos::ev::resize, move |_| viewport.0.update(|n| *n += 1));
     on_cleanup(move || resize.remove());
 
@@ -57,8 +62,12 @@ pub fn App() -> impl IntoView {
                     "the energy model of Supplementary Note 1, solved live."
                 </p>
             </div>
-            <PresetBar />
+            <div class="actions">
+                <PresetBar />
+                <ShareButton />
+            </div>
         </header>
+        <NoticeArea />
         <main class="layout">
             <aside class="controls" aria-label="Design parameters">
                 <ParamGroup group=Group::Drive title="Drive">
@@ -70,6 +79,7 @@ pub fn App() -> impl IntoView {
                 </ParamGroup>
                 <EffectsPanel />
                 <AccuracyPanel />
+                <ExportPanel />
             </aside>
             <div class="results">
                 <Readouts />

@@ -115,10 +115,18 @@ pub fn Readouts() -> impl IntoView {
                     _ => "no equilibrium".to_string(),
                 })
             };
+            // θ also carries its exact value (shortest round-trip form),
+            // so tests can compare it digit for digit with the CLI.
+            let exact = (r.testid == "theta-deg").then_some(move || {
+                sol.with(|s| match s {
+                    Ok(Solution::Ok(st)) => Some(format!("{}", st.theta_deg)),
+                    _ => None,
+                })
+            });
             view! {
                 <div class="readout">
                     <dt>{r.label}</dt>
-                    <dd data-testid=r.testid>{value}</dd>
+                    <dd data-testid=r.testid data-value=exact>{value}</dd>
                 </div>
             }
         })

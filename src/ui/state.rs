@@ -9,6 +9,7 @@ use crate::model::{Model, Params, Scene, Solution};
 use crate::plot::energy::EnergyCurves;
 use crate::plot::shape::Shape;
 use crate::plot::theta_v::ThetaCurve;
+use crate::share::{LinkState, View};
 use crate::solver::Options;
 
 /// The design being edited, in user units (kV, mm, MPa).
@@ -27,16 +28,101 @@ pub struct Accuracy(pub RwSignal<Options>);
 #[derive(Clone, Copy)]
 pub struct VMax(pub RwSignal<f64>);
 
+/// Voltages on the θ–V curve (the link's `npts`; plus up to 24 closing in
+/// on a fold).
+#[derive(Clone, Copy)]
+pub struct SweepPoints(pub RwSignal<usize>);
+
+/// θ samples on the energy chart (the link's `nth`).
+#[derive(Clone, Copy)]
+pub struct EnergyPoints(pub RwSignal<usize>);
+
 /// Bumped when the window is resized: charts re-measure their canvas.
 #[derive(Clone, Copy)]
 pub struct Viewport(pub RwSignal<u32>);
 
-/// Default right end of the θ–V chart, kV.
-pub const V_MAX_DEFAULT: f64 = 25.0;
-/// Voltages on the θ–V curve (plus up to 24 closing in on a fold).
-pub const CURVE_STEPS: usize = 301;
-/// θ samples on the energy chart.
-pub const ENERGY_SAMPLES: usize = 401;
+/// Every signal a link describes, together: what [`crate::share`] encodes
+/// into the URL and what a link or an imported file sets.
+#[derive(Clone, Copy)]
+pub struct LinkSignals {
+    pub design: Design,
+    pub effects: Effects,
+    pub accuracy: Accuracy,
+    pub v_max: VMax,
+    pub npts: SweepPoints,
+    pub nth: EnergyPoints,
+}
+
+impl LinkSignals {
+    /// New signals holding `s`.
+    pub fn new(s: &LinkState) -> Self {
+        LinkSignals {
+            design: Design(RwSignal::new(s.params)),
+            effects: Effects(RwSignal::new(s.scene)),
+            accuracy: Accuracy(RwSignal::new(s.solver_options())),
+            v_max: VMax(RwSignal::new(s.view.vmax)),
+            npts: SweepPoints(RwSignal::new(s.view.npts)),
+            nth: EnergyPoints(RwSignal::new(s.view.nth)),
+        }
+    }
+
+    /// Puts each signal in context, under its own newtype.
+    pub fn provide(&self) {
+        provide_context(*self);
+        provide_context(self.design);
+        provide_context(self.effects);
+        provide_context(self.accuracy);
+        provide_context(self.v_max);
+        provide_context(self.npts);
+        provide_context(self.nth);
+    }
+
+    /// The current state (tracked: an effect calling this reruns on any
+    /// change).
+    pub fn get(&self) -> LinkState {
+        let opts = self.accuracy.0.get();
+        LinkState {
+            params: self.design.0.get(),
+            scene: self.effects.0.get(),
+            view: View {
+                vmax: self.v_max.0.get(),
+                npts: self.npts.0.get(),
+                nth: self.nth.0.get(),
+                tol: opts.tol,
+                method: opts.method,
+            },
+        }
+    }
+
+    /// The current state, untracked (for event handlers).
+    pub fn get_untracked(&self) -> LinkState {
+        untrack(|| self.get())
+    }
+
+    /// Sets every signal that differs from `s` (an unchanged one is not
+    /// set, so nothing derived from it reruns).
+    pub fn set(&self, s: &LinkState) {
+        fn put<T: PartialEq + Send + Sync + 'static>(sig: RwSignal<T>, v: T) {
+            if sig.with_untracked(|old| *old != v) {
+                sig.set(v);
+            }
+        }
+        put(self.design.0, s.params);
+        put(self.effects.0, s.scene);
+        let opts = self.accuracy.0.get_untracked();
+        put(
+            self.accuracy.0,
+            Options {
+                tol: s.view.tol,
+                method: s.view.method,
+                ..opts
+            },
+        );
+        put(self.v_max.0, s.view.vmax);
+        put(self.npts.0, s.view.npts);
+        put(self.nth.0, s.view.nth);
+    }
+}
 
 /// A value with the wall time it took to compute, ms.
 #[derive(Clone, Debug, PartialEq)]
@@ -71,7 +157,15 @@ pub struct Derived {
 
 impl Derived {
     /// Builds the memos over the given inputs.
-    pub fn new(design: Design, effects: Effects, accuracy: Accuracy, v_max: VMax) -> Self {
+    pub fn new(link: LinkSignals) -> Self {
+        let LinkSignals {
+            design,
+            effects,
+            accuracy,
+            v_max,
+            npts,
+            nth,
+        } = link;
         let model = Memo::new(move |_| {
             design
                 .0
@@ -96,9 +190,10 @@ impl Derived {
         let curve = Memo::new(move |_| {
             let opts = accuracy.0.get();
             let v_max = v_max.0.get();
+            let steps = npts.0.get();
             model_at_rest.get().map(|m| {
                 let t0 = now_ms();
-                let value = ThetaCurve::compute(&m, v_max, CURVE_STEPS, &opts);
+                let value = ThetaCurve::compute(&m, v_max, steps, &opts);
                 Timed {
                     value,
                     ms: now_ms() - t0,
@@ -106,6 +201,7 @@ impl Derived {
             })
         });
         let energy = Memo::new(move |_| {
+            let samples = nth.0.get();
             let m = model.get().ok()?;
             solution.with(|sol| {
                 let sol = sol.as_ref().ok()?;
@@ -118,7 +214,7 @@ impl Derived {
                 Some(EnergyCurves::compute(
                     &m,
                     hi,
-                    ENERGY_SAMPLES,
+                    samples,
                     state.map(|s| s.theta_rad),
                 ))
             })
