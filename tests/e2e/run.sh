@@ -9,9 +9,11 @@ root="$(cd "$here/../.." && pwd)"
 cd "$root"
 if [[ "${SKIP_BUILD:-0}" != 1 ]]; then
   trunk build --release --offline
+  # The CLI, for the test that compares its θ with the page's.
+  cargo build --release --bin dea
 fi
 cd "$here"
 if [[ ! -d node_modules/playwright-core ]]; then
   npm ci --no-audit --no-fund
 fi
-node --test --test-concurrency=1 app.test.mjs
+node --test --test-concurrency=1 app.test.mjs link.test.mjs
