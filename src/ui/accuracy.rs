@@ -188,8 +188,10 @@ pub fn AccuracyPanel() -> impl IntoView {
                         prop:value=move || exponent().to_string()
                         on:input=on_tol
                     />
+                    // The tolerance in use, which a link may set between
+                    // the slider's powers of ten.
                     <output data-testid="tol-value" for="tol-exp">
-                        {move || fmt_tol(10f64.powi(exponent()))}
+                        {move || opts.with(|o| fmt_tol(o.tol))}
                     </output>
                 </div>
             </div>

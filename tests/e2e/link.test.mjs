@@ -54,6 +54,7 @@ async function snapshot(app) {
   const out = {};
   for (const k of KEYS) out[k] = await app.byId(`param-${k}`).inputValue();
   out.bend_len = await app.byId('param-bend_len').inputValue();
+  for (const e of ['strain', 'electric', 'bending']) out[e] = await app.byId(`effect-${e}`).isChecked();
   out.V_max = await app.byId('param-V_max').inputValue();
   out.method = await app.byId('method').inputValue();
   out.tol = await app.text('tol-value');
@@ -85,13 +86,14 @@ test('edits go to the URL (replaceState, debounced) and the URL restores them ex
   await app.type('V', '6.789');
   await app.type('h_a0', '0.4321');
   await app.byId('param-bend_len').selectOption('opp');
+  await app.byId('effect-bending').uncheck();
   await app.settle();
   await app.page.waitForFunction(() => {
     const q = new URLSearchParams(location.search);
-    return q.get('V') === '6.789' && q.get('h_a0') === '0.4321' && q.get('bend_len') === 'opp';
+    return q.get('V') === '6.789' && q.get('h_a0') === '0.4321' && q.get('bend_len') === 'opp' && q.has('effects');
   });
   const url = app.page.url();
-  assert.match(url, /\?ver=1&V=6\.789&h_a0=0\.4321&bend_len=opp$/, 'only the changed values, ver first');
+  assert.match(url, /\?ver=1&V=6\.789&h_a0=0\.4321&bend_len=opp&effects=strain,electric$/, 'only the changed values, ver first');
   assert.equal(await app.page.evaluate(() => history.length), historyBefore, 'no history entries added');
   const before = await snapshot(app);
   assert.equal(before.V, '6.789');
@@ -104,11 +106,11 @@ test('edits go to the URL (replaceState, debounced) and the URL restores them ex
 });
 
 test('view settings in the link: V_max, tol, method, npts and nth come back', async () => {
-  const app = await open('?vmax=30&tol=1e-8&method=bisection&npts=50&nth=20');
+  const app = await open('?vmax=30&tol=3e-8&method=bisection&npts=50&nth=20');
   const s = await snapshot(app);
   assert.equal(s.V_max, '30');
   assert.equal(s.method, 'bisection');
-  assert.equal(s.tol, '1e-8');
+  assert.equal(s.tol, '3e-8', 'the tolerance in use, not the slider\'s power of ten');
   const points = Number((await app.text('sweep-time')).split(' ')[0]);
   assert.ok(points > 10 && points <= 75, `${points}: at most 50 sweep points + 25 closing in on the fold`);
   const sweep = (await download(app, 'export-sweep-csv')).body.toString();
