@@ -111,7 +111,7 @@ proptest! {
                 // is then rounding noise of the summed terms (~1e-15·scale).
                 let tol = if st.stop == dea::solver::Stop::BracketCollapsed { o.tol.max(1e-13) } else { o.tol };
                 prop_assert!(st.residual.abs() <= tol * st.residual_scale, "{st:?}");
-                prop_assert!(st.radius_m.map_or(true, f64::is_finite));
+                prop_assert!(st.radius_m.is_none_or(f64::is_finite));
             }
             Solution::NoEquilibrium { end, .. } => {
                 prop_assert!(end.v_kv().is_finite() && end.v_kv() <= p.v_kv, "{end:?} at {}", p.v_kv);

@@ -219,7 +219,7 @@ impl Model {
                 if a.theta == 0.0 && a.ds <= 0.0 && b.s <= 0.0 {
                     return March::End(BranchEnd::Unrestrained);
                 }
-                if h > h_min && !(b.ds <= 0.0) && a.theta > 0.0 {
+                if h > h_min && b.ds > 0.0 && a.theta > 0.0 {
                     // s fell but both slopes are positive: a dip inside; refine.
                     h *= 0.5;
                     continue;
@@ -373,7 +373,10 @@ impl Model {
             Some((t, sl)) if t == r.x => sl,
             _ => self.slope(r.x),
         };
-        if !(sl.d2(s) > 0.0) {
+        // Written so that a NaN curvature also counts as not stable.
+        #[allow(clippy::neg_cmp_op_on_partial_ord)]
+        let unstable = !(sl.d2(s) > 0.0);
+        if unstable {
             // Within rounding of the fold: not a stable point.
             let sol = Solution::NoEquilibrium {
                 end: BranchEnd::Fold {
