@@ -50,7 +50,7 @@ pub struct View {
 
 /// Ranges of the view settings. Caps keep a hostile link from asking for
 /// a sweep that freezes the page.
-pub const VMAX_RANGE: (f64, f64) = (0.1, 100.0);
+pub const VMAX_RANGE: (f64, f64) = (1.0, 100.0);
 pub const NPTS_RANGE: (usize, usize) = (2, 5000);
 pub const NTH_RANGE: (usize, usize) = (10, 5000);
 

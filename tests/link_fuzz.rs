@@ -77,7 +77,7 @@ const TOKENS: &[&str] = &[
 fn valid_state() -> impl Strategy<Value = LinkState> {
     (
         proptest::collection::vec(0.0f64..1.0, SPECS.len()),
-        0.1f64..100.0,
+        1.0f64..100.0,
         2usize..5000,
         any::<bool>(),
     )

@@ -156,7 +156,7 @@ proptest! {
 
     /// Links: encode → decode restores the state bit for bit.
     #[test]
-    fn link_round_trip(p in params(), sc in scene(), vmax in 0.1f64..100.0, npts in 2usize..5000,
+    fn link_round_trip(p in params(), sc in scene(), vmax in 1.0f64..100.0, npts in 2usize..5000,
                        nth in 10usize..5000, o in options()) {
         let state = LinkState { params: p, scene: sc, view: View { vmax, npts, nth, tol: o.tol, method: o.method } };
         let link = format!("https://example.org/app/?{}", encode(&state));

@@ -198,14 +198,18 @@ pub fn VMaxField() -> impl IntoView {
     });
     let on_input = move |ev: leptos::ev::Event| {
         let t = event_target_value(&ev);
+        // The same range a link may set (one schema for both).
+        let (lo, hi) = crate::share::VMAX_RANGE;
         match t.trim().parse::<f64>() {
-            Ok(v) if (1.0..=100.0).contains(&v) => {
+            Ok(v) if (lo..=hi).contains(&v) => {
                 error.set(None);
                 v_max.set(v);
             }
             _ => error.set(Some(format!(
-                "V_max = {}: must be ≥ 1 and ≤ 100 kV",
-                t.trim()
+                "V_max = {}: must be ≥ {} and ≤ {} kV",
+                t.trim(),
+                fmt_num(lo),
+                fmt_num(hi)
             ))),
         }
         text.set(t);
