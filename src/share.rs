@@ -331,7 +331,9 @@ fn parse_f64_in(text: &str, (lo, hi): (f64, f64), unit: &str) -> Result<f64, Str
     }
 }
 
-fn parse_count(text: &str, (lo, hi): (usize, usize)) -> Result<usize, String> {
+/// Reads a whole number in `lo..=hi` (the link's rule for `npts` and
+/// `nth`, shared with the page's fields). The error names the range.
+pub fn parse_count(text: &str, (lo, hi): (usize, usize)) -> Result<usize, String> {
     let range = format!("must be a whole number ≥ {lo} and ≤ {hi}");
     match text.trim().parse::<usize>() {
         Ok(v) if v >= lo && v <= hi => Ok(v),

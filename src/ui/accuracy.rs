@@ -6,9 +6,10 @@ use std::time::Duration;
 
 use leptos::prelude::*;
 
-use super::state::{now_ms, Accuracy, Derived};
+use super::state::{now_ms, Accuracy, Derived, EnergyPoints, SweepPoints};
 use crate::model::{Model, Solution};
 use crate::plot::format::{sig, tol as fmt_tol};
+use crate::share::{self, NPTS_RANGE, NTH_RANGE};
 use crate::solver::{Method, Options};
 
 /// Measured cost of one solve at the current settings.
@@ -66,14 +67,127 @@ fn measure(m: &Model, o: &Options, budget_ms: f64) -> Timing {
     }
 }
 
+/// A resolution (a point count the link holds) as a number field, with
+/// what the current value costs next to it. Text that is not a whole
+/// number in `range` (the link's own range) is flagged and not applied;
+/// Escape restores the applied value.
+#[component]
+fn ResolutionField(
+    /// Link key, also the field's label and test id (`param-<key>`).
+    key: &'static str,
+    /// What the count is, in words.
+    desc: &'static str,
+    /// Allowed values, inclusive (from [`crate::share`]).
+    range: (usize, usize),
+    /// The count.
+    count: RwSignal<usize>,
+    /// The measured cost of the current count, as text.
+    cost: Signal<String>,
+    /// `data-testid` of the cost.
+    cost_testid: &'static str,
+) -> impl IntoView {
+    let text = RwSignal::new(count.get_untracked().to_string());
+    let error = RwSignal::new(None::<String>);
+    // A change from elsewhere (a link, Reset) rewrites the text, unless
+    // the text already reads as that value.
+    Effect::new(move |_| {
+        let n = count.get();
+        if text.with_untracked(|t| share::parse_count(t, range).ok()) != Some(n) {
+            text.set(n.to_string());
+        }
+        error.set(None);
+    });
+    let on_input = move |ev: leptos::ev::Event| {
+        let t = event_target_value(&ev);
+        match share::parse_count(&t, range) {
+            Ok(n) => {
+                error.set(None);
+                text.set(t);
+                if count.get_untracked() != n {
+                    count.set(n);
+                }
+            }
+            Err(m) => {
+                error.set(Some(format!("{key} = {}: {m}", t.trim())));
+                text.set(t);
+            }
+        }
+    };
+    let on_key = move |ev: leptos::ev::KeyboardEvent| {
+        if ev.key() == "Escape" {
+            text.set(count.get_untracked().to_string());
+            error.set(None);
+        }
+    };
+    let id = format!("param-{key}");
+    let err_id = format!("err-{key}");
+    let invalid = move || error.with(Option::is_some);
+    view! {
+        <div class="field" class:invalid=invalid>
+            <div class="field-head">
+                <label for=id.clone()><span class="key">{key}</span></label>
+                <span class="desc">{desc}</span>
+            </div>
+            <div class="field-row">
+                <input
+                    type="text"
+                    inputmode="numeric"
+                    autocomplete="off"
+                    spellcheck="false"
+                    id=id.clone()
+                    data-testid=id.clone()
+                    aria-label=format!("{key} ({desc})")
+                    aria-invalid=move || if invalid() { "true" } else { "false" }
+                    aria-describedby=format!("{err_id} cost-{key}")
+                    prop:value=move || text.get()
+                    on:input=on_input
+                    on:keydown=on_key
+                />
+                <output class="res-cost" id=format!("cost-{key}") data-testid=cost_testid for=id>
+                    {move || cost.get()}
+                </output>
+            </div>
+            <p
+                class="error"
+                id=err_id
+                data-testid=format!("error-{key}")
+                aria-live="polite"
+                hidden=move || !invalid()
+            >
+                {move || error.get().unwrap_or_default()}
+            </p>
+        </div>
+    }
+}
+
 /// Tolerance (as a power of ten) and method, with the cost of the current
 /// solve: iterations and evaluations (from the solver's report), time per
 /// solve (measured after input settles, so it never slows dragging) and
-/// the time of the whole θ–V curve.
+/// the resolutions of the θ–V curve and the energy chart, each next to
+/// its measured time (what accuracy costs in time).
 #[component]
 pub fn AccuracyPanel() -> impl IntoView {
     let Accuracy(opts) = expect_context::<Accuracy>();
     let derived = expect_context::<Derived>();
+    let SweepPoints(npts) = expect_context::<SweepPoints>();
+    let EnergyPoints(nth) = expect_context::<EnergyPoints>();
+    let sweep_cost = Signal::derive(move || {
+        derived.curve.with(|c| match c {
+            Some(c) => format!(
+                "{} points, {} evaluations, {} ms",
+                c.value.points.len(),
+                c.value.evaluations,
+                sig(c.ms, 2)
+            ),
+            None => "—".to_string(),
+        })
+    });
+    let energy_cost = Signal::derive(move || {
+        derived.energy.with(|e| match e {
+            Some(e) => format!("{} ms per V change", sig(e.ms, 2)),
+            None => "—".to_string(),
+        })
+    });
     let exponent = move || opts.with(|o| o.tol.log10().round() as i32);
     let on_tol = move |ev: leptos::ev::Event| {
         if let Ok(e) = event_target_value(&ev).parse::<i32>() {
@@ -210,6 +324,22 @@ pub fn AccuracyPanel() -> impl IntoView {
                     <option value="bisection">"bisection"</option>
                 </select>
             </div>
+            <ResolutionField
+                key="npts"
+                desc="θ–V sweep voltages"
+                range=NPTS_RANGE
+                count=npts
+                cost=sweep_cost
+                cost_testid="sweep-time"
+            />
+            <ResolutionField
+                key="nth"
+                desc="Energy chart θ points"
+                range=NTH_RANGE
+                count=nth
+                cost=energy_cost
+                cost_testid="energy-time"
+            />
             <dl class="cost">
                 <dt>"iterations"</dt>
                 <dd data-testid="iterations">{move || counts().0}</dd>
@@ -231,18 +361,6 @@ pub fn AccuracyPanel() -> impl IntoView {
                         Some(_) => "no equilibrium".to_string(),
                         None => "measuring…".to_string(),
                     }}
-                </dd>
-                <dt>"θ–V curve"</dt>
-                <dd data-testid="sweep-time">
-                    {move || derived.curve.with(|c| match c {
-                        Some(c) => format!(
-                            "{} points, {} evaluations, {} ms",
-                            c.value.points.len(),
-                            c.value.evaluations,
-                            sig(c.ms, 2)
-                        ),
-                        None => "—".to_string(),
-                    })}
                 </dd>
             </dl>
             <button type="button" class="compare" data-testid="compare" on:click=compare>

@@ -147,7 +147,7 @@ pub fn EnergyChart() -> impl IntoView {
         d.energy.with(|e| {
             if let Some(e) = e {
                 paint(&canvas, size, |a| {
-                    let _ = plot::energy::draw_with(a, e, false);
+                    let _ = plot::energy::draw_with(a, &e.value, false);
                 });
             }
         });

@@ -84,7 +84,7 @@ fn draw_chart<DB: DrawingBackend>(
         }
         Chart::Energy => d.energy.with_untracked(|e| match e {
             Some(e) => {
-                let _ = plot::energy::draw(area, e);
+                let _ = plot::energy::draw(area, &e.value);
                 true
             }
             None => false,
@@ -222,7 +222,7 @@ pub fn ExportPanel() -> impl IntoView {
     };
     let export_energy = move || match d
         .energy
-        .with_untracked(|e| e.as_ref().map(export::energy_csv))
+        .with_untracked(|e| e.as_ref().map(|e| export::energy_csv(&e.value)))
     {
         Some(text) => done(
             "dea-energy.csv",

@@ -149,8 +149,8 @@ pub struct Derived {
     /// θ–V curve. It depends on everything except V, so dragging V does
     /// not recompute it.
     pub curve: Memo<Option<Timed<ThetaCurve>>>,
-    /// Energy terms against θ at the current V.
-    pub energy: Memo<Option<EnergyCurves>>,
+    /// Energy terms against θ at the current V, with the time they took.
+    pub energy: Memo<Option<Timed<EnergyCurves>>>,
     /// The shape to draw: the equilibrium, or the end of the branch.
     pub shape: Memo<Option<Shape>>,
 }
@@ -211,12 +211,12 @@ impl Derived {
                 };
                 let end = end.unwrap_or(crate::model::BranchEnd::NoLoad);
                 let hi = EnergyCurves::range_rad(state, &end);
-                Some(EnergyCurves::compute(
-                    &m,
-                    hi,
-                    samples,
-                    state.map(|s| s.theta_rad),
-                ))
+                let t0 = now_ms();
+                let value = EnergyCurves::compute(&m, hi, samples, state.map(|s| s.theta_rad));
+                Some(Timed {
+                    value,
+                    ms: now_ms() - t0,
+                })
             })
         });
         let shape = Memo::new(move |_| {

@@ -124,6 +124,53 @@ test('view settings in the link: V_max, tol, method, npts and nth come back', as
   assert.equal(await app.byId('param-V_max').inputValue(), '25');
 });
 
+test('resolution fields: npts and nth apply, show their cost, and flag bad values', async () => {
+  const app = await open();
+  // Labelled fields in the accuracy panel, each next to its measured time.
+  assert.equal(await app.page.getByRole('textbox', { name: /^npts/ }).getAttribute('data-testid'), 'param-npts');
+  assert.equal(await app.page.getByRole('textbox', { name: /^nth/ }).getAttribute('data-testid'), 'param-nth');
+  assert.equal(await app.byId('param-npts').inputValue(), '301');
+  assert.equal(await app.byId('param-nth').inputValue(), '401');
+  assert.match(await app.text('sweep-time'), /^\d+ points, \d+ evaluations, [\d.]+ ms$/);
+  assert.match(await app.text('energy-time'), /^[\d.]+ ms per V change$/);
+  const before = await app.text('sweep-time');
+
+  await app.type('npts', '40');
+  await app.page.waitForFunction(() => new URLSearchParams(location.search).get('npts') === '40');
+  assert.notEqual(await app.text('sweep-time'), before, 'the cost follows the resolution');
+  const sweep = (await download(app, 'export-sweep-csv')).body.toString();
+  assert.equal(sweep.trim().split('\n').length, 41, 'npts = 40 rows + header');
+  await app.type('nth', '25');
+  await app.page.waitForFunction(() => new URLSearchParams(location.search).get('nth') === '25');
+  const energy = (await download(app, 'export-energy-csv')).body.toString();
+  assert.equal(energy.trim().split('\n').length, 26, 'nth = 25 rows + header');
+
+  // Out of range or not a whole number: flagged with the range, not applied.
+  for (const [key, bad, kept, range] of [
+    ['npts', '1', '40', '≥ 2 and ≤ 5000'],
+    ['npts', '2.5', '40', '≥ 2 and ≤ 5000'],
+    ['nth', '9999', '25', '≥ 10 and ≤ 5000'],
+    ['nth', 'abc', '25', '≥ 10 and ≤ 5000'],
+  ]) {
+    await app.type(key, bad);
+    assert.equal(await app.byId(`param-${key}`).getAttribute('aria-invalid'), 'true', `${key}=${bad}`);
+    assert.equal(await app.byId(`error-${key}`).isVisible(), true);
+    assert.equal(await app.text(`error-${key}`), `${key} = ${bad}: must be a whole number ${range}`);
+    await new Promise((ok) => setTimeout(ok, 400));
+    assert.equal(new URL(app.page.url()).searchParams.get(key), kept, `${key}=${bad} not applied`);
+    // Escape restores the applied value.
+    await app.byId(`param-${key}`).press('Escape');
+    await app.settle();
+    assert.equal(await app.byId(`param-${key}`).inputValue(), kept);
+    assert.equal(await app.byId(`param-${key}`).getAttribute('aria-invalid'), 'false');
+  }
+  // Reset brings the defaults back into the fields.
+  await app.byId('reset').click();
+  await app.settle();
+  assert.equal(await app.byId('param-npts').inputValue(), '301');
+  assert.equal(await app.byId('param-nth').inputValue(), '401');
+});
+
 test('a link with bad values names each in a notice and applies the rest', async () => {
   const app = await open('?h_a0=-3&V=7&zzz=1');
   const area = app.byId('link-notices');
