@@ -10,7 +10,8 @@
 //! * every design key of [`crate::model::params::SPECS`] plus `bend_len`;
 //! * `effects`: the scene, comma-separated effect keys;
 //! * view settings: `vmax` (kV, θ–V plot range), `npts` (sweep points),
-//!   `nth` (energy-plot θ points), `tol` and `method` (solver).
+//!   `nth` (energy-plot θ points), `tol` and `method` (solver), `loglog`
+//!   (`1`: the θ–V chart on log–log axes; `0`, the default: linear).
 //!
 //! Only values that differ from the version's defaults are written, in
 //! shortest round-trip form, so decoding restores every digit.
@@ -46,6 +47,8 @@ pub struct View {
     /// Solver options.
     pub tol: f64,
     pub method: Method,
+    /// The θ–V chart on log–log axes (false: linear).
+    pub loglog: bool,
 }
 
 /// Ranges of the view settings. Caps keep a hostile link from asking for
@@ -85,6 +88,7 @@ pub const V1_DEFAULTS: LinkState = LinkState {
         nth: 401,
         tol: 1e-12,
         method: Method::Newton,
+        loglog: false,
     },
 };
 
@@ -312,6 +316,14 @@ fn apply(state: &mut LinkState, key: &str, value: &str) -> Result<(), Notice> {
             state.view.method = Method::parse(value.trim())
                 .ok_or_else(|| invalid("must be `newton` or `bisection`".into(), kept))?;
         }
+        "loglog" => {
+            let kept = u8::from(state.view.loglog).to_string();
+            state.view.loglog = match value.trim() {
+                "1" | "true" => true,
+                "0" | "false" => false,
+                _ => return Err(invalid("must be `0` or `1`".into(), kept)),
+            };
+        }
         _ => return Err(Notice::UnknownKey { key: clip(key) }),
     }
     Ok(())
@@ -374,6 +386,9 @@ pub fn encode(state: &LinkState) -> String {
     if v.method != d.view.method {
         out.push(format!("method={}", v.method.key()));
     }
+    if v.loglog != d.view.loglog {
+        out.push(format!("loglog={}", u8::from(v.loglog)));
+    }
     out.join("&")
 }
 
@@ -393,6 +408,7 @@ pub fn to_json(state: &LinkState) -> String {
     m.insert("nth".into(), v.nth.into());
     m.insert("tol".into(), v.tol.into());
     m.insert("method".into(), v.method.key().into());
+    m.insert("loglog".into(), v.loglog.into());
     serde_json::to_string_pretty(&serde_json::Value::Object(m)).unwrap_or_default()
 }
 
@@ -485,6 +501,33 @@ mod tests {
         s.view.npts = 500;
         assert_eq!(encode(&s), "ver=1&V=6.5&bend_len=opp&npts=500");
         assert_eq!(decode(&encode(&s)).state, s);
+        s.view.loglog = true;
+        assert_eq!(encode(&s), "ver=1&V=6.5&bend_len=opp&npts=500&loglog=1");
+        assert_eq!(decode(&encode(&s)).state, s);
+    }
+
+    #[test]
+    fn loglog_is_a_view_flag() {
+        assert!(!V1_DEFAULTS.view.loglog);
+        assert!(decode("loglog=1").state.view.loglog);
+        assert!(!decode("loglog=0").state.view.loglog);
+        assert!(decode("loglog=true").state.view.loglog);
+        assert_eq!(decode("loglog=0").notices, []);
+        assert_eq!(encode(&decode("loglog=0").state), "ver=1");
+        for bad in ["2", "yes", "", "-1", "1.0"] {
+            let d = decode(&format!("loglog={bad}&V=6"));
+            assert!(!d.state.view.loglog, "{bad}");
+            assert_eq!(d.state.params.v_kv, 6.0);
+            let texts: Vec<String> = d.notices.iter().map(|n| n.to_string()).collect();
+            assert_eq!(
+                texts,
+                [format!("loglog = {bad}: must be `0` or `1`; kept 0")]
+            );
+        }
+        // A link already on log–log keeps it when a later value is bad.
+        let d = decode("loglog=1&loglog=x");
+        assert!(d.state.view.loglog);
+        assert_eq!(d.notices.len(), 2);
     }
 
     #[test]
@@ -493,6 +536,8 @@ mod tests {
         s.params.h_a0 = 0.123456789;
         s.scene = Scene::of(&[crate::model::Effect::Electric]);
         s.view.method = Method::Bisection;
+        s.view.loglog = true;
+        assert!(to_json(&s).contains("\"loglog\": true"));
         let d = from_json(&to_json(&s)).unwrap();
         assert!(d.notices.is_empty(), "{:?}", d.notices);
         assert_eq!(d.state, s);

@@ -72,6 +72,7 @@ const TOKENS: &[&str] = &[
     "tol",
     "method",
     "vmax",
+    "loglog",
 ];
 
 fn valid_state() -> impl Strategy<Value = LinkState> {
@@ -80,8 +81,9 @@ fn valid_state() -> impl Strategy<Value = LinkState> {
         1.0f64..100.0,
         2usize..5000,
         any::<bool>(),
+        any::<bool>(),
     )
-        .prop_map(|(fr, vmax, npts, bis)| {
+        .prop_map(|(fr, vmax, npts, bis, loglog)| {
             let mut s = LinkState::default();
             for (sp, f) in SPECS.iter().zip(fr) {
                 let lo = if sp.min_exclusive {
@@ -99,6 +101,7 @@ fn valid_state() -> impl Strategy<Value = LinkState> {
                 } else {
                     Method::Newton
                 },
+                loglog,
                 ..s.view
             };
             s

@@ -5,6 +5,7 @@
 //! geometrically in V, so the steep final rise θ ∝ θ_f − c√(V_f − V) is
 //! drawn, not cut off at the last grid voltage.
 
+use plotters::coord::ranged1d::Ranged;
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::element::DashedPathElement;
@@ -98,89 +99,264 @@ impl ThetaCurve {
     }
 }
 
-/// A chart with (V kV, θ deg) axes.
-type Frame<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+/// The θ–V chart's axes.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Axes {
+    /// V from 0 and θ from 0, linear: the whole branch up to the fold.
+    #[default]
+    Linear,
+    /// Both axes logarithmic, V from [`LOG_V_MIN_FRACTION`] · V_max: the
+    /// low-voltage part becomes a straight line of slope 2 (θ ∝ V²).
+    LogLog,
+}
 
-/// The chart's coordinate system on `area`: shared by the base layer and
-/// the marker overlay, so both map (V, θ) to the same pixels.
+impl Axes {
+    /// Log–log if `loglog`, else linear (the link's `loglog` flag).
+    pub fn from_loglog(loglog: bool) -> Self {
+        if loglog {
+            Axes::LogLog
+        } else {
+            Axes::Linear
+        }
+    }
+}
+
+/// Left end of the log–log V axis as a fraction of V_max: two decades.
+pub const LOG_V_MIN_FRACTION: f64 = 0.01;
+
+/// The caption of the slope-2 reference line on log–log axes.
+pub const QUADRATIC_CAPTION: &str = "θ ∝ V² at low voltage";
+
+/// The log–log view of a curve: its axis ranges and the points that fall
+/// on them (V ≥ V_lo and θ > 0; log axes cannot show θ = 0).
+#[derive(Clone, Debug, PartialEq)]
+pub struct LogView {
+    /// V axis, kV: V_max/100 to V_max.
+    pub v: (f64, f64),
+    /// θ axis, degrees: a power of ten at or below the smallest angle
+    /// shown, to the linear chart's top.
+    pub theta: (f64, f64),
+    /// The points drawn, (kV, deg).
+    pub points: Vec<(f64, f64)>,
+}
+
+impl LogView {
+    /// The log–log view of `curve`.
+    pub fn of(curve: &ThetaCurve) -> Self {
+        let v_hi = curve.v_max_kv;
+        let v_lo = v_hi * LOG_V_MIN_FRACTION;
+        let points: Vec<(f64, f64)> = curve
+            .points
+            .iter()
+            .copied()
+            .filter(|&(v, t)| v >= v_lo && t > 0.0 && t.is_finite())
+            .collect();
+        let theta_hi = curve.theta_axis_max();
+        let theta_lo = points.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
+        let theta_lo = if theta_lo.is_finite() {
+            10f64.powf(theta_lo.log10().floor()).min(theta_hi / 10.0)
+        } else {
+            theta_hi / 100.0
+        };
+        LogView {
+            v: (v_lo, v_hi),
+            theta: (theta_lo, theta_hi),
+            points,
+        }
+    }
+
+    /// The slope-2 reference line θ = θ₁ (V/V₁)² through the lowest-V point
+    /// (V₁, θ₁), clipped to the axes: its two ends, if there is a point.
+    pub fn quadratic_reference(&self) -> Option<[(f64, f64); 2]> {
+        let &(v1, t1) = self.points.first()?;
+        let v_at = |t: f64| v1 * (t / t1).sqrt();
+        let v_start = self.v.0.max(v_at(self.theta.0));
+        let v_end = self.v.1.min(v_at(self.theta.1));
+        let t_at = |v: f64| t1 * (v / v1).powi(2);
+        (v_end > v_start).then(|| [(v_start, t_at(v_start)), (v_end, t_at(v_end))])
+    }
+}
+
+/// A chart with linear (V kV, θ deg) axes.
+type Frame<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+/// A chart with logarithmic (V kV, θ deg) axes.
+type LogFrame<'a, DB> = ChartContext<'a, DB, Cartesian2d<LogCoord<f64>, LogCoord<f64>>>;
+
+/// The chart's builder with its margins: the same for both axes, so the
+/// plotting area does not jump when the axes are switched.
+fn builder<'a, 'b, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+) -> ChartBuilder<'a, 'b, DB> {
+    let mut b = ChartBuilder::on(area);
+    b.margin_top(14)
+        .margin_right(18)
+        .x_label_area_size(40)
+        .y_label_area_size(58);
+    b
+}
+
+/// The linear chart's coordinate system on `area`: shared by the base
+/// layer and the marker overlay, so both map (V, θ) to the same pixels.
 fn frame<'a, DB: DrawingBackend>(
     area: &'a DrawingArea<DB, Shift>,
     curve: &ThetaCurve,
 ) -> Result<Frame<'a, DB>, DrawingAreaErrorKind<DB::ErrorType>> {
-    ChartBuilder::on(area)
-        .margin_top(14)
-        .margin_right(18)
-        .x_label_area_size(40)
-        .y_label_area_size(58)
-        .build_cartesian_2d(0.0..curve.v_max_kv, 0.0..curve.theta_axis_max())
+    builder(area).build_cartesian_2d(0.0..curve.v_max_kv, 0.0..curve.theta_axis_max())
+}
+
+/// The log–log chart's coordinate system on `area`.
+fn log_frame<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    view: &LogView,
+) -> Result<LogFrame<'a, DB>, DrawingAreaErrorKind<DB::ErrorType>> {
+    builder(area).build_cartesian_2d(
+        (view.v.0..view.v.1).log_scale(),
+        (view.theta.0..view.theta.1).log_scale(),
+    )
 }
 
 /// Draws the whole chart: [`draw_base`] then [`draw_marker`].
 pub fn draw<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     curve: &ThetaCurve,
+    axes: Axes,
     current_v_kv: f64,
     current_theta_deg: Option<f64>,
 ) -> DrawResult<DB> {
-    draw_base(area, curve)?;
-    draw_marker(area, curve, current_v_kv, current_theta_deg)
+    draw_base(area, curve, axes)?;
+    draw_marker(area, curve, axes, current_v_kv, current_theta_deg)
 }
 
 /// The layer that depends only on the curve: axes, the branch, the fold
-/// and the region without equilibrium.
+/// and the region without equilibrium; on log–log axes also the slope-2
+/// reference line and its caption.
 pub fn draw_base<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     curve: &ThetaCurve,
+    axes: Axes,
 ) -> DrawResult<DB> {
     area.fill(&WHITE)?;
-    let y_max = curve.theta_axis_max();
-    let mut chart = frame(area, curve)?;
-    chart
-        .configure_mesh()
-        .light_line_style(TRANSPARENT)
-        .bold_line_style(GRID)
-        .x_label_formatter(&|v| tick(*v))
-        .y_label_formatter(&|v| tick(*v))
-        .axis_style(INK)
-        .x_labels(7)
-        .y_labels(6)
-        .label_style((FONT, 13).into_font().color(&INK))
-        .axis_desc_style((FONT, 14).into_font().color(&INK))
-        .x_desc("V (kV)")
-        .y_desc("θ (deg)")
-        .draw()?;
+    let label_style = (FONT, 13).into_font().color(&INK);
+    let desc_style = (FONT, 14).into_font().color(&INK);
+    match axes {
+        Axes::Linear => {
+            let mut chart = frame(area, curve)?;
+            chart
+                .configure_mesh()
+                .light_line_style(TRANSPARENT)
+                .bold_line_style(GRID)
+                .x_label_formatter(&|v| tick(*v))
+                .y_label_formatter(&|v| tick(*v))
+                .axis_style(INK)
+                .x_labels(7)
+                .y_labels(6)
+                .label_style(label_style)
+                .axis_desc_style(desc_style)
+                .x_desc("V (kV)")
+                .y_desc("θ (deg)")
+                .draw()?;
+            let y = (0.0, curve.theta_axis_max());
+            draw_branch(area, &mut chart, curve, curve.points.iter().copied(), y)
+        }
+        Axes::LogLog => {
+            let view = LogView::of(curve);
+            let mut chart = log_frame(area, &view)?;
+            chart
+                .configure_mesh()
+                .light_line_style(TRANSPARENT)
+                .bold_line_style(GRID)
+                .x_label_formatter(&|v| tick(*v))
+                .y_label_formatter(&|v| tick(*v))
+                .axis_style(INK)
+                .x_labels(7)
+                .y_labels(8)
+                .label_style(label_style)
+                .axis_desc_style(desc_style)
+                .x_desc("V (kV, log)")
+                .y_desc("θ (deg, log)")
+                .draw()?;
+            let font = (FONT, 13).into_font().color(&INK);
+            let (left, top) = chart.backend_coord(&(view.v.0, view.theta.1));
+            match view.quadratic_reference() {
+                Some(line) => {
+                    chart.draw_series(std::iter::once(DashedPathElement::new(
+                        line.to_vec(),
+                        6,
+                        4,
+                        VERMILLION.stroke_width(2),
+                    )))?;
+                    // "slope 2" just above the line's middle.
+                    let mid = (
+                        (line[0].0 * line[1].0).sqrt(),
+                        (line[0].1 * line[1].1).sqrt(),
+                    );
+                    let (mx, my) = chart.backend_coord(&mid);
+                    area.draw(&Text::new("slope 2", (mx - 62, my - 16), font.clone()))?;
+                    area.draw(&Text::new(QUADRATIC_CAPTION, (left + 8, top + 6), font))?;
+                }
+                None => {
+                    area.draw(&Text::new(
+                        "θ = 0 at every V: nothing to show on log axes",
+                        (left + 8, top + 6),
+                        font,
+                    ))?;
+                }
+            }
+            let y = view.theta;
+            draw_branch(area, &mut chart, curve, view.points.into_iter(), y)
+        }
+    }
+}
 
+/// The branch on either axes: the shaded region past its end with the
+/// pull-in (or runaway) label, the curve, and the end point. `y` is the θ
+/// axis range, degrees.
+fn draw_branch<DB, X, Y>(
+    area: &DrawingArea<DB, Shift>,
+    chart: &mut ChartContext<'_, DB, Cartesian2d<X, Y>>,
+    curve: &ThetaCurve,
+    points: impl Iterator<Item = (f64, f64)>,
+    (y_lo, y_hi): (f64, f64),
+) -> DrawResult<DB>
+where
+    DB: DrawingBackend,
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
     let font = (FONT, 13).into_font().color(&INK);
     if let Some((v_end, theta_end)) = curve.end {
         // Past the end: no equilibrium. Shade it.
         chart.draw_series(std::iter::once(Rectangle::new(
-            [(v_end, 0.0), (curve.v_max_kv, y_max)],
+            [(v_end, y_lo), (curve.v_max_kv, y_hi)],
             RGBColor(0xf3, 0xf0, 0xec).filled(),
         )))?;
         let label = match curve.branch_end {
             BranchEnd::Fold { .. } => format!("pull-in {v_end:.2} kV"),
             _ => format!("runaway {v_end:.2} kV"),
         };
-        let (px, py) = chart.backend_coord(&(v_end, theta_end));
-        area.draw(&Text::new(label, (px - 120, py.max(4) + 4), font.clone()))?;
-        let (px, _) = chart.backend_coord(&(v_end, 0.0));
-        let (pright, ptop) = chart.backend_coord(&(curve.v_max_kv, y_max));
-        // "no equilibrium" in the shaded band if it fits, else left of it.
+        let (px, py) = chart.backend_coord(&(v_end, theta_end.clamp(y_lo, y_hi)));
+        let label_y = py.max(4) + 4;
+        area.draw(&Text::new(label, (px - 120, label_y), font.clone()))?;
+        let (px, _) = chart.backend_coord(&(v_end, y_lo));
+        let (pright, ptop) = chart.backend_coord(&(curve.v_max_kv, y_hi));
+        // "no equilibrium" in the shaded band if it fits, else left of it
+        // and below the pull-in label (the band is narrow on log axes).
         let text = "no equilibrium";
         let text_w = 7 * text.chars().count() as i32;
-        let x = if pright - px >= text_w + 10 {
-            px + 6
+        let (x, y) = if pright - px >= text_w + 10 {
+            (px + 6, ptop + 6)
         } else {
-            px - text_w - 6
+            (px - text_w - 6, (ptop + 6).max(label_y + 18))
         };
-        area.draw(&Text::new(text.to_string(), (x, ptop + 6), font.clone()))?;
+        area.draw(&Text::new(text.to_string(), (x, y), font.clone()))?;
     }
-    chart.draw_series(LineSeries::new(
-        curve.points.iter().copied(),
-        BLUE.stroke_width(2),
-    ))?;
-    if let Some(end) = curve.end {
-        chart.draw_series(std::iter::once(Circle::new(end, 5, VERMILLION.filled())))?;
+    chart.draw_series(LineSeries::new(points, BLUE.stroke_width(2)))?;
+    if let Some((v, t)) = curve.end {
+        chart.draw_series(std::iter::once(Circle::new(
+            (v, t.clamp(y_lo, y_hi)),
+            5,
+            VERMILLION.filled(),
+        )))?;
     }
     Ok(())
 }
@@ -195,10 +371,39 @@ pub struct MarkerPx {
     pub ring: Option<(i32, i32)>,
 }
 
+/// The marker's pixels in a chart frame whose axes span `x` and `y`.
+fn marker_in<DB, X, Y>(
+    chart: &ChartContext<'_, DB, Cartesian2d<X, Y>>,
+    (x_lo, x_hi): (f64, f64),
+    (y_lo, y_hi): (f64, f64),
+    current_v_kv: f64,
+    current_theta_deg: Option<f64>,
+) -> MarkerPx
+where
+    DB: DrawingBackend,
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    let v = current_v_kv.clamp(x_lo, x_hi);
+    let (x, y_bottom) = chart.backend_coord(&(v, y_lo));
+    let (_, y_top) = chart.backend_coord(&(v, y_hi));
+    let ring = current_theta_deg
+        .filter(|t| t.is_finite())
+        .map(|t| chart.backend_coord(&(v, t.clamp(y_lo, y_hi))));
+    MarkerPx {
+        x,
+        y_top,
+        y_bottom,
+        ring,
+    }
+}
+
 /// The marker's pixels, from the same chart frame as [`draw_marker`], for
-/// an overlay that moves without redrawing any canvas.
+/// an overlay that moves without redrawing any canvas. On log–log axes a
+/// V or θ below the axis sits at its lower end.
 pub fn marker_px(
     curve: &ThetaCurve,
+    axes: Axes,
     size: (u32, u32),
     current_v_kv: f64,
     current_theta_deg: Option<f64>,
@@ -207,19 +412,18 @@ pub fn marker_px(
     // but the mapping is exactly the canvas chart's.
     let mut sink = String::new();
     let area = SVGBackend::with_string(&mut sink, size).into_drawing_area();
-    let chart = frame(&area, curve).ok()?;
-    let y_max = curve.theta_axis_max();
-    let v = current_v_kv.clamp(0.0, curve.v_max_kv);
-    let (x, y_bottom) = chart.backend_coord(&(v, 0.0));
-    let (_, y_top) = chart.backend_coord(&(v, y_max));
-    let ring = current_theta_deg
-        .filter(|t| t.is_finite())
-        .map(|t| chart.backend_coord(&(v, t.min(y_max))));
-    Some(MarkerPx {
-        x,
-        y_top,
-        y_bottom,
-        ring,
+    let (v, t) = (current_v_kv, current_theta_deg);
+    Some(match axes {
+        Axes::Linear => {
+            let chart = frame(&area, curve).ok()?;
+            let y = (0.0, curve.theta_axis_max());
+            marker_in(&chart, (0.0, curve.v_max_kv), y, v, t)
+        }
+        Axes::LogLog => {
+            let view = LogView::of(curve);
+            let chart = log_frame(&area, &view).ok()?;
+            marker_in(&chart, view.v, view.theta, v, t)
+        }
     })
 }
 
@@ -229,24 +433,22 @@ pub fn marker_px(
 pub fn draw_marker<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     curve: &ThetaCurve,
+    axes: Axes,
     current_v_kv: f64,
     current_theta_deg: Option<f64>,
 ) -> DrawResult<DB> {
-    let y_max = curve.theta_axis_max();
-    let mut chart = frame(area, curve)?;
-    let v = current_v_kv.clamp(0.0, curve.v_max_kv);
-    chart.draw_series(std::iter::once(DashedPathElement::new(
-        vec![(v, 0.0), (v, y_max)],
+    let (w, h) = area.dim_in_pixel();
+    let Some(m) = marker_px(curve, axes, (w, h), current_v_kv, current_theta_deg) else {
+        return Ok(());
+    };
+    area.draw(&DashedPathElement::new(
+        vec![(m.x, m.y_top), (m.x, m.y_bottom)],
         5,
         4,
         INK.stroke_width(1),
-    )))?;
-    if let Some(t) = current_theta_deg.filter(|t| t.is_finite()) {
-        chart.draw_series(std::iter::once(Circle::new(
-            (v, t.min(y_max)),
-            6,
-            INK.stroke_width(2),
-        )))?;
+    ))?;
+    if let Some(r) = m.ring {
+        area.draw(&Circle::new(r, 6, INK.stroke_width(2)))?;
     }
     Ok(())
 }
@@ -306,7 +508,7 @@ mod tests {
     #[test]
     fn marker_pixels_match_the_drawing() {
         let c = curve(25.0);
-        let m = marker_px(&c, (640, 360), 0.0, Some(0.0)).unwrap();
+        let m = marker_px(&c, Axes::Linear, (640, 360), 0.0, Some(0.0)).unwrap();
         // V = 0 is the left edge of the plotting area (58 px label area),
         // θ = 0 its bottom (40 px label area).
         assert_eq!(m.x, 58);
@@ -315,10 +517,12 @@ mod tests {
             m.y_top == 14 && m.y_bottom > 300 && m.y_bottom < 321,
             "{m:?}"
         );
-        let m5 = marker_px(&c, (640, 360), 5.0, None).unwrap();
+        let m5 = marker_px(&c, Axes::Linear, (640, 360), 5.0, None).unwrap();
         assert!(m5.x > m.x && m5.ring.is_none());
         // The drawn marker: the dashed line sits at the same x.
-        let s = svg(640, 360, |a| draw_marker(a, &c, 5.0, None).unwrap());
+        let s = svg(640, 360, |a| {
+            draw_marker(a, &c, Axes::Linear, 5.0, None).unwrap()
+        });
         assert!(
             s.contains(&format!("{},", m5.x)) || s.contains(&format!("x1=\"{}\"", m5.x)),
             "{s}"
@@ -328,13 +532,95 @@ mod tests {
     #[test]
     fn draws_svg() {
         let c = curve(25.0);
-        let s = svg(640, 360, |a| draw(a, &c, 5.0, Some(41.3)).unwrap());
+        let s = svg(640, 360, |a| {
+            draw(a, &c, Axes::Linear, 5.0, Some(41.3)).unwrap()
+        });
         assert!(s.contains("pull-in 20.05 kV"));
         assert!(s.contains("θ (deg)"));
         assert!(s.contains("<polyline"));
         assert!(!s.contains("NaN"));
         // Past the fold: marker without angle.
-        let s = svg(640, 360, |a| draw(a, &c, 22.0, None).unwrap());
+        let s = svg(640, 360, |a| draw(a, &c, Axes::Linear, 22.0, None).unwrap());
         assert!(s.contains("no equilibrium"));
+        assert!(!s.contains(QUADRATIC_CAPTION));
+    }
+
+    #[test]
+    fn log_view_is_quadratic_at_low_voltage() {
+        let c = curve(25.0);
+        let v = LogView::of(&c);
+        assert_eq!(v.v, (0.25, 25.0));
+        // θ(0.25 kV) ≈ 41.3°/400 ≈ 0.1°: the axis starts at the decade below.
+        // 241 voltages, 0.104 kV apart: the first at or above 0.25 kV is
+        // the fourth, 0.3125 kV, where θ = 0.156°: 4% below 41.33°·(0.3125/5)²,
+        // as θ/V² grows with V.
+        let (v1, t1) = v.points[0];
+        assert_eq!(v1, 0.3125);
+        assert!((t1 - 0.1557).abs() < 1e-4, "{t1}");
+        assert_eq!(v.theta, (0.1, 4000.0));
+        assert!(v.points.iter().all(|p| p.0 >= 0.25 && p.1 > 0.0));
+        // The curve's local slope d ln θ / d ln V is 2 at low V (to 1%),
+        // and rises above 2 towards the fold (the film softens).
+        let slope = |a: (f64, f64), b: (f64, f64)| (b.1 / a.1).ln() / (b.0 / a.0).ln();
+        assert!((slope(v.points[0], v.points[1]) - 2.0).abs() < 0.01);
+        let i5 = v.points.iter().position(|p| p.0 >= 15.0).unwrap();
+        assert!(slope(v.points[i5], v.points[i5 + 1]) > 2.5);
+        // The reference line: slope exactly 2 through the first point,
+        // clipped to the axes (here it starts where it meets θ = 0.1°).
+        let [a, b] = v.quadratic_reference().unwrap();
+        assert!((slope(a, (v1, t1)) - 2.0).abs() < 1e-9);
+        assert!((slope(a, b) - 2.0).abs() < 1e-9);
+        assert!(
+            a.0 >= 0.25 && a.0 < v1 && (a.1 - 0.1).abs() < 1e-12,
+            "{a:?}"
+        );
+        assert!(b.0 <= 25.0 && b.1 <= 4000.0 * (1.0 + 1e-12));
+    }
+
+    #[test]
+    fn draws_svg_on_log_axes() {
+        let c = curve(25.0);
+        let lin = svg(640, 360, |a| {
+            draw(a, &c, Axes::Linear, 5.0, Some(41.3)).unwrap()
+        });
+        let s = svg(640, 360, |a| {
+            draw(a, &c, Axes::LogLog, 5.0, Some(41.3)).unwrap()
+        });
+        assert_ne!(s, lin);
+        assert!(s.contains(QUADRATIC_CAPTION), "{s}");
+        assert!(s.contains("slope 2"));
+        assert!(s.contains("θ (deg, log)"));
+        assert!(s.contains("V (kV, log)"));
+        assert!(s.contains("pull-in 20.05 kV"));
+        assert!(s.contains("<polyline"));
+        assert!(!s.contains("NaN") && !s.contains("inf"));
+        // Decade ticks.
+        for t in ["\n1\n<", "\n10\n<", "\n100\n<", "\n1000\n<"] {
+            assert!(s.contains(t), "tick {t}");
+        }
+        // The marker: V = 0 and θ = 0 sit at the axes' lower ends, not off
+        // the chart.
+        let m = marker_px(&c, Axes::LogLog, (640, 360), 0.0, Some(0.0)).unwrap();
+        assert_eq!(m.x, 58);
+        assert_eq!(m.ring, Some((58, m.y_bottom)));
+        let m5 = marker_px(&c, Axes::LogLog, (640, 360), 5.0, Some(41.3)).unwrap();
+        let (x, y) = m5.ring.unwrap();
+        assert!(
+            x > 58 && x < 622 && y > m5.y_top && y < m5.y_bottom,
+            "{m5:?}"
+        );
+        // No electric term: θ = 0 everywhere, said in words.
+        let m0 = Params::default()
+            .model(Scene::of(&[
+                crate::model::Effect::Strain,
+                crate::model::Effect::Bending,
+            ]))
+            .unwrap();
+        let flat = ThetaCurve::compute(&m0, 25.0, 50, &Options::default());
+        let s = svg(640, 360, |a| {
+            draw(a, &flat, Axes::LogLog, 5.0, Some(0.0)).unwrap()
+        });
+        assert!(s.contains("nothing to show on log axes"));
+        assert!(!s.contains("NaN"));
     }
 }

@@ -171,20 +171,29 @@ pub fn AccuracyPanel() -> impl IntoView {
     let derived = expect_context::<Derived>();
     let SweepPoints(npts) = expect_context::<SweepPoints>();
     let EnergyPoints(nth) = expect_context::<EnergyPoints>();
+    // The page clock ticks in 0.1 ms (coarser without cross-origin
+    // isolation), so a shorter time reads as "< 0.1 ms", not "0 ms".
+    let ms = |t: f64| {
+        if t < 0.1 {
+            "< 0.1 ms".to_string()
+        } else {
+            format!("{} ms", sig(t, 2))
+        }
+    };
     let sweep_cost = Signal::derive(move || {
         derived.curve.with(|c| match c {
             Some(c) => format!(
-                "{} points, {} evaluations, {} ms",
+                "{} points, {} evaluations, {}",
                 c.value.points.len(),
                 c.value.evaluations,
-                sig(c.ms, 2)
+                ms(c.ms)
             ),
             None => "—".to_string(),
         })
     });
     let energy_cost = Signal::derive(move || {
         derived.energy.with(|e| match e {
-            Some(e) => format!("{} ms per V change", sig(e.ms, 2)),
+            Some(e) => format!("{} per V change", ms(e.ms)),
             None => "—".to_string(),
         })
     });

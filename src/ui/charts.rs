@@ -9,9 +9,10 @@ use plotters::prelude::*;
 use plotters_canvas::CanvasBackend;
 use web_sys::HtmlCanvasElement;
 
-use super::state::{Derived, Effects, Viewport};
+use super::state::{Derived, Effects, ThetaLogLog, Viewport};
 use crate::model::Solution;
 use crate::plot;
+use crate::plot::theta_v::Axes;
 
 /// Size of a canvas's CSS box, px, measured only when the viewport
 /// changes (measuring forces a layout, which is slow while dragging).
@@ -77,34 +78,60 @@ pub fn ThetaVChart() -> impl IntoView {
     });
     Effect::new(move |_| {
         let size = size.get();
+        let axes = d.axes.get();
         let Some(canvas) = base.get() else { return };
         d.curve.with(|c| {
             if let Some(c) = c {
                 paint(&canvas, size, |a| {
-                    let _ = plot::theta_v::draw_base(a, &c.value);
+                    let _ = plot::theta_v::draw_base(a, &c.value, axes);
                 });
             }
         });
     });
     let px = Memo::new(move |_| {
         let size = size.get();
+        let axes = d.axes.get();
         let (v, theta) = marker.get()?;
         d.curve.with(|c| {
             c.as_ref()
-                .and_then(|c| plot::theta_v::marker_px(&c.value, size, v, theta))
+                .and_then(|c| plot::theta_v::marker_px(&c.value, axes, size, v, theta))
         })
     });
+    let ThetaLogLog(loglog) = expect_context::<ThetaLogLog>();
+    let log_on = move || d.axes.get() == Axes::LogLog;
     let x = move || px.get().map_or(-100, |p| p.x).to_string();
     let ring = move || px.get().and_then(|p| p.ring);
     view! {
         <figure class="chart">
-            <figcaption>"Bending angle θ against voltage V"</figcaption>
+            <figcaption class="chart-head">
+                <span>"Bending angle θ against voltage V"</span>
+                <label class="check">
+                    <input
+                        type="checkbox"
+                        data-testid="theta-v-loglog"
+                        aria-describedby="theta-v-loglog-note"
+                        prop:checked=log_on
+                        on:change=move |ev| loglog.set(event_target_checked(&ev))
+                    />
+                    "log–log axes"
+                </label>
+            </figcaption>
             <div class="stack">
                 <canvas
                     node_ref=base
                     data-testid="chart-theta-v"
                     role="img"
-                    aria-label="Bending angle against voltage along the stable branch, ending at pull-in"
+                    aria-label=move || {
+                        if log_on() {
+                            format!(
+                                "Bending angle against voltage on log–log axes, with a reference line of slope 2: {}",
+                                plot::theta_v::QUADRATIC_CAPTION,
+                            )
+                        } else {
+                            "Bending angle against voltage along the stable branch, ending at pull-in"
+                                .to_string()
+                        }
+                    }
                 ></canvas>
                 <svg
                     class="overlay"
@@ -131,6 +158,10 @@ pub fn ThetaVChart() -> impl IntoView {
                     ></circle>
                 </svg>
             </div>
+            <p class="note" id="theta-v-loglog-note" data-testid="theta-v-note" hidden=move || !log_on()>
+                {plot::theta_v::QUADRATIC_CAPTION}
+                ": the dashed line has slope 2, through the lowest voltage shown (V_max/100)."
+            </p>
         </figure>
     }
 }

@@ -76,7 +76,8 @@ fn draw_chart<DB: DrawingBackend>(
             });
             d.curve.with_untracked(|c| match (c, marker) {
                 (Some(c), Some((v, theta))) => {
-                    let _ = plot::theta_v::draw(area, &c.value, v, theta);
+                    let axes = d.axes.get_untracked();
+                    let _ = plot::theta_v::draw(area, &c.value, axes, v, theta);
                     true
                 }
                 _ => false,

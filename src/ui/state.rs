@@ -8,7 +8,7 @@ use crate::model::kinematics::Kinematics;
 use crate::model::{Model, Params, Scene, Solution};
 use crate::plot::energy::EnergyCurves;
 use crate::plot::shape::Shape;
-use crate::plot::theta_v::ThetaCurve;
+use crate::plot::theta_v::{Axes, ThetaCurve};
 use crate::share::{LinkState, View};
 use crate::solver::Options;
 
@@ -37,6 +37,10 @@ pub struct SweepPoints(pub RwSignal<usize>);
 #[derive(Clone, Copy)]
 pub struct EnergyPoints(pub RwSignal<usize>);
 
+/// Whether the θ–V chart is on log–log axes (the link's `loglog`).
+#[derive(Clone, Copy)]
+pub struct ThetaLogLog(pub RwSignal<bool>);
+
 /// Bumped when the window is resized: charts re-measure their canvas.
 #[derive(Clone, Copy)]
 pub struct Viewport(pub RwSignal<u32>);
@@ -51,6 +55,7 @@ pub struct LinkSignals {
     pub v_max: VMax,
     pub npts: SweepPoints,
     pub nth: EnergyPoints,
+    pub loglog: ThetaLogLog,
 }
 
 impl LinkSignals {
@@ -63,6 +68,7 @@ impl LinkSignals {
             v_max: VMax(RwSignal::new(s.view.vmax)),
             npts: SweepPoints(RwSignal::new(s.view.npts)),
             nth: EnergyPoints(RwSignal::new(s.view.nth)),
+            loglog: ThetaLogLog(RwSignal::new(s.view.loglog)),
         }
     }
 
@@ -75,6 +81,7 @@ impl LinkSignals {
         provide_context(self.v_max);
         provide_context(self.npts);
         provide_context(self.nth);
+        provide_context(self.loglog);
     }
 
     /// The current state (tracked: an effect calling this reruns on any
@@ -90,6 +97,7 @@ impl LinkSignals {
                 nth: self.nth.0.get(),
                 tol: opts.tol,
                 method: opts.method,
+                loglog: self.loglog.0.get(),
             },
         }
     }
@@ -121,6 +129,7 @@ impl LinkSignals {
         put(self.v_max.0, s.view.vmax);
         put(self.npts.0, s.view.npts);
         put(self.nth.0, s.view.nth);
+        put(self.loglog.0, s.view.loglog);
     }
 }
 
@@ -153,6 +162,8 @@ pub struct Derived {
     pub energy: Memo<Option<Timed<EnergyCurves>>>,
     /// The shape to draw: the equilibrium, or the end of the branch.
     pub shape: Memo<Option<Shape>>,
+    /// The θ–V chart's axes (from the link's `loglog`).
+    pub axes: Memo<Axes>,
 }
 
 impl Derived {
@@ -165,7 +176,9 @@ impl Derived {
             v_max,
             npts,
             nth,
+            loglog,
         } = link;
+        let axes = Memo::new(move |_| Axes::from_loglog(loglog.0.get()));
         let model = Memo::new(move |_| {
             design
                 .0
@@ -236,6 +249,7 @@ impl Derived {
             curve,
             energy,
             shape,
+            axes,
         }
     }
 }

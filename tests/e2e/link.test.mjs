@@ -131,8 +131,8 @@ test('resolution fields: npts and nth apply, show their cost, and flag bad value
   assert.equal(await app.page.getByRole('textbox', { name: /^nth/ }).getAttribute('data-testid'), 'param-nth');
   assert.equal(await app.byId('param-npts').inputValue(), '301');
   assert.equal(await app.byId('param-nth').inputValue(), '401');
-  assert.match(await app.text('sweep-time'), /^\d+ points, \d+ evaluations, [\d.]+ ms$/);
-  assert.match(await app.text('energy-time'), /^[\d.]+ ms per V change$/);
+  assert.match(await app.text('sweep-time'), /^\d+ points, \d+ evaluations, (< 0\.1|[\d.]+) ms$/);
+  assert.match(await app.text('energy-time'), /^(< 0\.1|[\d.]+) ms per V change$/);
   const before = await app.text('sweep-time');
 
   await app.type('npts', '40');
@@ -169,6 +169,54 @@ test('resolution fields: npts and nth apply, show their cost, and flag bad value
   await app.settle();
   assert.equal(await app.byId('param-npts').inputValue(), '301');
   assert.equal(await app.byId('param-nth').inputValue(), '401');
+});
+
+test('θ–V log–log toggle: keyboard, canvas, URL, reload and exports follow it', async () => {
+  const app = await open();
+  const toggle = app.byId('theta-v-loglog');
+  assert.equal(await toggle.isChecked(), false);
+  assert.equal(await app.page.getByRole('checkbox', { name: 'log–log axes' }).getAttribute('data-testid'), 'theta-v-loglog');
+  assert.equal(await app.byId('theta-v-note').isHidden(), true);
+  const linear = await app.pixels('chart-theta-v');
+  const linearMarker = await app.byId('chart-theta-v-marker').evaluate((e) => e.outerHTML);
+  // Keyboard: focus and Space.
+  await toggle.focus();
+  await app.page.keyboard.press('Space');
+  await app.settle();
+  assert.equal(await toggle.isChecked(), true);
+  assert.notEqual(await app.pixels('chart-theta-v'), linear, 'the canvas is redrawn on log axes');
+  assert.notEqual(await app.byId('chart-theta-v-marker').evaluate((e) => e.outerHTML), linearMarker, 'the marker follows the axes');
+  assert.match(await app.text('theta-v-note'), /^θ ∝ V² at low voltage/);
+  await app.page.waitForFunction(() => new URLSearchParams(location.search).get('loglog') === '1');
+  const logPixels = await app.pixels('chart-theta-v');
+  const svg = (await download(app, 'export-svg-theta')).body.toString();
+  assert.ok(svg.includes('θ ∝ V² at low voltage') && svg.includes('slope 2'), 'the SVG export is on log axes');
+  const png = (await download(app, 'export-png-theta')).body;
+  assert.ok(png.length > 5000);
+
+  // Reloading the URL restores the toggle and the same drawing.
+  const url = app.page.url();
+  await app.page.reload();
+  await app.page.getByTestId('theta-deg').waitFor();
+  await app.page.waitForFunction(() => document.querySelector('[data-testid="chart-theta-v"]').width > 0);
+  await app.settle();
+  assert.equal(app.page.url(), url);
+  assert.equal(await app.byId('theta-v-loglog').isChecked(), true);
+  assert.equal(await app.pixels('chart-theta-v'), logPixels, 'same log–log drawing after reload');
+  const fresh = await open(url.slice(server.url.length));
+  assert.equal(await fresh.byId('theta-v-loglog').isChecked(), true);
+
+  // Off again: linear, the key leaves the URL, the export is linear.
+  await app.byId('theta-v-loglog').click();
+  await app.settle();
+  assert.equal(await app.pixels('chart-theta-v'), linear);
+  await app.page.waitForFunction(() => !new URLSearchParams(location.search).has('loglog'));
+  const svgLin = (await download(app, 'export-svg-theta')).body.toString();
+  assert.ok(!svgLin.includes('θ ∝ V²'));
+  // A bad value is named and the default kept.
+  const bad = await open('?loglog=yes');
+  assert.deepEqual(await notices(bad), ['loglog = yes: must be `0` or `1`; kept 0']);
+  assert.equal(await bad.byId('theta-v-loglog').isChecked(), false);
 });
 
 test('a link with bad values names each in a notice and applies the rest', async () => {
