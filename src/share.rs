@@ -508,7 +508,7 @@ mod tests {
 
     #[test]
     fn loglog_is_a_view_flag() {
-        assert!(!V1_DEFAULTS.view.loglog);
+        const { assert!(!V1_DEFAULTS.view.loglog) };
         assert!(decode("loglog=1").state.view.loglog);
         assert!(!decode("loglog=0").state.view.loglog);
         assert!(decode("loglog=true").state.view.loglog);

@@ -11,7 +11,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::palette::{BLACK, BLUE, BLUISH_GREEN, VERMILLION};
-use super::{energy_unit, legend, tick, DrawResult, FONT, GRID, INK};
+use super::{energy_unit, legend, tick, DrawResult, Scale, FONT, GRID, INK};
 use crate::model::{BranchEnd, Effect, Model, State};
 
 /// One plotted energy series.
@@ -149,7 +149,7 @@ impl EnergyCurves {
 
 /// Draws every series, a legend, and the equilibrium on the total.
 pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, c: &EnergyCurves) -> DrawResult<DB> {
-    draw_with(area, c, true)
+    draw_with(area, c, true, Scale::ONE)
 }
 
 /// [`draw`], with the legend only if `legend` (the web page shows it in
@@ -158,7 +158,15 @@ pub fn draw_with<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     c: &EnergyCurves,
     legend_on: bool,
+    sc: Scale,
 ) -> DrawResult<DB> {
+    let style = |e| {
+        let st = series_style(e);
+        ShapeStyle {
+            stroke_width: sc.u(st.stroke_width),
+            ..st
+        }
+    };
     area.fill(&WHITE)?;
     let (lo, hi) = c.value_range();
     let (unit, k) = energy_unit(lo.abs().max(hi.abs()));
@@ -166,10 +174,10 @@ pub fn draw_with<DB: DrawingBackend>(
     let (y0, y1) = ((lo - 0.08 * span) * k, (hi + 0.08 * span) * k);
     let x1 = c.theta_deg.last().copied().unwrap_or(1.0).max(1e-9);
     let mut chart = ChartBuilder::on(area)
-        .margin_top(14)
-        .margin_right(18)
-        .x_label_area_size(40)
-        .y_label_area_size(64)
+        .margin_top(sc.u(14))
+        .margin_right(sc.u(18))
+        .x_label_area_size(sc.u(40))
+        .y_label_area_size(sc.u(64))
         .build_cartesian_2d(0.0..x1, y0..y1)?;
     let y_desc = format!("ΔU ({unit}), relative to θ = 0");
     chart
@@ -181,15 +189,15 @@ pub fn draw_with<DB: DrawingBackend>(
         .axis_style(INK)
         .x_labels(6)
         .y_labels(5)
-        .label_style((FONT, 13).into_font().color(&INK))
-        .axis_desc_style((FONT, 14).into_font().color(&INK))
+        .label_style((FONT, sc.font(13.0)).into_font().color(&INK))
+        .axis_desc_style((FONT, sc.font(14.0)).into_font().color(&INK))
         .x_desc("θ (deg)")
         .y_desc(y_desc)
         .draw()?;
     // Zero line: the flat state's energy.
     chart.draw_series(std::iter::once(PathElement::new(
         vec![(0.0, 0.0), (x1, 0.0)],
-        INK.mix(0.5).stroke_width(1),
+        INK.mix(0.5).stroke_width(sc.u(1)),
     )))?;
     for s in &c.series {
         chart.draw_series(LineSeries::new(
@@ -198,21 +206,25 @@ pub fn draw_with<DB: DrawingBackend>(
                 .zip(&s.values_j)
                 .filter(|(_, v)| v.is_finite())
                 .map(|(t, v)| (*t, v * k)),
-            series_style(s.effect),
+            style(s.effect),
         ))?;
     }
     if let Some((t, u)) = c.equilibrium {
         // Solid and light rather than dashed: one canvas path, not dozens.
         chart.draw_series(std::iter::once(PathElement::new(
             vec![(t, y0), (t, y1)],
-            INK.mix(0.45).stroke_width(1),
+            INK.mix(0.45).stroke_width(sc.u(1)),
         )))?;
-        chart.draw_series(std::iter::once(Circle::new((t, u * k), 6, INK.filled())))?;
+        chart.draw_series(std::iter::once(Circle::new(
+            (t, u * k),
+            sc.u(6),
+            INK.filled(),
+        )))?;
         let (px, py) = chart.backend_coord(&(t, u * k));
         area.draw(&Text::new(
             format!("equilibrium {t:.1}°"),
-            (px + 8, py + 8),
-            (FONT, 13).into_font().color(&INK),
+            (px + sc.i(8), py + sc.i(8)),
+            (FONT, sc.font(13.0)).into_font().color(&INK),
         ))?;
     }
     if !legend_on {
@@ -222,9 +234,9 @@ pub fn draw_with<DB: DrawingBackend>(
     let rows: Vec<(String, ShapeStyle)> = c
         .series
         .iter()
-        .map(|s| (series_label(s.effect).to_string(), series_style(s.effect)))
+        .map(|s| (series_label(s.effect).to_string(), style(s.effect)))
         .collect();
-    legend(area, (ox + 8, oy + 6), &rows)?;
+    legend(area, (ox + sc.i(8), oy + sc.i(6)), &rows, sc)?;
     Ok(())
 }
 

@@ -50,6 +50,52 @@ pub(crate) const GRID: RGBColor = RGBColor(0xe4, 0xe6, 0xea);
 /// Font family used for all chart text.
 pub(crate) const FONT: &str = "sans-serif";
 
+/// Device pixels per CSS pixel (`devicePixelRatio`). Every size a chart
+/// uses (fonts, line widths, margins, offsets) is written in CSS px and
+/// scaled by this, and the canvas holds css size × scale pixels, so a
+/// high-density screen gets a sharp chart laid out as at scale 1 (plotters
+/// rounds to whole device pixels, so scaling a 1× drawing would blur or
+/// stair-step instead). Exports draw at [`Scale::ONE`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Scale(pub f64);
+
+impl Scale {
+    /// One device pixel per CSS pixel.
+    pub const ONE: Scale = Scale(1.0);
+
+    /// A scale from `devicePixelRatio`, kept to 1–4 (a bad value reads as 1).
+    pub fn from_ratio(r: f64) -> Self {
+        if r.is_finite() && r > 0.0 {
+            Scale(r.clamp(1.0, 4.0))
+        } else {
+            Scale::ONE
+        }
+    }
+
+    /// A length or offset, px.
+    pub fn i(self, css_px: i32) -> i32 {
+        (f64::from(css_px) * self.0).round() as i32
+    }
+
+    /// A size (margin, label area, radius, line width), px, at least 1.
+    pub fn u(self, css_px: u32) -> u32 {
+        ((f64::from(css_px) * self.0).round() as u32).max(1)
+    }
+
+    /// A font size, px.
+    pub fn font(self, css_px: f64) -> f64 {
+        css_px * self.0
+    }
+
+    /// A CSS size in device pixels.
+    pub fn size(self, (w, h): (u32, u32)) -> (u32, u32) {
+        (
+            (f64::from(w) * self.0).round() as u32,
+            (f64::from(h) * self.0).round() as u32,
+        )
+    }
+}
+
 /// The error a chart's `draw` returns: whatever the backend reports.
 pub type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 
@@ -96,20 +142,28 @@ pub(crate) fn legend<DB: DrawingBackend>(
     area: &DrawingArea<DB, plotters::coord::Shift>,
     origin: (i32, i32),
     rows: &[(String, ShapeStyle)],
+    s: Scale,
 ) -> DrawResult<DB> {
-    let font = (FONT, 13).into_font().color(&INK);
-    let row_h = 18;
+    let font = (FONT, s.font(13.0)).into_font().color(&INK);
+    let row_h = s.i(18);
     let longest = rows.iter().map(|r| r.0.chars().count()).max().unwrap_or(0) as i32;
-    let w = 34 + longest * 7 + 8;
+    let w = s.i(34 + longest * 7 + 8);
     let (x0, y0) = origin;
     area.draw(&Rectangle::new(
-        [(x0, y0), (x0 + w, y0 + 6 + row_h * rows.len() as i32)],
+        [(x0, y0), (x0 + w, y0 + s.i(6) + row_h * rows.len() as i32)],
         WHITE.mix(0.85).filled(),
     ))?;
     for (i, (label, style)) in rows.iter().enumerate() {
-        let y = y0 + 12 + row_h * i as i32;
-        area.draw(&PathElement::new(vec![(x0 + 6, y), (x0 + 28, y)], *style))?;
-        area.draw(&Text::new(label.clone(), (x0 + 34, y - 7), font.clone()))?;
+        let y = y0 + s.i(12) + row_h * i as i32;
+        area.draw(&PathElement::new(
+            vec![(x0 + s.i(6), y), (x0 + s.i(28), y)],
+            *style,
+        ))?;
+        area.draw(&Text::new(
+            label.clone(),
+            (x0 + s.i(34), y - s.i(7)),
+            font.clone(),
+        ))?;
     }
     Ok(())
 }
@@ -152,5 +206,10 @@ mod tests {
         assert_eq!(energy_unit(2e-5), ("µJ", 1e6));
         assert_eq!(energy_unit(8e-4), ("µJ", 1e6));
         assert_eq!(energy_unit(2e-3), ("mJ", 1e3));
+        let s = Scale::from_ratio(2.0);
+        assert_eq!((s.i(13), s.u(1), s.font(13.0)), (26, 2, 26.0));
+        assert_eq!(Scale(1.5).size((801, 500)), (1202, 750));
+        assert_eq!(Scale::from_ratio(f64::NAN), Scale::ONE);
+        assert_eq!(Scale::from_ratio(0.5), Scale::ONE);
     }
 }

@@ -17,7 +17,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::palette::{ORANGE, SKY_BLUE};
-use super::{nice_ceil, DrawResult, FONT, INK};
+use super::{nice_ceil, DrawResult, Scale, FONT, INK};
 use crate::model::params::Geometry;
 
 const MM: f64 = 1e3;
@@ -157,7 +157,7 @@ pub const LAYERS: [(RGBColor, &str); 4] = [
 /// Draws the clamp, the flat outline, the layers, the film and the tip, a
 /// scale bar, and the legend and note.
 pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, shape: &Shape) -> DrawResult<DB> {
-    draw_with(area, shape, true)
+    draw_with(area, shape, true, Scale::ONE)
 }
 
 /// [`draw`], with the legend and note only if `annotate` (the web page
@@ -166,6 +166,7 @@ pub fn draw_with<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     shape: &Shape,
     annotate: bool,
+    sc: Scale,
 ) -> DrawResult<DB> {
     area.fill(&WHITE)?;
     let t0 = shape.h_p0 + shape.h_c0 + shape.h_a;
@@ -196,10 +197,10 @@ pub fn draw_with<DB: DrawingBackend>(
     }
     // Room for the note and legend (top) and the scale bar (bottom).
     let (w_px, h_px) = area.dim_in_pixel();
-    let top = if annotate { 50 } else { 12 };
+    let top = sc.u(if annotate { 50 } else { 12 });
     let (w_px, h_px) = (
-        (w_px as f64 - 20.0).max(10.0),
-        (h_px as f64 - 30.0 - f64::from(top)).max(10.0),
+        (w_px as f64 - 2.0 * f64::from(sc.u(10))).max(10.0),
+        (h_px as f64 - f64::from(sc.u(30)) - f64::from(top)).max(10.0),
     );
     let pad = 0.04 * (x1 - x0).max(y1 - y0);
     let (mut x0, mut x1, mut y0, mut y1) = (x0 - pad, x1 + pad, y0 - pad, y1 + pad);
@@ -212,10 +213,10 @@ pub fn draw_with<DB: DrawingBackend>(
     y1 = cy + 0.5 * scale * h_px;
 
     let mut chart = ChartBuilder::on(area)
-        .margin_left(10)
-        .margin_right(10)
+        .margin_left(sc.u(10))
+        .margin_right(sc.u(10))
         .margin_top(top)
-        .margin_bottom(30)
+        .margin_bottom(sc.u(30))
         .build_cartesian_2d(x0..x1, y0..y1)?;
 
     // The unpowered actuator, for comparison.
@@ -229,7 +230,7 @@ pub fn draw_with<DB: DrawingBackend>(
             (0.0, -t0),
             (0.0, 0.0),
         ],
-        INK.mix(0.3).stroke_width(1),
+        INK.mix(0.3).stroke_width(sc.u(1)),
     )))?;
     // The clamp first: a coil that winds back over the base is drawn on top.
     chart.draw_series(std::iter::once(Rectangle::new(clamp, CLAMP.filled())))?;
@@ -242,15 +243,15 @@ pub fn draw_with<DB: DrawingBackend>(
         (0..=n)
             .map(|i| shape.point(shape.l_opp * i as f64 / n as f64, 0.0))
             .collect::<Vec<_>>(),
-        FILM.stroke_width(2),
+        FILM.stroke_width(sc.u(2)),
     )))?;
     let tip = shape.tip();
-    chart.draw_series(std::iter::once(Circle::new(tip, 5, INK.filled())))?;
+    chart.draw_series(std::iter::once(Circle::new(tip, sc.u(5), INK.filled())))?;
     let (tx, ty) = chart.backend_coord(&tip);
-    let font = (FONT, 13).into_font().color(&INK);
+    let font = (FONT, sc.font(13.0)).into_font().color(&INK);
     area.draw(&Text::new(
         "tip".to_string(),
-        (tx + 8, ty - 16),
+        (tx + sc.i(8), ty - sc.i(16)),
         font.clone(),
     ))?;
 
@@ -266,14 +267,14 @@ pub fn draw_with<DB: DrawingBackend>(
     };
     let (bx0, by) = chart.backend_coord(&(x1 - pad - bar, y0));
     let (bx1, _) = chart.backend_coord(&(x1 - pad, y0));
-    let by = by + 14;
+    let by = by + sc.i(14);
     area.draw(&PathElement::new(
         vec![(bx0, by), (bx1, by)],
-        INK.stroke_width(3),
+        INK.stroke_width(sc.u(3)),
     ))?;
     area.draw(&Text::new(
         format!("{bar} mm"),
-        (bx0, by - 18),
+        (bx0, by - sc.i(18)),
         font.clone(),
     ))?;
 
@@ -281,11 +282,18 @@ pub fn draw_with<DB: DrawingBackend>(
         return Ok(());
     }
     // Legend swatches and the note, top-left, at fixed offsets.
-    let mut x = 12;
+    let mut x = sc.i(12);
     for (c, label) in LAYERS {
-        area.draw(&Rectangle::new([(x, 8), (x + 14, 20)], c.filled()))?;
-        area.draw(&Text::new(label.to_string(), (x + 19, 7), font.clone()))?;
-        x += 30 + 7 * label.chars().count() as i32;
+        area.draw(&Rectangle::new(
+            [(x, sc.i(8)), (x + sc.i(14), sc.i(20))],
+            c.filled(),
+        ))?;
+        area.draw(&Text::new(
+            label.to_string(),
+            (x + sc.i(19), sc.i(7)),
+            font.clone(),
+        ))?;
+        x += sc.i(30 + 7 * label.chars().count() as i32);
     }
     let note = shape.note();
     // Split the note into lines of about 90 characters.
@@ -303,8 +311,8 @@ pub fn draw_with<DB: DrawingBackend>(
     for (i, l) in lines.iter().take(2).enumerate() {
         area.draw(&Text::new(
             l.clone(),
-            (12, 27 + 15 * i as i32),
-            (FONT, 12).into_font().color(&INK),
+            (sc.i(12), sc.i(27 + 15 * i as i32)),
+            (FONT, sc.font(12.0)).into_font().color(&INK),
         ))?;
     }
     Ok(())

@@ -12,7 +12,7 @@ use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 
 use super::palette::{BLUE, VERMILLION};
-use super::{nice_ceil, tick, DrawResult, FONT, GRID, INK};
+use super::{nice_ceil, tick, DrawResult, Scale, FONT, GRID, INK};
 use crate::model::{BranchEnd, Model};
 use crate::solver::Options;
 
@@ -186,12 +186,13 @@ type LogFrame<'a, DB> = ChartContext<'a, DB, Cartesian2d<LogCoord<f64>, LogCoord
 /// plotting area does not jump when the axes are switched.
 fn builder<'a, 'b, DB: DrawingBackend>(
     area: &'a DrawingArea<DB, Shift>,
+    sc: Scale,
 ) -> ChartBuilder<'a, 'b, DB> {
     let mut b = ChartBuilder::on(area);
-    b.margin_top(14)
-        .margin_right(18)
-        .x_label_area_size(40)
-        .y_label_area_size(58);
+    b.margin_top(sc.u(14))
+        .margin_right(sc.u(18))
+        .x_label_area_size(sc.u(40))
+        .y_label_area_size(sc.u(58));
     b
 }
 
@@ -200,16 +201,18 @@ fn builder<'a, 'b, DB: DrawingBackend>(
 fn frame<'a, DB: DrawingBackend>(
     area: &'a DrawingArea<DB, Shift>,
     curve: &ThetaCurve,
+    sc: Scale,
 ) -> Result<Frame<'a, DB>, DrawingAreaErrorKind<DB::ErrorType>> {
-    builder(area).build_cartesian_2d(0.0..curve.v_max_kv, 0.0..curve.theta_axis_max())
+    builder(area, sc).build_cartesian_2d(0.0..curve.v_max_kv, 0.0..curve.theta_axis_max())
 }
 
 /// The log–log chart's coordinate system on `area`.
 fn log_frame<'a, DB: DrawingBackend>(
     area: &'a DrawingArea<DB, Shift>,
     view: &LogView,
+    sc: Scale,
 ) -> Result<LogFrame<'a, DB>, DrawingAreaErrorKind<DB::ErrorType>> {
-    builder(area).build_cartesian_2d(
+    builder(area, sc).build_cartesian_2d(
         (view.v.0..view.v.1).log_scale(),
         (view.theta.0..view.theta.1).log_scale(),
     )
@@ -223,8 +226,15 @@ pub fn draw<DB: DrawingBackend>(
     current_v_kv: f64,
     current_theta_deg: Option<f64>,
 ) -> DrawResult<DB> {
-    draw_base(area, curve, axes)?;
-    draw_marker(area, curve, axes, current_v_kv, current_theta_deg)
+    draw_base(area, curve, axes, Scale::ONE)?;
+    draw_marker(
+        area,
+        curve,
+        axes,
+        Scale::ONE,
+        current_v_kv,
+        current_theta_deg,
+    )
 }
 
 /// The layer that depends only on the curve: axes, the branch, the fold
@@ -234,13 +244,14 @@ pub fn draw_base<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     curve: &ThetaCurve,
     axes: Axes,
+    sc: Scale,
 ) -> DrawResult<DB> {
     area.fill(&WHITE)?;
-    let label_style = (FONT, 13).into_font().color(&INK);
-    let desc_style = (FONT, 14).into_font().color(&INK);
+    let label_style = (FONT, sc.font(13.0)).into_font().color(&INK);
+    let desc_style = (FONT, sc.font(14.0)).into_font().color(&INK);
     match axes {
         Axes::Linear => {
-            let mut chart = frame(area, curve)?;
+            let mut chart = frame(area, curve, sc)?;
             chart
                 .configure_mesh()
                 .light_line_style(TRANSPARENT)
@@ -256,11 +267,11 @@ pub fn draw_base<DB: DrawingBackend>(
                 .y_desc("θ (deg)")
                 .draw()?;
             let y = (0.0, curve.theta_axis_max());
-            draw_branch(area, &mut chart, curve, curve.points.iter().copied(), y)
+            draw_branch(area, &mut chart, curve, curve.points.iter().copied(), y, sc)
         }
         Axes::LogLog => {
             let view = LogView::of(curve);
-            let mut chart = log_frame(area, &view)?;
+            let mut chart = log_frame(area, &view, sc)?;
             chart
                 .configure_mesh()
                 .light_line_style(TRANSPARENT)
@@ -275,15 +286,16 @@ pub fn draw_base<DB: DrawingBackend>(
                 .x_desc("V (kV, log)")
                 .y_desc("θ (deg, log)")
                 .draw()?;
-            let font = (FONT, 13).into_font().color(&INK);
+            let font = (FONT, sc.font(13.0)).into_font().color(&INK);
             let (left, top) = chart.backend_coord(&(view.v.0, view.theta.1));
+            let (left, top) = (left + sc.i(8), top + sc.i(6));
             match view.quadratic_reference() {
                 Some(line) => {
                     chart.draw_series(std::iter::once(DashedPathElement::new(
                         line.to_vec(),
-                        6,
-                        4,
-                        VERMILLION.stroke_width(2),
+                        sc.u(6),
+                        sc.u(4),
+                        VERMILLION.stroke_width(sc.u(2)),
                     )))?;
                     // "slope 2" just above the line's middle.
                     let mid = (
@@ -291,19 +303,23 @@ pub fn draw_base<DB: DrawingBackend>(
                         (line[0].1 * line[1].1).sqrt(),
                     );
                     let (mx, my) = chart.backend_coord(&mid);
-                    area.draw(&Text::new("slope 2", (mx - 62, my - 16), font.clone()))?;
-                    area.draw(&Text::new(QUADRATIC_CAPTION, (left + 8, top + 6), font))?;
+                    area.draw(&Text::new(
+                        "slope 2",
+                        (mx - sc.i(62), my - sc.i(16)),
+                        font.clone(),
+                    ))?;
+                    area.draw(&Text::new(QUADRATIC_CAPTION, (left, top), font))?;
                 }
                 None => {
                     area.draw(&Text::new(
                         "θ = 0 at every V: nothing to show on log axes",
-                        (left + 8, top + 6),
+                        (left, top),
                         font,
                     ))?;
                 }
             }
             let y = view.theta;
-            draw_branch(area, &mut chart, curve, view.points.into_iter(), y)
+            draw_branch(area, &mut chart, curve, view.points.into_iter(), y, sc)
         }
     }
 }
@@ -317,13 +333,14 @@ fn draw_branch<DB, X, Y>(
     curve: &ThetaCurve,
     points: impl Iterator<Item = (f64, f64)>,
     (y_lo, y_hi): (f64, f64),
+    sc: Scale,
 ) -> DrawResult<DB>
 where
     DB: DrawingBackend,
     X: Ranged<ValueType = f64>,
     Y: Ranged<ValueType = f64>,
 {
-    let font = (FONT, 13).into_font().color(&INK);
+    let font = (FONT, sc.font(13.0)).into_font().color(&INK);
     if let Some((v_end, theta_end)) = curve.end {
         // Past the end: no equilibrium. Shade it.
         chart.draw_series(std::iter::once(Rectangle::new(
@@ -335,26 +352,29 @@ where
             _ => format!("runaway {v_end:.2} kV"),
         };
         let (px, py) = chart.backend_coord(&(v_end, theta_end.clamp(y_lo, y_hi)));
-        let label_y = py.max(4) + 4;
-        area.draw(&Text::new(label, (px - 120, label_y), font.clone()))?;
+        let label_y = py.max(sc.i(4)) + sc.i(4);
+        area.draw(&Text::new(label, (px - sc.i(120), label_y), font.clone()))?;
         let (px, _) = chart.backend_coord(&(v_end, y_lo));
         let (pright, ptop) = chart.backend_coord(&(curve.v_max_kv, y_hi));
         // "no equilibrium" in the shaded band if it fits, else left of it
         // and below the pull-in label (the band is narrow on log axes).
         let text = "no equilibrium";
-        let text_w = 7 * text.chars().count() as i32;
-        let (x, y) = if pright - px >= text_w + 10 {
-            (px + 6, ptop + 6)
+        let text_w = sc.i(7 * text.chars().count() as i32);
+        let (x, y) = if pright - px >= text_w + sc.i(10) {
+            (px + sc.i(6), ptop + sc.i(6))
         } else {
-            (px - text_w - 6, (ptop + 6).max(label_y + 18))
+            (
+                px - text_w - sc.i(6),
+                (ptop + sc.i(6)).max(label_y + sc.i(18)),
+            )
         };
         area.draw(&Text::new(text.to_string(), (x, y), font.clone()))?;
     }
-    chart.draw_series(LineSeries::new(points, BLUE.stroke_width(2)))?;
+    chart.draw_series(LineSeries::new(points, BLUE.stroke_width(sc.u(2))))?;
     if let Some((v, t)) = curve.end {
         chart.draw_series(std::iter::once(Circle::new(
             (v, t.clamp(y_lo, y_hi)),
-            5,
+            sc.u(5),
             VERMILLION.filled(),
         )))?;
     }
@@ -405,6 +425,7 @@ pub fn marker_px(
     curve: &ThetaCurve,
     axes: Axes,
     size: (u32, u32),
+    sc: Scale,
     current_v_kv: f64,
     current_theta_deg: Option<f64>,
 ) -> Option<MarkerPx> {
@@ -415,13 +436,13 @@ pub fn marker_px(
     let (v, t) = (current_v_kv, current_theta_deg);
     Some(match axes {
         Axes::Linear => {
-            let chart = frame(&area, curve).ok()?;
+            let chart = frame(&area, curve, sc).ok()?;
             let y = (0.0, curve.theta_axis_max());
             marker_in(&chart, (0.0, curve.v_max_kv), y, v, t)
         }
         Axes::LogLog => {
             let view = LogView::of(curve);
-            let chart = log_frame(&area, &view).ok()?;
+            let chart = log_frame(&area, &view, sc).ok()?;
             marker_in(&chart, view.v, view.theta, v, t)
         }
     })
@@ -434,21 +455,22 @@ pub fn draw_marker<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     curve: &ThetaCurve,
     axes: Axes,
+    sc: Scale,
     current_v_kv: f64,
     current_theta_deg: Option<f64>,
 ) -> DrawResult<DB> {
     let (w, h) = area.dim_in_pixel();
-    let Some(m) = marker_px(curve, axes, (w, h), current_v_kv, current_theta_deg) else {
+    let Some(m) = marker_px(curve, axes, (w, h), sc, current_v_kv, current_theta_deg) else {
         return Ok(());
     };
     area.draw(&DashedPathElement::new(
         vec![(m.x, m.y_top), (m.x, m.y_bottom)],
-        5,
-        4,
-        INK.stroke_width(1),
+        sc.u(5),
+        sc.u(4),
+        INK.stroke_width(sc.u(1)),
     ))?;
     if let Some(r) = m.ring {
-        area.draw(&Circle::new(r, 6, INK.stroke_width(2)))?;
+        area.draw(&Circle::new(r, sc.u(6), INK.stroke_width(sc.u(2))))?;
     }
     Ok(())
 }
@@ -508,7 +530,7 @@ mod tests {
     #[test]
     fn marker_pixels_match_the_drawing() {
         let c = curve(25.0);
-        let m = marker_px(&c, Axes::Linear, (640, 360), 0.0, Some(0.0)).unwrap();
+        let m = marker_px(&c, Axes::Linear, (640, 360), Scale::ONE, 0.0, Some(0.0)).unwrap();
         // V = 0 is the left edge of the plotting area (58 px label area),
         // θ = 0 its bottom (40 px label area).
         assert_eq!(m.x, 58);
@@ -517,11 +539,11 @@ mod tests {
             m.y_top == 14 && m.y_bottom > 300 && m.y_bottom < 321,
             "{m:?}"
         );
-        let m5 = marker_px(&c, Axes::Linear, (640, 360), 5.0, None).unwrap();
+        let m5 = marker_px(&c, Axes::Linear, (640, 360), Scale::ONE, 5.0, None).unwrap();
         assert!(m5.x > m.x && m5.ring.is_none());
         // The drawn marker: the dashed line sits at the same x.
         let s = svg(640, 360, |a| {
-            draw_marker(a, &c, Axes::Linear, 5.0, None).unwrap()
+            draw_marker(a, &c, Axes::Linear, Scale::ONE, 5.0, None).unwrap()
         });
         assert!(
             s.contains(&format!("{},", m5.x)) || s.contains(&format!("x1=\"{}\"", m5.x)),
@@ -600,10 +622,10 @@ mod tests {
         }
         // The marker: V = 0 and θ = 0 sit at the axes' lower ends, not off
         // the chart.
-        let m = marker_px(&c, Axes::LogLog, (640, 360), 0.0, Some(0.0)).unwrap();
+        let m = marker_px(&c, Axes::LogLog, (640, 360), Scale::ONE, 0.0, Some(0.0)).unwrap();
         assert_eq!(m.x, 58);
         assert_eq!(m.ring, Some((58, m.y_bottom)));
-        let m5 = marker_px(&c, Axes::LogLog, (640, 360), 5.0, Some(41.3)).unwrap();
+        let m5 = marker_px(&c, Axes::LogLog, (640, 360), Scale::ONE, 5.0, Some(41.3)).unwrap();
         let (x, y) = m5.ring.unwrap();
         assert!(
             x > 58 && x < 622 && y > m5.y_top && y < m5.y_bottom,
@@ -622,5 +644,38 @@ mod tests {
         });
         assert!(s.contains("nothing to show on log axes"));
         assert!(!s.contains("NaN"));
+    }
+
+    #[test]
+    fn scale_two_draws_the_same_chart_at_twice_the_pixels() {
+        let c = curve(25.0);
+        let two = Scale(2.0);
+        for axes in [Axes::Linear, Axes::LogLog] {
+            let s = svg(1280, 720, |a| draw_base(a, &c, axes, two).unwrap());
+            // Fonts and the curve's line width double (the SVG backend
+            // writes a 13 px font as 10.48).
+            assert!(s.contains("font-size=\"20.9677"), "{axes:?}");
+            assert!(
+                s.contains("stroke=\"#0072B2\" stroke-width=\"4\""),
+                "{axes:?}"
+            );
+            // The marker lands where the 1× chart puts it, doubled (± the
+            // one-pixel rounding of each).
+            for (v, t) in [(0.0, Some(0.0)), (5.0, Some(41.3)), (22.0, None)] {
+                let m1 = marker_px(&c, axes, (640, 360), Scale::ONE, v, t).unwrap();
+                let m2 = marker_px(&c, axes, (1280, 720), two, v, t).unwrap();
+                let near = |a: i32, b: i32| (2 * a - b).abs() <= 2;
+                assert!(
+                    near(m1.x, m2.x) && near(m1.y_top, m2.y_top),
+                    "{m1:?} {m2:?}"
+                );
+                assert!(near(m1.y_bottom, m2.y_bottom), "{m1:?} {m2:?}");
+                match (m1.ring, m2.ring) {
+                    (Some(a), Some(b)) => assert!(near(a.0, b.0) && near(a.1, b.1)),
+                    (None, None) => {}
+                    other => panic!("{other:?}"),
+                }
+            }
+        }
     }
 }

@@ -13,33 +13,63 @@ use super::state::{Derived, Effects, ThetaLogLog, Viewport};
 use crate::model::Solution;
 use crate::plot;
 use crate::plot::theta_v::Axes;
+use crate::plot::Scale;
 
-/// Size of a canvas's CSS box, px, measured only when the viewport
-/// changes (measuring forces a layout, which is slow while dragging).
-fn canvas_size(node: NodeRef<Canvas>) -> ReadSignal<(u32, u32)> {
+/// A canvas's CSS box and the screen's density: the canvas holds
+/// css × scale device pixels and the chart is drawn at that scale, so it
+/// is sharp on a high-density screen.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Surface {
+    /// CSS box, px.
+    css: (u32, u32),
+    /// Device pixels per CSS pixel (`devicePixelRatio`).
+    scale: Scale,
+}
+
+impl Surface {
+    /// The backing store's size, device px.
+    fn device(&self) -> (u32, u32) {
+        self.scale.size(self.css)
+    }
+}
+
+/// A canvas's surface, measured only when the viewport changes (measuring
+/// forces a layout, which is slow while dragging). A zoom, which changes
+/// `devicePixelRatio`, fires a resize too.
+fn canvas_surface(node: NodeRef<Canvas>) -> ReadSignal<Surface> {
     let Viewport(viewport) = expect_context::<Viewport>();
-    let (size, set_size) = signal((0u32, 0u32));
+    let (surface, set_surface) = signal(Surface {
+        css: (0, 0),
+        scale: Scale::ONE,
+    });
     Effect::new(move |_| {
         viewport.track();
         if let Some(c) = node.get() {
-            let w = c.client_width().max(0) as u32;
-            let h = c.client_height().max(0) as u32;
-            if (w, h) != size.get_untracked() {
-                set_size.set((w, h));
+            let ratio = web_sys::window().map_or(1.0, |w| w.device_pixel_ratio());
+            let now = Surface {
+                css: (
+                    c.client_width().max(0) as u32,
+                    c.client_height().max(0) as u32,
+                ),
+                scale: Scale::from_ratio(ratio),
+            };
+            if now != surface.get_untracked() {
+                set_surface.set(now);
             }
         }
     });
-    size
+    surface
 }
 
-/// Paints with `f` on `canvas`, resized to `size` first if needed. Every
-/// chart paints its own opaque background.
+/// Paints with `f` on `canvas`, its backing store resized to the
+/// surface's device size first if needed. Every chart paints its own
+/// opaque background.
 fn paint(
     canvas: &HtmlCanvasElement,
-    size: (u32, u32),
+    surface: Surface,
     f: impl FnOnce(&DrawingArea<CanvasBackend, Shift>),
 ) {
-    let (w, h) = size;
+    let (w, h) = surface.device();
     if w == 0 || h == 0 {
         return;
     }
@@ -64,7 +94,7 @@ fn paint(
 pub fn ThetaVChart() -> impl IntoView {
     let d = expect_context::<Derived>();
     let base = NodeRef::<Canvas>::new();
-    let size = canvas_size(base);
+    let surface = canvas_surface(base);
     // The marker: current V and its θ (if any). A memo, so changes
     // elsewhere in the solution do not move it.
     let marker = Memo::new(move |_| {
@@ -77,26 +107,30 @@ pub fn ThetaVChart() -> impl IntoView {
         })
     });
     Effect::new(move |_| {
-        let size = size.get();
+        let surface = surface.get();
         let axes = d.axes.get();
         let Some(canvas) = base.get() else { return };
         d.curve.with(|c| {
             if let Some(c) = c {
-                paint(&canvas, size, |a| {
-                    let _ = plot::theta_v::draw_base(a, &c.value, axes);
+                paint(&canvas, surface, |a| {
+                    let _ = plot::theta_v::draw_base(a, &c.value, axes, surface.scale);
                 });
             }
         });
     });
+    // In device pixels, as the canvas: the overlay's viewBox is the
+    // backing store's size.
     let px = Memo::new(move |_| {
-        let size = size.get();
+        let s = surface.get();
         let axes = d.axes.get();
         let (v, theta) = marker.get()?;
         d.curve.with(|c| {
-            c.as_ref()
-                .and_then(|c| plot::theta_v::marker_px(&c.value, axes, size, v, theta))
+            c.as_ref().and_then(|c| {
+                plot::theta_v::marker_px(&c.value, axes, s.device(), s.scale, v, theta)
+            })
         })
     });
+    let sc = move || surface.get().scale;
     let ThetaLogLog(loglog) = expect_context::<ThetaLogLog>();
     let log_on = move || d.axes.get() == Axes::LogLog;
     let x = move || px.get().map_or(-100, |p| p.x).to_string();
@@ -137,7 +171,10 @@ pub fn ThetaVChart() -> impl IntoView {
                     class="overlay"
                     data-testid="chart-theta-v-marker"
                     aria-hidden="true"
-                    viewBox=move || format!("0 0 {} {}", size.get().0.max(1), size.get().1.max(1))
+                    viewBox=move || {
+                        let (w, h) = surface.get().device();
+                        format!("0 0 {} {}", w.max(1), h.max(1))
+                    }
                 >
                     <line
                         x1=x
@@ -145,16 +182,16 @@ pub fn ThetaVChart() -> impl IntoView {
                         y1=move || px.get().map_or(0, |p| p.y_top).to_string()
                         y2=move || px.get().map_or(0, |p| p.y_bottom).to_string()
                         stroke="#22222a"
-                        stroke-width="1"
-                        stroke-dasharray="5 4"
+                        stroke-width=move || sc().u(1).to_string()
+                        stroke-dasharray=move || format!("{} {}", sc().u(5), sc().u(4))
                     ></line>
                     <circle
                         cx=move || ring().map_or(-100, |r| r.0).to_string()
                         cy=move || ring().map_or(-100, |r| r.1).to_string()
-                        r="6"
+                        r=move || sc().u(6).to_string()
                         fill="none"
                         stroke="#22222a"
-                        stroke-width="2"
+                        stroke-width=move || sc().u(2).to_string()
                     ></circle>
                 </svg>
             </div>
@@ -171,14 +208,14 @@ pub fn ThetaVChart() -> impl IntoView {
 pub fn EnergyChart() -> impl IntoView {
     let d = expect_context::<Derived>();
     let node = NodeRef::<Canvas>::new();
-    let size = canvas_size(node);
+    let surface = canvas_surface(node);
     Effect::new(move |_| {
-        let size = size.get();
+        let surface = surface.get();
         let Some(canvas) = node.get() else { return };
         d.energy.with(|e| {
             if let Some(e) = e {
-                paint(&canvas, size, |a| {
-                    let _ = plot::energy::draw_with(a, &e.value, false);
+                paint(&canvas, surface, |a| {
+                    let _ = plot::energy::draw_with(a, &e.value, false, surface.scale);
                 });
             }
         });
@@ -202,14 +239,14 @@ pub fn EnergyChart() -> impl IntoView {
 pub fn ShapeChart() -> impl IntoView {
     let d = expect_context::<Derived>();
     let node = NodeRef::<Canvas>::new();
-    let size = canvas_size(node);
+    let surface = canvas_surface(node);
     Effect::new(move |_| {
-        let size = size.get();
+        let surface = surface.get();
         let Some(canvas) = node.get() else { return };
         d.shape.with(|s| {
             if let Some(s) = s {
-                paint(&canvas, size, |a| {
-                    let _ = plot::shape::draw_with(a, s, false);
+                paint(&canvas, surface, |a| {
+                    let _ = plot::shape::draw_with(a, s, false, surface.scale);
                 });
             }
         });

@@ -226,3 +226,37 @@ test('a design nothing restores says so', async () => {
   await app.type('V_max', '0.5');
   assert.equal(await app.byId('param-V_max').getAttribute('aria-invalid'), 'true');
 });
+
+test('on a 2× screen the charts are drawn at device resolution', async () => {
+  const hi = await launch({ deviceScaleFactor: 2 });
+  try {
+    const page = new Designer(await hi.context.newPage());
+    await page.open(server.url);
+    const dims = await page.page.evaluate(() =>
+      ['chart-theta-v', 'chart-energy', 'chart-shape'].map((id) => {
+        const c = document.querySelector(`[data-testid="${id}"]`);
+        return { id, w: c.width, h: c.height, cw: c.clientWidth, ch: c.clientHeight };
+      }),
+    );
+    assert.equal(await page.page.evaluate(() => devicePixelRatio), 2);
+    for (const d of dims) {
+      assert.ok(d.cw > 100, d.id);
+      assert.equal(d.w, 2 * d.cw, `${d.id} backing width`);
+      assert.equal(d.h, 2 * d.ch, `${d.id} backing height`);
+    }
+    // The marker overlay uses the canvas's device pixels, its strokes scaled.
+    const overlay = page.byId('chart-theta-v-marker');
+    assert.equal(await overlay.getAttribute('viewBox'), `0 0 ${dims[0].w} ${dims[0].h}`);
+    assert.equal(await overlay.locator('circle').getAttribute('r'), '12');
+    const before = await page.pixels('chart-theta-v');
+    await page.byId('theta-v-loglog').check();
+    await page.settle();
+    assert.notEqual(await page.pixels('chart-theta-v'), before);
+    await page.slide('V', 8);
+    assert.notEqual(await page.text('theta-deg'), '41.33°');
+    assert.deepEqual(page.errors, []);
+    await page.page.close();
+  } finally {
+    await hi.close();
+  }
+});

@@ -53,13 +53,14 @@ export const CHROMIUM_ARGS = [
 ];
 
 /** Starts chromium with a throw-away profile. Resolves to { context, close }. */
-export async function launch({ width = 1280, height = 900 } = {}) {
+export async function launch({ width = 1280, height = 900, deviceScaleFactor = 1 } = {}) {
   const dir = await mkdtemp(join(tmpdir(), 'dea-e2e-'));
   const context = await chromium.launchPersistentContext(dir, {
     executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
     headless: true,
     args: CHROMIUM_ARGS,
     viewport: { width, height },
+    deviceScaleFactor,
   });
   return {
     context,
