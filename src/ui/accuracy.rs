@@ -191,11 +191,30 @@ pub fn AccuracyPanel() -> impl IntoView {
             None => "—".to_string(),
         })
     });
-    let energy_cost = Signal::derive(move || {
-        derived.energy.with(|e| match e {
-            Some(e) => format!("{} per V change", ms(e.ms)),
-            None => "—".to_string(),
-        })
+    // The energy curves are recomputed on every V change: their time is
+    // shown once the input pauses, as rewriting the text on every drag
+    // step cost ~1 ms per input (measured with tests/e2e/latency.mjs).
+    let energy_ms = RwSignal::new(None::<f64>);
+    let energy_pending = StoredValue::new(None::<TimeoutHandle>);
+    Effect::new(move |_| {
+        let t = derived.energy.with(|e| e.as_ref().map(|e| e.ms));
+        if let Some(h) = energy_pending.get_value() {
+            h.clear();
+        }
+        let h = set_timeout_with_handle(
+            move || {
+                if energy_ms.get_untracked() != t {
+                    energy_ms.set(t);
+                }
+            },
+            Duration::from_millis(150),
+        )
+        .ok();
+        energy_pending.set_value(h);
+    });
+    let energy_cost = Signal::derive(move || match energy_ms.get() {
+        Some(t) => format!("{} per V change", ms(t)),
+        None => "—".to_string(),
     });
     let exponent = move || opts.with(|o| o.tol.log10().round() as i32);
     let on_tol = move |ev: leptos::ev::Event| {

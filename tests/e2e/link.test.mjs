@@ -132,7 +132,10 @@ test('resolution fields: npts and nth apply, show their cost, and flag bad value
   assert.equal(await app.byId('param-npts').inputValue(), '301');
   assert.equal(await app.byId('param-nth').inputValue(), '401');
   assert.match(await app.text('sweep-time'), /^\d+ points, \d+ evaluations, (< 0\.1|[\d.]+) ms$/);
-  assert.match(await app.text('energy-time'), /^(< 0\.1|[\d.]+) ms per V change$/);
+  // The energy time is shown once input pauses (150 ms).
+  await app.page.waitForFunction(() =>
+    /^(< 0\.1|[\d.]+) ms per V change$/.test(document.querySelector('[data-testid="energy-time"]').textContent.trim()),
+  );
   const before = await app.text('sweep-time');
 
   await app.type('npts', '40');
