@@ -1,5 +1,6 @@
-// Saves screenshots of the default page and of a high-voltage state
-// (V = 18 kV, the film coils about three turns) under docs/.
+// Saves screenshots of the default page, of the θ–V chart on log–log axes,
+// and of a high-voltage state (V = 18 kV, the film coils about three
+// turns) under docs/.
 // Run after a build: node tests/e2e/screenshots.mjs
 import { mkdir } from 'node:fs/promises';
 import { join, resolve } from 'node:path';
@@ -16,6 +17,12 @@ try {
   await app.open(server.url);
   await app.page.screenshot({ path: join(DOCS, 'screenshot-default.png') });
   await app.page.screenshot({ path: join(DOCS, 'screenshot-default-full.png'), fullPage: true });
+  // The θ–V chart on log–log axes, with the slope-2 reference line.
+  await app.byId('theta-v-loglog').check();
+  await app.settle();
+  await app.page.locator('figure.chart', { has: app.byId('chart-theta-v') }).screenshot({ path: join(DOCS, 'screenshot-loglog.png') });
+  await app.byId('theta-v-loglog').uncheck();
+  await app.settle();
   await app.type('V', '18');
   await app.page.screenshot({ path: join(DOCS, 'screenshot-high-v.png') });
   // A tablet in portrait: one column.
