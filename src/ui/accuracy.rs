@@ -6,6 +6,7 @@ use std::time::Duration;
 
 use leptos::prelude::*;
 
+use super::controls::FieldError;
 use super::state::{now_ms, Accuracy, Derived, EnergyPoints, SweepPoints};
 use crate::model::{Model, Solution};
 use crate::plot::format::{sig, tol as fmt_tol};
@@ -147,15 +148,7 @@ fn ResolutionField(
                     {move || cost.get()}
                 </output>
             </div>
-            <p
-                class="error"
-                id=err_id
-                data-testid=format!("error-{key}")
-                aria-live="polite"
-                hidden=move || !invalid()
-            >
-                {move || error.get().unwrap_or_default()}
-            </p>
+            <FieldError key=key.to_string() error=error />
         </div>
     }
 }

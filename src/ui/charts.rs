@@ -86,6 +86,26 @@ fn paint(
     }
 }
 
+/// Keeps the canvas at `node` painted with `draw` over the value of
+/// `data`: repainted when the data changes or the canvas changes size or
+/// pixel density, and only then.
+fn keep_painted<T: Send + Sync + 'static>(
+    node: NodeRef<Canvas>,
+    data: Memo<Option<T>>,
+    draw: impl Fn(&DrawingArea<CanvasBackend, Shift>, &T, Scale) + 'static,
+) {
+    let surface = canvas_surface(node);
+    Effect::new(move |_| {
+        let surface = surface.get();
+        let Some(canvas) = node.get() else { return };
+        data.with(|v| {
+            if let Some(v) = v {
+                paint(&canvas, surface, |a| draw(a, v, surface.scale));
+            }
+        });
+    });
+}
+
 /// θ against V, from 0 to V_max, with the fold and the current V. The
 /// curve is a canvas redrawn only when the curve changes; the marker is an
 /// SVG overlay placed with the chart's own pixel mapping, so dragging V
@@ -208,17 +228,8 @@ pub fn ThetaVChart() -> impl IntoView {
 pub fn EnergyChart() -> impl IntoView {
     let d = expect_context::<Derived>();
     let node = NodeRef::<Canvas>::new();
-    let surface = canvas_surface(node);
-    Effect::new(move |_| {
-        let surface = surface.get();
-        let Some(canvas) = node.get() else { return };
-        d.energy.with(|e| {
-            if let Some(e) = e {
-                paint(&canvas, surface, |a| {
-                    let _ = plot::energy::draw_with(a, &e.value, false, surface.scale);
-                });
-            }
-        });
+    keep_painted(node, d.energy, |a, e, scale| {
+        let _ = plot::energy::draw_with(a, &e.value, false, scale);
     });
     view! {
         <figure class="chart">
@@ -239,17 +250,8 @@ pub fn EnergyChart() -> impl IntoView {
 pub fn ShapeChart() -> impl IntoView {
     let d = expect_context::<Derived>();
     let node = NodeRef::<Canvas>::new();
-    let surface = canvas_surface(node);
-    Effect::new(move |_| {
-        let surface = surface.get();
-        let Some(canvas) = node.get() else { return };
-        d.shape.with(|s| {
-            if let Some(s) = s {
-                paint(&canvas, surface, |a| {
-                    let _ = plot::shape::draw_with(a, s, false, surface.scale);
-                });
-            }
-        });
+    keep_painted(node, d.shape, |a, s, scale| {
+        let _ = plot::shape::draw_with(a, s, false, scale);
     });
     let caption = move || {
         let past = d

@@ -105,22 +105,37 @@ pub fn ParamField(
                     data-testid=format!("param-{}", spec.key)
                     aria-label=label
                     aria-invalid=move || if invalid() { "true" } else { "false" }
-                    aria-describedby=err_id.clone()
+                    aria-describedby=err_id
                     prop:value=move || text.get()
                     on:input=on_text
                     on:keydown=on_key
                 />
             </div>
-            <p
-                class="error"
-                id=err_id
-                data-testid=format!("error-{}", spec.key)
-                aria-live="polite"
-                hidden=move || !invalid()
-            >
-                {move || error.get().unwrap_or_default()}
-            </p>
+            <FieldError key=spec.key.to_string() error=error />
         </div>
+    }
+}
+
+/// The message under a field whose text was rejected: `id="err-KEY"` (the
+/// field's `aria-describedby` points here), `data-testid="error-KEY"`,
+/// hidden while the text is valid.
+#[component]
+pub fn FieldError(
+    /// The field's key.
+    key: String,
+    /// The rejection message, None while the text is valid.
+    error: RwSignal<Option<String>>,
+) -> impl IntoView {
+    view! {
+        <p
+            class="error"
+            id=format!("err-{key}")
+            data-testid=format!("error-{key}")
+            aria-live="polite"
+            hidden=move || error.with(Option::is_none)
+        >
+            {move || error.get().unwrap_or_default()}
+        </p>
     }
 }
 
@@ -237,9 +252,7 @@ pub fn VMaxField() -> impl IntoView {
                     on:input=on_input
                 />
             </div>
-            <p class="error" id="err-V_max" aria-live="polite" hidden=move || !invalid()>
-                {move || error.get().unwrap_or_default()}
-            </p>
+            <FieldError key="V_max".to_string() error=error />
         </div>
     }
 }
