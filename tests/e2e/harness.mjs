@@ -159,3 +159,48 @@ export class Designer {
     return this.page.evaluate(() => document.body.innerText);
   }
 }
+
+/**
+ * The usual lifecycle of a browser-test file, installed on node:test's
+ * hooks: one server and one browser for the file, and after each test
+ * every page it opened is closed and checked for page/console errors and
+ * for NaN, inf or Infinity in its text. Returns `open(query, viewport)`,
+ * which opens the designer at `query` (any state, a link may be past
+ * pull-in) in a fresh page, optionally at a viewport size, with
+ * `{ init }` run before any page script (page.addInitScript); and
+ * `open.base()`, the served app's address.
+ */
+export function pageSuite({ before, after, afterEach, assert }) {
+  let server;
+  let browser;
+  let pages = [];
+  before(async () => {
+    server = await serve();
+    browser = await launch();
+  });
+  after(async () => {
+    await browser?.close();
+    await server?.close();
+  });
+  afterEach(async () => {
+    for (const app of pages) {
+      const text = await app.bodyText();
+      await app.page.close();
+      assert.deepEqual(app.errors, [], 'no page or console errors');
+      assert.ok(!/NaN|Infinity|\binf\b/.test(text), 'no NaN, inf or Infinity on the page');
+    }
+    pages = [];
+  });
+  async function open(query = '', viewport, { init } = {}) {
+    const page = await browser.context.newPage();
+    if (init) await page.addInitScript(init);
+    const app = new Designer(page);
+    if (viewport) await app.page.setViewportSize(viewport);
+    pages.push(app);
+    await app.open(server.url + query, { anyState: true });
+    return app;
+  }
+  /** The served app's base address (ends in '/'). */
+  open.base = () => server.url;
+  return open;
+}

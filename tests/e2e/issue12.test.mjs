@@ -4,39 +4,9 @@
 import { test, before, after, afterEach } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFile } from 'node:fs/promises';
-import { serve, launch, Designer } from './harness.mjs';
+import { pageSuite } from './harness.mjs';
 
-let server;
-let browser;
-let pages = [];
-
-before(async () => {
-  server = await serve();
-  browser = await launch();
-});
-
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
-
-afterEach(async () => {
-  for (const app of pages) {
-    const text = await app.bodyText();
-    await app.page.close();
-    assert.deepEqual(app.errors, [], 'no page or console errors');
-    assert.ok(!/NaN|Infinity|\binf\b/.test(text), 'no NaN, inf or Infinity on the page');
-  }
-  pages = [];
-});
-
-async function open(query = '', viewport) {
-  const app = new Designer(await browser.context.newPage());
-  if (viewport) await app.page.setViewportSize(viewport);
-  pages.push(app);
-  await app.open(server.url + query, { anyState: true });
-  return app;
-}
+const open = pageSuite({ before, after, afterEach, assert });
 
 async function download(app, testid) {
   const [dl] = await Promise.all([app.page.waitForEvent('download'), app.byId(testid).click()]);
@@ -160,11 +130,10 @@ test('defect 5: one formatter for every number, subnormals included; short links
 });
 
 test('defect 6: the Share fallback link follows the state', async () => {
-  const page = await browser.context.newPage();
-  await page.addInitScript(() => Object.defineProperty(navigator, 'clipboard', { value: undefined }));
-  const app = new Designer(page);
-  pages.push(app);
-  await app.open(`${server.url}?V=7.5`);
+  const app = await open('?V=7.5', undefined, {
+    init: () => Object.defineProperty(navigator, 'clipboard', { value: undefined }),
+  });
+  const server = { url: open.base() };
   await app.byId('share').click();
   await app.settle();
   assert.equal(await app.byId('share-link').inputValue(), `${server.url}?ver=1&V=7.5`);

@@ -11,41 +11,12 @@ import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { serve, launch, Designer } from './harness.mjs';
+import { pageSuite } from './harness.mjs';
 
 const ROOT = fileURLToPath(new URL('../..', import.meta.url));
 const DEA = process.env.DEA_BIN ?? join(ROOT, 'target', 'release', 'dea');
 
-let server;
-let browser;
-let pages = [];
-
-before(async () => {
-  server = await serve();
-  browser = await launch();
-});
-
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
-
-afterEach(async () => {
-  for (const app of pages) {
-    const text = await app.bodyText();
-    await app.page.close();
-    assert.deepEqual(app.errors, [], 'no page or console errors');
-    assert.ok(!/NaN|Infinity|\binf\b/.test(text), 'no NaN, inf or Infinity on the page');
-  }
-  pages = [];
-});
-
-async function open(query = '') {
-  const app = new Designer(await browser.context.newPage());
-  pages.push(app);
-  await app.open(server.url + query, { anyState: true });
-  return app;
-}
+const open = pageSuite({ before, after, afterEach, assert });
 
 async function visible(app, id) {
   const el = app.byId(id);

@@ -5,38 +5,9 @@
 // sweep (data-sweeps). Any page error or console error fails a test.
 import { test, before, after, afterEach } from 'node:test';
 import assert from 'node:assert/strict';
-import { serve, launch, Designer } from './harness.mjs';
+import { pageSuite } from './harness.mjs';
 
-let server;
-let browser;
-let pages = [];
-
-before(async () => {
-  server = await serve();
-  browser = await launch();
-});
-
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
-
-afterEach(async () => {
-  for (const app of pages) {
-    const text = await app.bodyText();
-    await app.page.close();
-    assert.deepEqual(app.errors, [], 'no page or console errors');
-    assert.ok(!/NaN|Infinity|\binf\b/.test(text), 'no NaN, inf or Infinity on the page');
-  }
-  pages = [];
-});
-
-async function open(query = '') {
-  const app = new Designer(await browser.context.newPage());
-  pages.push(app);
-  await app.open(server.url + query, { anyState: true });
-  return app;
-}
+const open = pageSuite({ before, after, afterEach, assert });
 
 const LIMIT_IDS = ['v-breakdown', 'pull-in', 'release', 'limit'];
 
@@ -164,7 +135,7 @@ test('the link round-trips the scene and its settings', async () => {
   const vb2 = await value(app, 'v-breakdown');
   const summary = await app.text('limit-summary');
 
-  const again = await open(url.slice(server.url.length));
+  const again = await open(url.slice(open.base().length));
   assert.equal(await again.byId('scene').inputValue(), 'limits');
   assert.equal(await again.byId('param-E_b').inputValue(), '25');
   assert.equal(await again.byId('param-E_b_exp').inputValue(), '0.5');
