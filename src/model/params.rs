@@ -337,44 +337,12 @@ pub fn fmt_num(v: f64) -> String {
     }
 }
 
-/// A parameter stored in a [`Params`] field:
-/// `field_spec!(key, field, label, unit, Group, min, min_exclusive, max,
-/// slider_min, slider_max, step)`; its default is the field's value in
-/// [`TABLE2`].
-macro_rules! field_spec {
-    ($key:literal, $field:ident, $label:literal, $unit:literal, $group:ident,
-     $min:expr, $excl:expr, $max:expr, $smin:expr, $smax:expr, $step:expr) => {
-        $crate::model::params::ParamSpec {
-            key: $key,
-            label: $label,
-            unit: $unit,
-            group: $crate::model::params::Group::$group,
-            min: $min,
-            min_exclusive: $excl,
-            max: $max,
-            slider_min: $smin,
-            slider_max: $smax,
-            step: $step,
-            // A field's default is its value in TABLE2 (read at run time:
-            // TABLE2 itself is built from these specs' slot defaults).
-            default: f64::NAN,
-            access: $crate::model::params::Access::Field {
-                get: |p| p.$field,
-                set: |p, v| p.$field = v,
-            },
-            owner: None,
-            when: None,
-        }
-    };
-}
-pub(crate) use field_spec;
-
-/// An effect's own setting, its k-th:
-/// `slot_spec!(k, key, label, unit, Group, min, min_exclusive, max,
-/// slider_min, slider_max, step, default)`.
-macro_rules! slot_spec {
-    ($k:expr, $key:literal, $label:literal, $unit:literal, $group:ident,
-     $min:expr, $excl:expr, $max:expr, $smin:expr, $smax:expr, $step:expr, $default:expr) => {
+/// The one [`ParamSpec`] constructor behind [`field_spec!`] and
+/// [`slot_spec!`], which differ only in where the value lives (`access`)
+/// and where its default comes from.
+macro_rules! param_spec {
+    ($key:literal, $label:literal, $unit:literal, $group:ident, $min:expr, $excl:expr,
+     $max:expr, $smin:expr, $smax:expr, $step:expr, $default:expr, $access:expr) => {
         $crate::model::params::ParamSpec {
             key: $key,
             label: $label,
@@ -387,10 +355,63 @@ macro_rules! slot_spec {
             slider_max: $smax,
             step: $step,
             default: $default,
-            access: $crate::model::params::Access::Slot($k),
+            access: $access,
             owner: None,
             when: None,
         }
+    };
+}
+pub(crate) use param_spec;
+
+/// A parameter stored in a [`Params`] field:
+/// `field_spec!(key, field, label, unit, Group, min, min_exclusive, max,
+/// slider_min, slider_max, step)`; its default is the field's value in
+/// [`TABLE2`] (read at run time: TABLE2 itself is built from these specs'
+/// slot defaults, so the spec's own default is NaN).
+macro_rules! field_spec {
+    ($key:literal, $field:ident, $label:literal, $unit:literal, $group:ident,
+     $min:expr, $excl:expr, $max:expr, $smin:expr, $smax:expr, $step:expr) => {
+        $crate::model::params::param_spec!(
+            $key,
+            $label,
+            $unit,
+            $group,
+            $min,
+            $excl,
+            $max,
+            $smin,
+            $smax,
+            $step,
+            f64::NAN,
+            $crate::model::params::Access::Field {
+                get: |p| p.$field,
+                set: |p, v| p.$field = v,
+            }
+        )
+    };
+}
+pub(crate) use field_spec;
+
+/// An effect's own setting, its k-th:
+/// `slot_spec!(k, key, label, unit, Group, min, min_exclusive, max,
+/// slider_min, slider_max, step, default)`.
+macro_rules! slot_spec {
+    ($k:expr, $key:literal, $label:literal, $unit:literal, $group:ident,
+     $min:expr, $excl:expr, $max:expr, $smin:expr, $smax:expr, $step:expr, $default:expr) => {
+        $crate::model::params::param_spec!(
+            $key,
+            $label,
+            $unit,
+            $group,
+            $min,
+            $excl,
+            $max,
+            $smin,
+            $smax,
+            $step,
+            $default,
+            $crate::model::params::Access::Slot($k)
+        )
     };
 }
 pub(crate) use slot_spec;
