@@ -4,32 +4,13 @@
 // Run from the repo root with tests/e2e/run.sh (builds dist/ first).
 import { test, before, after, beforeEach, afterEach } from 'node:test';
 import assert from 'node:assert/strict';
-import { serve, launch, Designer } from './harness.mjs';
+import { pageSuite } from './harness.mjs';
 
-let server;
-let browser;
+const open = pageSuite({ before, after, afterEach, assert });
 let app;
 
-before(async () => {
-  server = await serve();
-  browser = await launch();
-});
-
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
-
 beforeEach(async () => {
-  app = new Designer(await browser.context.newPage());
-  await app.open(server.url);
-});
-
-afterEach(async () => {
-  const text = await app.bodyText();
-  await app.page.close();
-  assert.deepEqual(app.errors, [], 'no page or console errors');
-  assert.ok(!/NaN|Infinity/.test(text), 'no NaN or Infinity on the page');
+  app = await open();
 });
 
 const panel = () => app.byId('accuracy-details');

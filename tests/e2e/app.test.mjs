@@ -2,32 +2,13 @@
 // Run from the repo root with tests/e2e/run.sh (builds dist/ first).
 import { test, before, after, beforeEach, afterEach } from 'node:test';
 import assert from 'node:assert/strict';
-import { serve, launch, Designer } from './harness.mjs';
+import { pageSuite, launch, Designer } from './harness.mjs';
 
-let server;
-let browser;
+const open = pageSuite({ before, after, afterEach, assert });
 let app;
 
-before(async () => {
-  server = await serve();
-  browser = await launch();
-});
-
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
-
 beforeEach(async () => {
-  app = new Designer(await browser.context.newPage());
-  await app.open(server.url);
-});
-
-afterEach(async () => {
-  const text = await app.bodyText();
-  await app.page.close();
-  assert.deepEqual(app.errors, [], 'no page or console errors');
-  assert.ok(!/NaN|Infinity/.test(text), 'no NaN or Infinity on the page');
+  app = await open();
 });
 
 // Table 2 values as the number fields show them.
@@ -231,7 +212,7 @@ test('on a 2× screen the charts are drawn at device resolution', async () => {
   const hi = await launch({ deviceScaleFactor: 2 });
   try {
     const page = new Designer(await hi.context.newPage());
-    await page.open(server.url);
+    await page.open(open.base());
     const dims = await page.page.evaluate(() =>
       ['chart-theta-v', 'chart-energy', 'chart-shape'].map((id) => {
         const c = document.querySelector(`[data-testid="${id}"]`);
