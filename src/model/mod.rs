@@ -7,6 +7,7 @@
 //! load the model is solved at, never part of it. Knows nothing of any UI.
 
 pub mod accuracy;
+pub mod boundary;
 pub mod dd;
 pub mod effects;
 pub mod energy;
@@ -18,6 +19,7 @@ pub mod limits;
 pub mod map;
 pub mod materials;
 pub mod optimize;
+pub mod param_sweep;
 pub mod params;
 pub mod reference;
 pub mod scene;
