@@ -130,7 +130,9 @@ fn sweep_csv() {
 }
 
 /// The SI scene reproduces, bit for bit, what `dea` printed before effects
-/// became self-describing (tests/golden, written by commit 284d434).
+/// became self-describing (tests/golden, written by commit 284d434):
+/// every solve, and every sweep row except where the grid itself was
+/// mended on purpose (issue 12, defect 11; see [`assert_sweep_as_golden`]).
 #[test]
 fn si_scene_is_bit_identical_to_the_golden_outputs() {
     let golden = include_str!("golden/si_solve.jsonl");
@@ -152,12 +154,16 @@ fn si_scene_is_bit_identical_to_the_golden_outputs() {
         n += 1;
     }
     assert_eq!(n, 30);
-    for (args, file) in [
+    // (args, golden, V_i·100 = first + step·i, rows whose V moved)
+    for (args, file, first, step, moved) in [
         (
             [
                 "sweep", "ver=1", "--from", "0", "--to", "25", "--steps", "101",
             ],
             include_str!("golden/si_sweep_default.csv"),
+            0,
+            25,
+            8,
         ),
         (
             [
@@ -171,11 +177,92 @@ fn si_scene_is_bit_identical_to_the_golden_outputs() {
                 "61",
             ],
             include_str!("golden/si_sweep_opp_down.csv"),
+            3000,
+            -50,
+            1,
         ),
     ] {
         let out = dea(&args);
-        assert_eq!(String::from_utf8(out.stdout).unwrap(), file, "{args:?}");
+        let now = String::from_utf8(out.stdout).unwrap();
+        let v_text = |i: usize| hundredths(first + step * i as i64);
+        assert_eq!(
+            assert_sweep_as_golden(&now, file, v_text),
+            moved,
+            "{args:?}"
+        );
     }
+}
+
+/// `n`/100 written from the integers: what a grid voltage must print as.
+fn hundredths(n: i64) -> String {
+    let s = format!("{}.{:02}", n / 100, n % 100);
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
+/// A sweep against its golden file (made by commit 284d434 on the old
+/// grid `from + (to − from)·(i/n)`, which put V one or two ulps off the
+/// decimal in some rows: 1.7500000000000002, 14.499999999999998). The
+/// grid is now the double nearest each decimal (issue 12, defect 11), so:
+///
+/// * every V prints as its exact decimal, `v_text(i)`;
+/// * a row whose V and whose predecessor's V are unchanged is bit for bit
+///   the golden row (continuation starts each point from the one before;
+///   a start that moved by an ulp is wiped out by Newton's quadratic
+///   convergence, which this pins);
+/// * a row whose V moved, or that follows one (its warm start moved), has
+///   the golden status, and θ within |dθ/dV|·|ΔV| + 1e-10·|θ|: ΔV is the
+///   V's own move (0 for a follower), dθ/dV twice the larger of the
+///   golden's one-sided slopes on either side (θ(V) is smooth and
+///   monotone away from the fold, so that bounds the local slope), and
+///   1e-10·|θ| the solver tolerance: both θ are roots with |dU/dθ| ≤
+///   tol·scale (tol = 1e-12) on a bracket where dU/dθ is monotone, so they
+///   differ by ≲ 2·tol·scale/U″ ~ 1e-12 relative, with room for the
+///   conditioning near the fold (as in src/model/stream.rs's tests).
+///
+/// The golden files are kept as 284d434 wrote them (no regeneration: the
+/// rule above checks them as they are). Returns how many rows' V moved.
+fn assert_sweep_as_golden(now: &str, golden: &str, v_text: impl Fn(usize) -> String) -> usize {
+    let now: Vec<&str> = now.lines().collect();
+    let gold: Vec<&str> = golden.lines().collect();
+    assert_eq!(now.len(), gold.len());
+    assert_eq!(now[0], gold[0], "header");
+    let cols = |l: &str| l.split(',').map(str::to_string).collect::<Vec<_>>();
+    let (now, gold): (Vec<_>, Vec<_>) = (
+        now[1..].iter().map(|l| cols(l)).collect(),
+        gold[1..].iter().map(|l| cols(l)).collect(),
+    );
+    let num = |r: &Vec<String>, c: usize| r[c].parse::<f64>().unwrap();
+    let mut moved = 0;
+    for (i, (n, g)) in now.iter().zip(&gold).enumerate() {
+        assert_eq!(n[0], v_text(i), "row {i}: V printed with rounding noise");
+        let same_v = |j: usize| now[j][0] == gold[j][0];
+        moved += usize::from(!same_v(i));
+        if same_v(i) && (i == 0 || same_v(i - 1)) {
+            assert_eq!(n, g, "row {i}: not bit for bit the golden row");
+            continue;
+        }
+        let status = n.len() - 1;
+        assert_eq!(n[status], g[status], "row {i}");
+        if g[status] != "ok" {
+            continue;
+        }
+        let (v, t) = (num(g, 0), num(g, 1));
+        let slope = |j: usize| (num(&gold[j], 1) - t).abs() / (num(&gold[j], 0) - v).abs();
+        let mut dtdv = 0f64;
+        for j in [i.wrapping_sub(1), i + 1] {
+            if j < gold.len() && gold[j][status] == "ok" {
+                dtdv = dtdv.max(2.0 * slope(j));
+            }
+        }
+        let tol = dtdv * (num(n, 0) - v).abs() + 1e-10 * t.abs();
+        let err = (num(n, 1) - t).abs();
+        assert!(
+            err <= tol,
+            "row {i}: θ {} vs golden {t}: {err:e} > {tol:e}",
+            n[1]
+        );
+    }
+    moved
 }
 
 #[test]

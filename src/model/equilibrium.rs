@@ -652,14 +652,16 @@ impl Model {
             let v = out.end.v_kv() * 1e3;
             v * v
         };
+        let grid = super::stream::Grid {
+            from_kv,
+            to_kv,
+            steps,
+        };
         // Previous equilibrium: θ, s, dθ/ds.
         let mut prev: Option<(f64, f64, f64)> = None;
         for i in 0..steps {
-            let v_kv = if steps == 1 {
-                from_kv
-            } else {
-                from_kv + (to_kv - from_kv) * (i as f64 / (steps - 1) as f64)
-            };
+            // The grid of `dea sweep` and the page: exact decimals.
+            let v_kv = grid.voltage(i);
             let v = v_kv * 1e3;
             let s = v * v;
             let (sol, slope) = if s == 0.0 || !has_load {

@@ -25,15 +25,153 @@ pub struct Grid {
 }
 
 impl Grid {
-    /// Voltage of point `i` (kV); the same expression as [`Model::sweep`],
-    /// so the same bits.
+    /// Voltage of point `i` (kV): the double nearest the exact grid point
+    /// `from + (to − from)·i/(steps − 1)` of the decimals `from` and `to`
+    /// stand for, so a grid asked for in decimals prints as those decimals
+    /// (0..30 kV in 301 points gives 0.7, not 0.7000000000000001).
+    ///
+    /// `from` and `to` are read as the decimals m·10⁻ᵏ with the fewest
+    /// digits after the point that round to them (what the user typed),
+    /// the grid point is formed in integers, (A·(n − i) + B·i) / (n·10ᵏ)
+    /// with n = steps − 1, and rounded once. Both ends come back exactly.
+    /// [`Model::sweep`] and the hysteresis sweep use this too, so every
+    /// sweep's grid is the same bits. A value with no such decimal (more
+    /// than 22 decimals or 16 digits) or a grid too large for 128-bit
+    /// integers falls back to `from + (to − from)·(i/n)`, within a few
+    /// ulps of the same point.
     pub fn voltage(&self, i: usize) -> f64 {
-        if self.steps == 1 {
-            self.from_kv
-        } else {
-            self.from_kv + (self.to_kv - self.from_kv) * (i as f64 / (self.steps - 1) as f64)
+        if self.steps <= 1 {
+            return self.from_kv;
+        }
+        let n = self.steps - 1;
+        exact_grid_point(self.from_kv, self.to_kv, i, n)
+            .unwrap_or_else(|| self.from_kv + (self.to_kv - self.from_kv) * (i as f64 / n as f64))
+    }
+}
+
+/// Powers of ten that are exact doubles (5²² < 2⁵³).
+const POW10: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+];
+
+/// 2⁵³: integers up to it are exact doubles.
+const EXACT_INT: f64 = 9_007_199_254_740_992.0;
+
+/// `x` as m·10⁻ᵏ with the fewest decimals k ≤ 22 such that m is an
+/// integer below 2⁵³ and m/10ᵏ rounds to `x` (m and 10ᵏ are exact, so
+/// the one division is correctly rounded and the test is exact).
+fn short_decimal(x: f64) -> Option<(i128, u32)> {
+    if !x.is_finite() {
+        return None;
+    }
+    for (k, p) in POW10.iter().enumerate() {
+        let m = (x * p).round();
+        if m.abs() >= EXACT_INT {
+            return None;
+        }
+        if m / p == x {
+            return Some((m as i128, k as u32));
         }
     }
+    None
+}
+
+/// `from` and `to` as integers over one power of ten, (A, B, 10ᵏ); None
+/// if either has no short decimal or they overflow.
+fn grid_decimals(from: f64, to: f64) -> Option<(i128, i128, i128)> {
+    let (a, ka) = short_decimal(from)?;
+    let (b, kb) = short_decimal(to)?;
+    let k = ka.max(kb);
+    let a = a.checked_mul(10i128.checked_pow(k - ka)?)?;
+    let b = b.checked_mul(10i128.checked_pow(k - kb)?)?;
+    Some((a, b, 10i128.checked_pow(k)?))
+}
+
+std::thread_local! {
+    /// The last grid's decimals, keyed by the bits of (from, to): a sweep
+    /// asks for every point of one grid, and finding the decimals (up to
+    /// 23 trial divisions each) would cost more than the rest of a point.
+    static LAST_DECIMALS: std::cell::Cell<Option<((u64, u64), Option<(i128, i128, i128)>)>> =
+        const { std::cell::Cell::new(None) };
+}
+
+/// The double nearest (A·(n − i) + B·i)/(n·10ᵏ) for `from` = A·10⁻ᵏ and
+/// `to` = B·10⁻ᵏ; None if either has no short decimal or the integers
+/// overflow.
+fn exact_grid_point(from: f64, to: f64, i: usize, n: usize) -> Option<f64> {
+    let key = (from.to_bits(), to.to_bits());
+    let (a, b, p10) = LAST_DECIMALS.with(|c| match c.get() {
+        Some((k, d)) if k == key => d,
+        _ => {
+            let d = grid_decimals(from, to);
+            c.set(Some((key, d)));
+            d
+        }
+    })?;
+    let (i, n) = (i128::try_from(i).ok()?, i128::try_from(n).ok()?);
+    // Usually A·n, B·n and n·10ᵏ are all below 2⁵³: then the numerator
+    // and the denominator are exact doubles and one division rounds
+    // correctly. (The bounds are checked in u128, where A, B, 10ᵏ and n
+    // below 2⁶⁴ cannot overflow; checked i128 products are slow calls.)
+    let exact = 1u128 << 53;
+    let big = a.unsigned_abs().max(b.unsigned_abs());
+    let (nu, pu) = (n.unsigned_abs(), p10.unsigned_abs());
+    if big >> 64 == 0 && pu >> 64 == 0 && nu >> 64 == 0 && big * nu <= exact && pu * nu <= exact {
+        // Both below 2⁵³ in magnitude: exact as i64 and as f64 (an i128
+        // to f64 conversion is a slow library call).
+        let num = (a * (n - i) + b * i) as i64;
+        return Some(num as f64 / (n * p10) as i64 as f64);
+    }
+    let num = a.checked_mul(n - i)?.checked_add(b.checked_mul(i)?)?;
+    let den = n.checked_mul(p10)?;
+    let q = div_nearest(num.unsigned_abs(), den.unsigned_abs());
+    Some(if num < 0 { -q } else { q })
+}
+
+/// a/b rounded to the nearest double (ties to even), b > 0, b < 2¹²⁷.
+/// Exact operands below 2⁵³ take one IEEE division, which is correctly
+/// rounded; larger ones a binary long division to 55 bits plus a sticky
+/// bit. The quotients met here (≥ 10⁻⁴⁵, < 2¹²⁸) are normal doubles.
+fn div_nearest(a: u128, b: u128) -> f64 {
+    const EXACT: u128 = 1 << 53;
+    if a <= EXACT && b <= EXACT {
+        return a as f64 / b as f64;
+    }
+    if a == 0 {
+        return 0.0;
+    }
+    let (q, mut r) = (a / b, a % b);
+    // mant holds the quotient's leading 55 bits, times 2^-exp.
+    let (mut mant, mut exp, sticky);
+    let bits = 128 - q.leading_zeros() as i32;
+    if bits >= 55 {
+        let shift = bits - 55;
+        mant = q >> shift;
+        exp = shift;
+        sticky = (q & ((1u128 << shift) - 1)) != 0 || r != 0;
+    } else {
+        mant = q;
+        exp = 0;
+        while mant < (1u128 << 54) {
+            r <<= 1;
+            mant <<= 1;
+            if r >= b {
+                r -= b;
+                mant |= 1;
+            }
+            exp -= 1;
+        }
+        sticky = r != 0;
+    }
+    let mut m53 = mant >> 2;
+    let half = mant & 2 != 0;
+    let rest = mant & 1 != 0 || sticky;
+    if half && (rest || m53 & 1 == 1) {
+        m53 += 1;
+    }
+    // m53 ≤ 2⁵³ and a power of two: both exact, so the product is too.
+    m53 as f64 * 2f64.powi(exp + 2)
 }
 
 /// What a streamed range cost: solver iterations and dU/dθ evaluations.
@@ -141,6 +279,112 @@ mod tests {
         let mut pts = Vec::new();
         m.sweep_each(g, r, m.branch_end(&o), &o, |v, s| pts.push((v, s)));
         pts
+    }
+
+    /// `num`·10⁻ᵏ as a decimal, written from the integers (not through a
+    /// float): what a grid point must print as.
+    fn decimal(num: i64, k: u32) -> String {
+        let p = 10i64.pow(k);
+        let (sign, a) = (if num < 0 { "-" } else { "" }, num.unsigned_abs());
+        let (int, frac) = (a / p as u64, a % p as u64);
+        let frac = format!("{frac:0w$}", w = k as usize);
+        let frac = frac.trim_end_matches('0');
+        if frac.is_empty() {
+            format!("{sign}{int}")
+        } else {
+            format!("{sign}{int}.{frac}")
+        }
+    }
+
+    /// Every grid point prints as its exact decimal (issue 12, defect 11:
+    /// 0..30 kV in 301 points gave 0.7000000000000001 in 68 rows), up,
+    /// down, from a non-zero start, and with a step of four decimals;
+    /// both ends come back exactly.
+    #[test]
+    fn grid_points_print_as_their_decimals() {
+        // (from, to, steps, from·10ᵏ, step·10ᵏ, k)
+        for (from, to, steps, a, d, k) in [
+            (0.0, 30.0, 301, 0, 1, 1),
+            (30.0, 0.0, 301, 300, -1, 1),
+            (0.0, 25.0, 101, 0, 25, 2),
+            (0.1, 29.8, 298, 1, 1, 1),
+            (0.1, 30.1, 100_001, 1000, 3, 4),
+            (29.8, 0.7, 292, 298, -1, 1),
+        ] {
+            let g = Grid {
+                from_kv: from,
+                to_kv: to,
+                steps,
+            };
+            for i in 0..steps {
+                let want = decimal(a + d * i as i64, k);
+                assert_eq!(format!("{}", g.voltage(i)), want, "{g:?} {i}");
+            }
+            assert_eq!(g.voltage(0), from);
+            assert_eq!(g.voltage(steps - 1), to);
+        }
+    }
+
+    /// A grid point with no short decimal (0..1 kV in 3 intervals) is the
+    /// double nearest the exact quotient: 1/3 and 2/3 as Rust parses them
+    /// (the parser rounds correctly), and ties round to even.
+    #[test]
+    fn grid_points_are_correctly_rounded_quotients() {
+        let g = Grid {
+            from_kv: 0.0,
+            to_kv: 1.0,
+            steps: 4,
+        };
+        assert_eq!(g.voltage(1), 1.0 / 3.0);
+        assert_eq!(g.voltage(2), 2.0 / 3.0);
+        // The long division (operands above 2⁵³) against exact cases:
+        // a·2ˢ / b·2ˢ is a/b, which one IEEE division rounds correctly for
+        // a, b < 2⁵³. Pseudo-random operands (xorshift, fixed seed).
+        let mut x = 0x9E37_79B9_7F4A_7C15u64;
+        let mut next = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x
+        };
+        for _ in 0..100_000 {
+            let a = next() >> (11 + next() % 40);
+            let b = (next() >> (11 + next() % 40)).max(1);
+            let s = 1 + next() % 60;
+            let want = a as f64 / b as f64;
+            assert_eq!(div_nearest(u128::from(a) << s, u128::from(b) << s), want);
+        }
+        // Ties to even: 2⁵³ + 1 and 2⁵³ + 3 lie halfway between doubles.
+        let two53 = 1u128 << 53;
+        for (n, want) in [(two53 + 1, two53), (two53 + 3, two53 + 4)] {
+            assert_eq!(div_nearest(n << 70, 1 << 70), want as f64);
+        }
+        // Just above a tie rounds up (the sticky bit).
+        assert_eq!(
+            div_nearest(((two53 + 1) << 70) + 1, 1 << 70),
+            (two53 + 2) as f64
+        );
+    }
+
+    /// Values with no short decimal (0.1 + 0.2 = 0.30000000000000004, 17
+    /// digits) keep the old grid, `from + (to − from)·(i/n)`, which is
+    /// within a few ulps of the exact point: both are then the same grid
+    /// to the eye, and the old one costs nothing to explain.
+    #[test]
+    fn values_without_a_short_decimal_fall_back() {
+        let from = 0.1 + 0.2;
+        let g = Grid {
+            from_kv: from,
+            to_kv: 10.0,
+            steps: 7,
+        };
+        for i in 0..7 {
+            assert_eq!(g.voltage(i), from + (10.0 - from) * (i as f64 / 6.0), "{i}");
+        }
+        assert_eq!(short_decimal(from), None);
+        assert_eq!(short_decimal(0.7), Some((7, 1)));
+        assert_eq!(short_decimal(29.8), Some((298, 1)));
+        assert_eq!(short_decimal(f64::NAN), None);
     }
 
     /// The whole grid streamed is `Model::sweep`, bit for bit (states

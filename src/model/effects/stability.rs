@@ -376,12 +376,14 @@ impl Model {
         let mut rows = Vec::with_capacity(2 * steps);
         let mut seg: Option<usize> = Some(0);
         let mut prev_theta = f64::NAN;
-        let grid = |i: usize, a: f64, b: f64| {
-            if steps == 1 {
-                a
-            } else {
-                a + (b - a) * (i as f64 / (steps - 1) as f64)
+        // The grid of `dea sweep`: exact decimals (Grid::voltage).
+        let grid = |i: usize, from_kv: f64, to_kv: f64| {
+            crate::model::stream::Grid {
+                from_kv,
+                to_kv,
+                steps,
             }
+            .voltage(i)
         };
         for (dir, a, b) in [
             (Direction::Up, from_kv, to_kv),
