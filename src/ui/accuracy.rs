@@ -33,8 +33,6 @@ use std::time::Duration;
 
 use leptos::html::{Canvas, Details};
 use leptos::prelude::*;
-use plotters::prelude::*;
-use plotters_canvas::CanvasBackend;
 
 use super::controls::FieldError;
 use super::state::{now_ms, Accuracy, Derived, EnergyPoints, SweepPoints, VMax, Viewport};
@@ -983,17 +981,10 @@ pub fn AccuracyPanel() -> impl IntoView {
             if w == 0 || h == 0 {
                 return;
             }
-            if c.width() != w {
-                c.set_width(w);
-            }
-            if c.height() != h {
-                c.set_height(h);
-            }
-            let Some(backend) = CanvasBackend::with_canvas_object(c.clone()) else {
-                return;
-            };
-            let root = backend.into_drawing_area();
-            if let Ok(hh) = plot::accuracy::draw(&root, s, r) {
+            let (pic, drawn) =
+                crate::plot::record::record((w, h), |root| plot::accuracy::draw(root, s, r));
+            super::canvas::replay(&c, &pic);
+            if let Ok(hh) = drawn {
                 // Where each point went, CSS px (for the browser tests).
                 let json: Vec<serde_json::Value> = hh
                     .iter()
@@ -1010,7 +1001,6 @@ pub fn AccuracyPanel() -> impl IntoView {
                 let _ = c.set_attribute("data-hits", &serde_json::Value::from(json).to_string());
                 hits.set_value(hh);
             }
-            let _ = root.present();
             dpr.set_value(r.0);
         });
     });
@@ -1112,6 +1102,53 @@ pub fn AccuracyPanel() -> impl IntoView {
                     })
                     .collect_view()
             })
+        }
+    };
+
+    // The two resolution tables (θ–V sweep points, energy-chart points):
+    // the same columns, each with its own "auto" switch.
+    let res_section = move |which: &'static str| {
+        let (testid, caption, auto, auto_id, last_col) = if which == "npts" {
+            (
+                "accuracy-sweep",
+                "θ–V sweep: worst interpolation error at the midpoints ",
+                auto_npts,
+                "auto-npts",
+                "sweep",
+            )
+        } else {
+            (
+                "accuracy-energy",
+                "Energy chart: error of the plotted minimum ",
+                auto_nth,
+                "auto-nth",
+                "curves",
+            )
+        };
+        view! {
+            <table class="compare-table" data-testid=testid>
+                <caption>
+                    {caption}
+                    <label class="check">
+                        <input
+                            type="checkbox"
+                            data-testid=auto_id
+                            prop:checked=move || auto.get()
+                            on:change=move |ev| auto.set(event_target_checked(&ev))
+                        />
+                        {format!("auto {which}")}
+                    </label>
+                </caption>
+                <thead>
+                    <tr>
+                        <th scope="col">{which}</th>
+                        <th scope="col">"error"</th>
+                        <th scope="col">"px"</th>
+                        <th scope="col">{last_col}</th>
+                    </tr>
+                </thead>
+                <tbody>{res_table(which)}</tbody>
+            </table>
         }
     };
 
@@ -1228,52 +1265,8 @@ pub fn AccuracyPanel() -> impl IntoView {
                     "Golden compares energies, so it stops near √ε. Ring: the current setting. "
                     "Click a point to use it. Times: median of " {ROUNDS} " batches, page clock."
                 </p>
-                <table class="compare-table" data-testid="accuracy-sweep">
-                    <caption>
-                        "θ–V sweep: worst interpolation error at the midpoints "
-                        <label class="check">
-                            <input
-                                type="checkbox"
-                                data-testid="auto-npts"
-                                prop:checked=move || auto_npts.get()
-                                on:change=move |ev| auto_npts.set(event_target_checked(&ev))
-                            />
-                            "auto npts"
-                        </label>
-                    </caption>
-                    <thead>
-                        <tr>
-                            <th scope="col">"npts"</th>
-                            <th scope="col">"error"</th>
-                            <th scope="col">"px"</th>
-                            <th scope="col">"sweep"</th>
-                        </tr>
-                    </thead>
-                    <tbody>{res_table("npts")}</tbody>
-                </table>
-                <table class="compare-table" data-testid="accuracy-energy">
-                    <caption>
-                        "Energy chart: error of the plotted minimum "
-                        <label class="check">
-                            <input
-                                type="checkbox"
-                                data-testid="auto-nth"
-                                prop:checked=move || auto_nth.get()
-                                on:change=move |ev| auto_nth.set(event_target_checked(&ev))
-                            />
-                            "auto nth"
-                        </label>
-                    </caption>
-                    <thead>
-                        <tr>
-                            <th scope="col">"nth"</th>
-                            <th scope="col">"error"</th>
-                            <th scope="col">"px"</th>
-                            <th scope="col">"curves"</th>
-                        </tr>
-                    </thead>
-                    <tbody>{res_table("nth")}</tbody>
-                </table>
+                {res_section("npts")}
+                {res_section("nth")}
                 <p class="note">
                     "px: the error in pixels of the chart as drawn (θ–V: its automatic θ range). "
                     "Auto picks the fewest points below one pixel, while this panel is open."
