@@ -80,8 +80,7 @@ pub fn limits_px(
     if !window.is_usable() {
         return None;
     }
-    let mut sink = String::new();
-    let area = SVGBackend::with_string(&mut sink, size).into_drawing_area();
+    let area = super::record::frame_area(size);
     Some(match axes {
         Axes::Linear => {
             let chart = theta_v::frame(&area, window, sc).ok()?;
@@ -155,8 +154,7 @@ pub fn polyline_px(
     if !window.is_usable() {
         return None;
     }
-    let mut sink = String::new();
-    let area = SVGBackend::with_string(&mut sink, size).into_drawing_area();
+    let area = super::record::frame_area(size);
     let ok = |&&(v, t): &&(f64, f64)| {
         v.is_finite() && t.is_finite() && (axes == Axes::Linear || (v > 0.0 && t > 0.0))
     };

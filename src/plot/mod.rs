@@ -13,10 +13,14 @@
 //!   work curve), with the blocked force and the current load;
 //! * [`materials`]: the θ–V curves of every material preset overlaid.
 //!
-//! Nothing here knows the DOM: the web UI draws on a `<canvas>`, the tests
-//! (and an SVG export) draw on plotters' SVG backend. Text is laid out
-//! without measuring it (fixed offsets), because the browser font backend
-//! measures text by forcing a page layout, which is slow.
+//! Nothing here knows the DOM. Every chart draws on one backend,
+//! [`record::Recorder`], into a display list ([`record::Picture`]) that the
+//! web UI replays on a `<canvas>` and that exports and the tests write as
+//! SVG ([`record::Picture::to_svg`]): each chart is compiled once, and a
+//! chart whose picture did not change is not repainted. Text is laid out
+//! without measuring it (fixed offsets, and the recorder's fixed text
+//! estimate), because the browser measures text by forcing a page layout,
+//! which is slow.
 //!
 //! [`DrawingBackend`]: plotters::prelude::DrawingBackend
 
@@ -28,6 +32,7 @@ pub mod layout;
 pub mod limits;
 pub mod materials;
 pub mod meta;
+pub mod record;
 pub mod shape;
 pub mod theta_v;
 
@@ -181,19 +186,14 @@ pub(crate) fn legend<DB: DrawingBackend>(
 pub(crate) mod test_util {
     use plotters::prelude::*;
 
-    /// Renders with `f` into an SVG string of the given size.
+    /// Renders with `f` into an SVG string of the given size: recorded
+    /// and written as SVG, the path every export takes.
     pub fn svg(
         w: u32,
         h: u32,
-        f: impl FnOnce(&DrawingArea<SVGBackend, plotters::coord::Shift>),
+        f: impl FnOnce(&DrawingArea<super::record::Recorder, plotters::coord::Shift>),
     ) -> String {
-        let mut out = String::new();
-        {
-            let root = SVGBackend::with_string(&mut out, (w, h)).into_drawing_area();
-            f(&root);
-            root.present().unwrap();
-        }
-        out
+        super::record::record((w, h), f).0.to_svg()
     }
 }
 

@@ -1012,10 +1012,9 @@ pub fn marker_px(
     if !window.is_usable() || !current_v_kv.is_finite() {
         return None;
     }
-    // Build the same frame on a throw-away SVG backend: nothing is drawn,
+    // Build the same frame on a throw-away recording area: nothing is kept,
     // but the mapping is exactly the canvas chart's.
-    let mut sink = String::new();
-    let area = SVGBackend::with_string(&mut sink, size).into_drawing_area();
+    let area = super::record::frame_area(size);
     let (v, t) = (current_v_kv, current_theta_deg);
     Some(match axes {
         Axes::Linear => {

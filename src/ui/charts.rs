@@ -6,7 +6,6 @@ use leptos::html::Canvas;
 use leptos::prelude::*;
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use plotters_canvas::CanvasBackend;
 use web_sys::HtmlCanvasElement;
 
 use super::controls::FieldError;
@@ -17,6 +16,7 @@ use crate::model::Solution;
 use crate::plot;
 use crate::plot::format::clip;
 use crate::plot::layout::{Layout, Rect};
+use crate::plot::record::{self, Recorder};
 use crate::plot::theta_v::{Axes, Extras, Window};
 use crate::plot::Scale;
 
@@ -97,34 +97,32 @@ fn canvas_surface(node: NodeRef<Canvas>) -> ReadSignal<Surface> {
 
 /// Paints with `f` on `canvas`, its backing store resized to the
 /// surface's device size first if needed. Every chart paints its own
-/// opaque background.
+/// opaque background. The chart is recorded ([`record`]) and replayed
+/// on the canvas ([`super::canvas::replay`]); a picture the canvas already
+/// shows is not painted again.
 fn paint<R>(
     canvas: &HtmlCanvasElement,
     surface: Surface,
-    f: impl FnOnce(&DrawingArea<CanvasBackend, Shift>) -> R,
+    f: impl FnOnce(&DrawingArea<Recorder, Shift>) -> R,
 ) -> Option<R> {
     let (w, h) = surface.device();
     if w == 0 || h == 0 {
         return None;
     }
-    if canvas.width() != w {
-        canvas.set_width(w);
-    }
-    if canvas.height() != h {
-        canvas.set_height(h);
-    }
-    let backend = CanvasBackend::with_canvas_object(canvas.clone())?;
-    let root = backend.into_drawing_area();
-    let r = f(&root);
-    let _ = root.present();
+    let (pic, r) = record::record((w, h), f);
+    super::canvas::replay(canvas, &pic);
     Some(r)
 }
 
 /// Publishes where a chart's text went (`data-labels`, device px), for
-/// the browser tests that measure the real text.
+/// the browser tests that measure the real text; the attribute is
+/// written only when it changes.
 fn publish(canvas: &HtmlCanvasElement, layout: Option<Layout>) {
     if let Some(l) = layout {
-        let _ = canvas.set_attribute("data-labels", &l.to_json());
+        let json = l.to_json();
+        if canvas.get_attribute("data-labels").as_deref() != Some(json.as_str()) {
+            let _ = canvas.set_attribute("data-labels", &json);
+        }
     }
 }
 
@@ -134,7 +132,7 @@ fn publish(canvas: &HtmlCanvasElement, layout: Option<Layout>) {
 fn keep_painted<T: Send + Sync + 'static>(
     node: NodeRef<Canvas>,
     data: Memo<Option<T>>,
-    draw: impl Fn(&DrawingArea<CanvasBackend, Shift>, &T, Scale) -> Option<Layout> + 'static,
+    draw: impl Fn(&DrawingArea<Recorder, Shift>, &T, Scale) -> Option<Layout> + 'static,
 ) {
     let surface = canvas_surface(node);
     Effect::new(move |_| {

@@ -206,14 +206,22 @@ pub fn ParamField(
             fmt_num(spec.step),
         )
     };
-    let slider_pos = move || {
+    // The slider's position follows the value, but is written only when
+    // it would move: while the slider is dragged the browser already shows
+    // the position, and rewriting it costs a style and layout pass per
+    // input. Within half a step of the shown position, the browser would
+    // snap a write back to where it is.
+    let slider = NodeRef::<leptos::html::Input>::new();
+    let half_step = 0.5 * if log { LOG_STEP } else { spec.step };
+    Effect::new(move |_| {
         let v = value.get();
-        if log {
-            fmt_num(log_position(spec, v))
-        } else {
-            fmt_num(v)
+        let pos = if log { log_position(spec, v) } else { v };
+        let Some(el) = slider.get() else { return };
+        let shown = el.value().parse::<f64>().ok();
+        if shown.is_none_or(|s| !((s - pos).abs() < half_step)) {
+            el.set_value(&fmt_num(pos));
         }
-    };
+    });
     let unit = spec.unit;
     let value_text = move || {
         let v = fmt_num(value.get());
@@ -249,7 +257,7 @@ pub fn ParamField(
                     min=s_min
                     max=s_max
                     step=s_step
-                    prop:value=slider_pos
+                    node_ref=slider
                     on:input=on_slider
                 />
                 <input
@@ -467,7 +475,10 @@ pub fn MaterialPicker() -> impl IntoView {
 #[component]
 pub fn BendLenField() -> impl IntoView {
     let Design(design) = expect_context::<Design>();
-    let current = move || design.with(|p| p.bend_len.key());
+    // A memo: the select and its options are written only when bend_len
+    // changes, not on every change of the design.
+    let current = Memo::new(move |_| design.with(|p| p.bend_len.key()));
+    let current = move || current.get();
     let on_change = move |ev: leptos::ev::Event| {
         if let Ok(b) = BendLength::parse(&event_target_value(&ev)) {
             design.update(|p| p.bend_len = b);

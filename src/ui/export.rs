@@ -9,7 +9,6 @@ use std::time::Duration;
 use leptos::prelude::*;
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use plotters_canvas::CanvasBackend;
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_futures::JsFuture;
 
@@ -17,6 +16,7 @@ use super::link::{NoticeList, Notices};
 use super::state::{Derived, Design, LinkSignals};
 use crate::model::Solution;
 use crate::plot::meta;
+use crate::plot::record::{self, Picture};
 use crate::{export, plot, share};
 
 /// Largest JSON file read, bytes (a parameter file is ~600 bytes).
@@ -107,30 +107,24 @@ fn design_link(link: &LinkSignals) -> String {
     super::link::full_url(&link.get_untracked())
 }
 
+/// The chart recorded at its export size (the one drawing both the SVG
+/// and the PNG are made from); None if there is nothing to draw.
+fn chart_picture(chart: Chart, d: &Derived) -> Option<Picture> {
+    let (pic, drawn) = record::record(chart.size(), |root| draw_chart(chart, d, root));
+    drawn.then_some(pic)
+}
+
 /// The chart as an SVG document.
 fn chart_svg(chart: Chart, d: &Derived) -> Option<String> {
-    let mut out = String::new();
-    let drawn = {
-        let root = SVGBackend::with_string(&mut out, chart.size()).into_drawing_area();
-        let drawn = draw_chart(chart, d, &root);
-        let _ = root.present();
-        drawn
-    };
-    drawn.then_some(out)
+    chart_picture(chart, d).map(|p| p.to_svg())
 }
 
 /// The chart drawn on a detached canvas, as a PNG data URL.
 fn chart_png(chart: Chart, d: &Derived) -> Option<String> {
+    let pic = chart_picture(chart, d)?;
     let doc = web_sys::window()?.document()?;
     let canvas: web_sys::HtmlCanvasElement = doc.create_element("canvas").ok()?.dyn_into().ok()?;
-    let (w, h) = chart.size();
-    canvas.set_width(w);
-    canvas.set_height(h);
-    let root = CanvasBackend::with_canvas_object(canvas.clone())?.into_drawing_area();
-    if !draw_chart(chart, d, &root) {
-        return None;
-    }
-    let _ = root.present();
+    super::canvas::draw_on(&canvas, &pic);
     canvas.to_data_url_with_type("image/png").ok()
 }
 

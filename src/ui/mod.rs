@@ -5,6 +5,7 @@
 //! [`crate::model`], drawings from [`crate::plot`].
 
 pub mod accuracy;
+pub mod canvas;
 pub mod charts;
 pub mod controls;
 pub mod export;

@@ -6,8 +6,11 @@
 // Prints median and p95, and for the median load where the time went.
 // Target (issue 11): ≤ 300 ms. Run: node tests/e2e/first_readout.mjs
 // (after a build; DIST_DIR=… to measure another build). LOADS=10 by default.
+// DISTS=dist-a,dist-b compares builds in one run (loads alternate between
+// them); the target applies to the first.
 import { loadavg } from 'node:os';
-import { serve, launch, Designer } from './harness.mjs';
+import { basename, resolve } from 'node:path';
+import { serve, launch, Designer, DIST } from './harness.mjs';
 
 const LOADS = Number(process.env.LOADS ?? 10);
 const TARGET = 300;
@@ -43,12 +46,16 @@ function stats(xs) {
   return { median: q(0.5), p95: q(0.95), min: s[0], max: s[s.length - 1] };
 }
 
-const server = await serve();
+const DISTS = (process.env.DISTS ?? DIST).split(',').map((d) => resolve(d));
+const servers = [];
+for (const d of DISTS) servers.push({ label: basename(d), server: await serve(d), runs: [] });
 const load0 = loadavg()[0];
-const runs = [];
 let failed = false;
 try {
-  for (let i = 0; i < LOADS; i++) {
+  for (let i = 0; i < LOADS * servers.length; i++) {
+    const s = servers[i % servers.length];
+    const server = s.server;
+    const runs = s.runs;
     const browser = await launch();
     try {
       const page = await browser.context.newPage();
@@ -81,18 +88,22 @@ try {
     }
   }
 } finally {
-  await server.close();
+  for (const s of servers) await s.server.close();
 }
 const f = (x) => x.toFixed(0);
-const readout = stats(runs.map((r) => r.readout));
-const frame = stats(runs.map((r) => r.frame));
-const med = [...runs].sort((a, b) => a.readout - b.readout)[Math.floor((runs.length - 1) / 2)];
-console.log(`cold loads: ${runs.length}; load average ${load0.toFixed(2)} → ${loadavg()[0].toFixed(2)} (2 cores)`);
-console.log(`navigation → θ readout      (ms): median ${f(readout.median)}  p95 ${f(readout.p95)}  min ${f(readout.min)}  max ${f(readout.max)}  target ≤ ${TARGET}`);
-console.log(`navigation → its frame      (ms): median ${f(frame.median)}  p95 ${f(frame.p95)}`);
-console.log(`median load: html ${f(med.html)}, js ${f(med.js)}, wasm fetched ${f(med.wasm)} ms; then ${f(med.readout - med.wasm)} ms compile + instantiate + first solve + render; long tasks ${JSON.stringify(med.longTasks)} ms`);
-if (readout.p95 > TARGET) {
-  console.log('target missed');
-  failed = true;
+console.log(`cold loads: ${LOADS} per build; load average ${load0.toFixed(2)} → ${loadavg()[0].toFixed(2)} (2 cores)`);
+for (const s of servers) {
+  const runs = s.runs;
+  const readout = stats(runs.map((r) => r.readout));
+  const frame = stats(runs.map((r) => r.frame));
+  const med = [...runs].sort((a, b) => a.readout - b.readout)[Math.floor((runs.length - 1) / 2)];
+  if (servers.length > 1) console.log(`[${s.label}] wasm ${med.wasmBytes} bytes as served`);
+  console.log(`navigation → θ readout      (ms): median ${f(readout.median)}  p95 ${f(readout.p95)}  min ${f(readout.min)}  max ${f(readout.max)}  target ≤ ${TARGET}`);
+  console.log(`navigation → its frame      (ms): median ${f(frame.median)}  p95 ${f(frame.p95)}`);
+  console.log(`median load: html ${f(med.html)}, js ${f(med.js)}, wasm fetched ${f(med.wasm)} ms; then ${f(med.readout - med.wasm)} ms compile + instantiate + first solve + render; long tasks ${JSON.stringify(med.longTasks)} ms`);
+  if (readout.p95 > TARGET && s === servers[0]) {
+    console.log('target missed');
+    failed = true;
+  }
 }
 process.exit(failed ? 1 : 0);

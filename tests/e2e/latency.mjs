@@ -11,18 +11,32 @@
 //           (requestAnimationFrame, then one more macrotask).
 // Prints median, p95 and max of both per control, and every long task
 // (> 50 ms, PerformanceObserver 'longtask') seen while dragging.
+// Also from a Chromium trace: the main thread's CPU time (thread time,
+// which other processes on a loaded machine do not inflate as they do
+// wall time) for the same two spans: *work cpu* is the task that
+// dispatches the input and runs every effect, *frame cpu* every main-thread
+// task until the frame is painted (style, layout, paint included).
 // Targets (issue 11): V work p95 ≤ 4 ms, frame p95 ≤ 16.7 ms; geometry
 // work p95 ≤ 12 ms; no long task on any control. (A log slider is moved
 // over its position, log10 of the value.)
 // Run: node tests/e2e/latency.mjs (after a build). Env: MOVES (per
 // control, default 240), CONTROLS (default "V,h_a0,c1"), WARMUP (default 0),
-// DIST_DIR (another build). Exits 1 when a target is missed.
+// DIST_DIR (another build), QUERY (appended to the page's URL, e.g.
+// "?scene=gripper"). To compare builds on a loaded machine in one run:
+// DISTS=dist-a,dist-b (paths) and ROUNDS=n: every control is measured
+// n times on each build, alternating the order each round, and a row is
+// printed per build and round. Exits 1 when a target is missed (by the
+// first build in DISTS).
 import { loadavg } from 'node:os';
-import { serve, launch, Designer } from './harness.mjs';
+import { basename, resolve } from 'node:path';
+import { serve, launch, Designer, DIST } from './harness.mjs';
 
 const MOVES = Number(process.env.MOVES ?? 240);
 const WARMUP = Number(process.env.WARMUP ?? 0);
 const CONTROLS = (process.env.CONTROLS ?? 'V,h_a0,c1').split(',');
+const DISTS = (process.env.DISTS ?? DIST).split(',').map((d) => resolve(d));
+const ROUNDS = Number(process.env.ROUNDS ?? 1);
+const QUERY = process.env.QUERY ?? '';
 // Work p95 target per control family (ms); frame target is V's only
 // (a geometry or material move reruns the sweep). Issue 11 sets no work
 // target for material sliders; no long task anywhere.
@@ -44,21 +58,66 @@ const LONGTASKS = () => {
   } catch {}
 };
 
-const server = await serve();
+// Per move: thread time (ms) of the task holding mark lat-s<i> (work) and
+// of every main-thread task from it to mark lat-f<i> (frame).
+function cpuTimes(events, moves) {
+  const marks = new Map();
+  let main = null;
+  for (const e of events) {
+    if (typeof e.name === 'string' && e.name.startsWith('lat-') && e.cat?.includes('blink.user_timing')) {
+      marks.set(e.name, e.ts);
+      main = { pid: e.pid, tid: e.tid };
+    }
+  }
+  if (!main) return { cpu: null };
+  const tasks = events
+    .filter((e) => e.ph === 'X' && e.pid === main.pid && e.tid === main.tid && e.cat?.includes('toplevel') && e.tdur !== undefined)
+    .sort((a, b) => a.ts - b.ts);
+  const work = [];
+  const frame = [];
+  for (let i = 0; i < moves; i++) {
+    const s = marks.get(`lat-s${i}`);
+    const f = marks.get(`lat-f${i}`);
+    if (s === undefined || f === undefined) continue;
+    const k = tasks.findIndex((t) => t.ts <= s && s <= t.ts + t.dur);
+    if (k < 0) continue;
+    work.push(tasks[k].tdur / 1000);
+    let sum = 0;
+    for (let j = k; j < tasks.length && tasks[j].ts <= f; j++) sum += tasks[j].tdur / 1000;
+    frame.push(sum);
+  }
+  return work.length ? { cpu: { work: stats(work), frame: stats(frame), n: work.length } } : { cpu: null };
+}
+
+const servers = [];
+for (const d of DISTS) servers.push({ dist: d, label: basename(d), server: await serve(d) });
 const rows = [];
 const load0 = loadavg()[0];
 let failed = false;
+const jobs = [];
+for (const key of CONTROLS) {
+  for (let round = 0; round < ROUNDS; round++) {
+    const order = round % 2 ? [...servers].reverse() : servers;
+    for (const s of order) jobs.push({ key, round, s });
+  }
+}
 try {
-  for (const key of CONTROLS) {
+  for (const { key, round, s } of jobs) {
+    const server = s.server;
     const browser = await launch();
     try {
       const page = await browser.context.newPage();
       await page.addInitScript(LONGTASKS);
       const app = new Designer(page);
-      await app.open(server.url);
+      await app.open(server.url + QUERY);
       const info = await page.evaluate(() => ({
         curve: document.querySelector('[data-testid="sweep-time"]')?.textContent ?? '',
       }));
+      const cdp = await browser.context.newCDPSession(page);
+      const trace = [];
+      cdp.on('Tracing.dataCollected', (e) => trace.push(...e.value));
+      const traced = new Promise((ok) => cdp.once('Tracing.tracingComplete', ok));
+      await cdp.send('Tracing.start', { categories: 'toplevel,blink.user_timing', transferMode: 'ReportEvents' });
       const r = await page.evaluate(async ([key, moves, warmup]) => {
         const el = document.querySelector(`[data-testid="slider-${key}"]`);
         if (!el) return { missing: true };
@@ -82,6 +141,7 @@ try {
           // Start after a frame has been painted, as a user's input arrives.
           await frame();
           await macrotask();
+          performance.mark(`lat-s${i}`);
           const t0 = performance.now();
           el.value = String(pos);
           el.dispatchEvent(new Event('input', { bubbles: true }));
@@ -90,6 +150,7 @@ try {
           await frame();
           await macrotask();
           const t2 = performance.now();
+          performance.mark(`lat-f${i}`);
           if (i >= 0) out.push({ work: t1 - t0, frame: t2 - t0 });
         }
         el.value = String(start);
@@ -98,6 +159,9 @@ try {
         const loadLong = window.__longTasks.filter((t) => t.start < tStart).map((t) => Math.round(t.duration));
         return { out, long, loadLong, lo, hi, scale: el.dataset.scale };
       }, [key, MOVES, WARMUP]);
+      await cdp.send('Tracing.end');
+      await traced;
+      if (!r.missing) Object.assign(r, cpuTimes(trace, MOVES));
       if (r.missing) {
         console.log(`${key}: no slider-${key} on the default page; skipped`);
         continue;
@@ -106,20 +170,24 @@ try {
         console.error(app.errors.join('\n'));
         failed = true;
       }
-      rows.push({ key, family: FAMILY[key] ?? 'material', info, ...r, work: stats(r.out.map((s) => s.work)), frame: stats(r.out.map((s) => s.frame)) });
+      rows.push({ key, build: s.label, first: s === servers[0], round, family: FAMILY[key] ?? 'material', info, ...r, work: stats(r.out.map((s) => s.work)), frame: stats(r.out.map((s) => s.frame)) });
     } finally {
       await browser.close();
     }
   }
 } finally {
-  await server.close();
+  for (const s of servers) await s.server.close();
 }
 const f = (x) => x.toFixed(2);
 console.log(`moves per control: ${MOVES} (warm-up ${WARMUP}), a fresh browser per control; load average ${load0.toFixed(2)} → ${loadavg()[0].toFixed(2)} (2 cores)`);
+const bi = (r) => servers.findIndex((s) => s.label === r.build);
+rows.sort((a, b) => CONTROLS.indexOf(a.key) - CONTROLS.indexOf(b.key) || bi(a) - bi(b) || a.round - b.round);
+console.log(`builds: ${servers.map((s) => s.label).join(', ')}${QUERY ? `; page ${QUERY}` : ''}`);
 console.log('control (family, range)              | work median | work p95 | work max | frame median | frame p95 | frame max | long tasks > 50 ms');
 for (const r of rows) {
   const g = (x) => String(Number(x.toPrecision(3)));
-  const name = `${r.key} (${r.family}, ${r.scale} ${g(r.lo)}–${g(r.hi)})`.padEnd(36);
+  const tag = servers.length > 1 ? ` [${r.build}]` : '';
+  const name = `${r.key} (${r.family}, ${r.scale} ${g(r.lo)}–${g(r.hi)})${tag}`.padEnd(36);
   const lt = r.long.length ? r.long.join(', ') + ' ms' : 'none';
   console.log(`${name} | ${f(r.work.median).padStart(11)} | ${f(r.work.p95).padStart(8)} | ${f(r.work.max).padStart(8)} | ${f(r.frame.median).padStart(12)} | ${f(r.frame.p95).padStart(9)} | ${f(r.frame.max).padStart(9)} | ${lt}`);
   const t = TARGETS[r.family];
@@ -129,8 +197,9 @@ for (const r of rows) {
   if (r.long.length) miss.push('long task');
   if (miss.length) {
     console.log(`  ${r.key}: target missed (${miss.join(', ')})`);
-    failed = true;
+    if (r.first) failed = true;
   }
+  if (r.cpu) console.log(`  main-thread cpu (${r.cpu.n} moves): work median ${f(r.cpu.work.median)}, p95 ${f(r.cpu.work.p95)}, max ${f(r.cpu.work.max)}; frame median ${f(r.cpu.frame.median)}, p95 ${f(r.cpu.frame.p95)}, max ${f(r.cpu.frame.max)} ms`);
   if (r.loadLong.length) console.log(`  (during page load: long tasks ${r.loadLong.join(', ')} ms)`);
 }
 if (rows[0]?.info.curve) console.log(`θ–V sweep on load: ${rows[0].info.curve}`);
