@@ -57,6 +57,27 @@ pub enum Refusal {
     NoTipLoad,
 }
 
+impl Refusal {
+    /// Why, in words (the CLI's `message` and the page's).
+    pub fn message(self) -> &'static str {
+        match self {
+            Refusal::BelowRest => "below the rest state: voltage only bends the actuator forwards",
+            Refusal::PullIn => {
+                "past the fold: the actuator snaps through (pull-in) before it gets there"
+            }
+            Refusal::Locking => "past the material's locking stretch",
+            Refusal::StretchLimit => "past the largest stretch followed (λ1 = 1000)",
+            Refusal::Unrestrained => "nothing holds the actuator: no equilibrium",
+            Refusal::NoLoad => "no V-dependent effect in the scene",
+            Refusal::Breakdown => "the voltage it needs is above breakdown",
+            Refusal::OutOfReach => "no angle on the branch puts the tip that far",
+            Refusal::NoTipLoad => {
+                "a blocked-force target needs the tip_load effect (scene=gripper)"
+            }
+        }
+    }
+}
+
 /// The answer.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Inverse {

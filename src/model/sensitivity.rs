@@ -119,7 +119,8 @@ impl Model {
     }
 
     /// The θ–V curve with its first-order band: (V kV, θ deg, σ_θ deg) at
-    /// `n` voltages on 0..=v_max_kv, for the default uncertainties.
+    /// `n` voltages on 0..=v_max_kv (up to the end of the branch), for the
+    /// default uncertainties. `p`'s own V is not used.
     pub fn uncertainty_band(
         &self,
         p: &Params,
@@ -132,7 +133,11 @@ impl Model {
             .iter()
             .filter_map(|(v, st)| {
                 let st = st.as_ref()?;
-                let sens = self.sensitivities(p, *v, st.theta_rad);
+                // At the swept voltage: V's own uncertainty is relative to
+                // it, not to the design's V (so the band does not move
+                // with the design's V).
+                let at_v = Params { v_kv: *v, ..*p };
+                let sens = self.sensitivities(&at_v, *v, st.theta_rad);
                 Some((
                     *v,
                     st.theta_deg,

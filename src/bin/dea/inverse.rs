@@ -5,7 +5,7 @@
 
 use std::process::ExitCode;
 
-use dea::model::inverse::{Refusal, Target};
+use dea::model::inverse::Target;
 use serde_json::{json, Value};
 
 use super::{emit_invalid, invalid, read_query};
@@ -66,23 +66,7 @@ pub fn run(args: &[String]) -> ExitCode {
     let out = match r.refusal {
         None => json!({ "status": "ok", "V_kV": r.v_kv, "theta_deg": deg }),
         Some(reason) => {
-            let why = match reason {
-                Refusal::BelowRest => {
-                    "below the rest state: voltage only bends the actuator forwards"
-                }
-                Refusal::PullIn => {
-                    "past the fold: the actuator snaps through (pull-in) before it gets there"
-                }
-                Refusal::Locking => "past the material's locking stretch",
-                Refusal::StretchLimit => "past the largest stretch followed (λ1 = 1000)",
-                Refusal::Unrestrained => "nothing holds the actuator: no equilibrium",
-                Refusal::NoLoad => "no V-dependent effect in the scene",
-                Refusal::Breakdown => "the voltage it needs is above breakdown",
-                Refusal::OutOfReach => "no angle on the branch puts the tip that far",
-                Refusal::NoTipLoad => {
-                    "a blocked-force target needs the tip_load effect (scene=gripper)"
-                }
-            };
+            let why = reason.message();
             json!({ "status": "impossible", "V_kV": r.v_kv.map_or(Value::Null, |v| json!(v)), "theta_deg": deg, "reason": reason, "message": why })
         }
     };
