@@ -15,6 +15,15 @@
 //!   `nth` (energy-plot θ points), `tol` and `method` (solver), `loglog`
 //!   (`1`: the θ–V chart on log–log axes; `0`, the default: linear).
 //!
+//! * A/B comparison: `ab=1` says a design is pinned as **A**; A's design
+//!   keys (the design keys above plus `scene`/`effects` and `material`) are
+//!   written with the prefix `a.` (`a.h_a0=0.4`, `a.scene=limits`), against
+//!   the same version-1 defaults as the plain keys. The plain keys stay
+//!   the live design (**B**), so every ver=1 link keeps its meaning; the
+//!   view settings are shared, there are no `a.vmax`, `a.ver`. An `a.` key
+//!   of a design pins A even without `ab=1`; a bad or unknown one gets the
+//!   same notice as the plain key, named with its prefix.
+//!
 //! Only values that differ from the version's defaults are written, in
 //! shortest round-trip form, so decoding restores every digit.
 //!
@@ -72,6 +81,46 @@ pub struct LinkState {
     pub params: Params,
     pub scene: Scene,
     pub view: View,
+    /// The design pinned as A for an A/B comparison (the live design is
+    /// B), or None.
+    pub pinned: Option<Pinned>,
+}
+
+/// A design pinned as A: its parameters and scene (the view is shared
+/// with the live design).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct Pinned {
+    pub params: Params,
+    pub scene: Scene,
+}
+
+impl Pinned {
+    /// The version-1 defaults' design, what `ab=1` alone pins.
+    pub const DEFAULT: Pinned = Pinned {
+        params: TABLE2,
+        scene: Scene::SI,
+    };
+
+    /// Pins the design of `s`.
+    pub fn of(s: &LinkState) -> Self {
+        Pinned {
+            params: s.params,
+            scene: s.scene,
+        }
+    }
+}
+
+/// Prefix of the pinned design's (A's) keys in a link.
+pub const PIN_PREFIX: &str = "a.";
+
+/// The key that says a design is pinned (`ab=1`).
+pub const PIN_KEY: &str = "ab";
+
+/// Whether `key` (unprefixed) is a key of a design: what `a.` may prefix.
+fn is_design_key(key: &str) -> bool {
+    spec(key).is_some()
+        || choice(key).is_some()
+        || matches!(key, "material" | "bend_len" | "scene" | "effects")
 }
 
 impl Default for LinkState {
@@ -94,6 +143,7 @@ pub const V1_DEFAULTS: LinkState = LinkState {
         method: Method::Newton,
         loglog: false,
     },
+    pinned: None,
 };
 
 /// Something in a link that was not applied as given.
@@ -269,13 +319,15 @@ pub fn decode(input: &str) -> Decoded {
     // `scene` first, then `material` (a preset that later keys override),
     // then the rest in link order.
     let mut pairs = pairs;
-    pairs.sort_by_key(
-        |p| match p.split('=').next().map(percent_decode).as_deref() {
-            Some("scene") => 0,
-            Some("material") => 1,
+    // (A's `a.scene` and `a.material` likewise, before A's other keys.)
+    pairs.sort_by_key(|p| {
+        let k = p.split('=').next().map(percent_decode).unwrap_or_default();
+        match k.strip_prefix(PIN_PREFIX).unwrap_or(&k) {
+            "scene" => 0,
+            "material" => 1,
             _ => 2,
-        },
-    );
+        }
+    });
     for pair in pairs {
         let (k, v) = pair.split_once('=').unwrap_or((pair, ""));
         let key = percent_decode(k);
@@ -307,6 +359,51 @@ pub fn decode(input: &str) -> Decoded {
 
 /// Applies one pair, or says why not (leaving the state as it was).
 fn apply(state: &mut LinkState, key: &str, value: &str) -> Result<(), Notice> {
+    if key == PIN_KEY {
+        return match value.trim() {
+            "1" => {
+                state.pinned.get_or_insert(Pinned::DEFAULT);
+                Ok(())
+            }
+            "0" => Ok(()),
+            _ => Err(Notice::Invalid {
+                key: key.into(),
+                value: clip(value.trim()),
+                message: "must be `1` (a design pinned as A) or `0`".into(),
+                kept: if state.pinned.is_some() { "1" } else { "0" }.into(),
+            }),
+        };
+    }
+    if let Some(bare) = key.strip_prefix(PIN_PREFIX) {
+        if !is_design_key(bare) {
+            return Err(Notice::UnknownKey { key: clip(key) });
+        }
+        // A's key applies to A's design by the plain key's own rules; the
+        // notice names the prefixed key.
+        let pin = state.pinned.unwrap_or(Pinned::DEFAULT);
+        let mut a = LinkState {
+            params: pin.params,
+            scene: pin.scene,
+            view: state.view,
+            pinned: None,
+        };
+        let r = apply(&mut a, bare, value);
+        state.pinned = Some(Pinned::of(&a));
+        return r.map_err(|n| match n {
+            Notice::Invalid {
+                key,
+                value,
+                message,
+                kept,
+            } => Notice::Invalid {
+                key: clip(&format!("{PIN_PREFIX}{key}")),
+                value,
+                message,
+                kept,
+            },
+            other => other,
+        });
+    }
     let invalid = |message: String, kept: String| Notice::Invalid {
         key: clip(key),
         value: clip(value.trim()),
@@ -415,36 +512,7 @@ pub fn parse_count(text: &str, (lo, hi): (usize, usize)) -> Result<usize, String
 pub fn encode(state: &LinkState) -> String {
     let d = &V1_DEFAULTS;
     let mut out = vec![format!("ver={FORMAT_VERSION}")];
-    // A preset, then only what differs from it.
-    let m = state.params.material as usize;
-    let base = if m == 0 {
-        d.params
-    } else {
-        out.push(format!("material={}", MATERIALS[m].key));
-        d.params.with_material(m)
-    };
-    for sp in SPECS {
-        let v = sp.value(&state.params);
-        if v.to_bits() != sp.value(&base).to_bits() {
-            out.push(format!("{}={}", sp.key, fmt_num(v)));
-        }
-    }
-    for c in CHOICES {
-        if c.value(&state.params) != c.value(&base) {
-            out.push(format!("{}={}", c.key, c.value(&state.params)));
-        }
-    }
-    if state.params.bend_len != d.params.bend_len {
-        out.push(format!("bend_len={}", state.params.bend_len.key()));
-    }
-    if state.scene != d.scene {
-        match state.scene.kind() {
-            SceneKind::Custom => {
-                out.push(format!("effects={}", percent_encode(&state.scene.keys())))
-            }
-            _ => out.push(format!("scene={}", state.scene.def().key)),
-        }
-    }
+    encode_design(&mut out, &state.params, state.scene, "");
     let v = &state.view;
     if v.vmax.to_bits() != d.view.vmax.to_bits() {
         out.push(format!("vmax={}", fmt_num(v.vmax)));
@@ -464,7 +532,47 @@ pub fn encode(state: &LinkState) -> String {
     if v.loglog != d.view.loglog {
         out.push(format!("loglog={}", u8::from(v.loglog)));
     }
+    if let Some(pin) = &state.pinned {
+        out.push(format!("{PIN_KEY}=1"));
+        encode_design(&mut out, &pin.params, pin.scene, PIN_PREFIX);
+    }
     out.join("&")
+}
+
+/// Appends a design's keys (`prefix` before each) where they differ from
+/// the version-1 defaults: a preset, then only what differs from it.
+fn encode_design(out: &mut Vec<String>, params: &Params, scene: Scene, prefix: &str) {
+    let d = &V1_DEFAULTS;
+    let m = params.material as usize;
+    let base = if m == 0 {
+        d.params
+    } else {
+        out.push(format!("{prefix}material={}", MATERIALS[m].key));
+        d.params.with_material(m)
+    };
+    for sp in SPECS {
+        let v = sp.value(params);
+        if v.to_bits() != sp.value(&base).to_bits() {
+            out.push(format!("{prefix}{}={}", sp.key, fmt_num(v)));
+        }
+    }
+    for c in CHOICES {
+        if c.value(params) != c.value(&base) {
+            out.push(format!("{prefix}{}={}", c.key, c.value(params)));
+        }
+    }
+    if params.bend_len != d.params.bend_len {
+        out.push(format!("{prefix}bend_len={}", params.bend_len.key()));
+    }
+    if scene != d.scene {
+        match scene.kind() {
+            SceneKind::Custom => out.push(format!(
+                "{prefix}effects={}",
+                percent_encode(&scene.keys())
+            )),
+            _ => out.push(format!("{prefix}scene={}", scene.def().key)),
+        }
+    }
 }
 
 /// The full state as JSON with the link keys and a `ver` key: every value

@@ -215,7 +215,7 @@ proptest! {
     #[test]
     fn link_round_trip(p in params(), sc in scene(), vmax in 1.0f64..100.0, npts in 2usize..5000,
                        nth in 10usize..5000, o in options(), loglog in any::<bool>()) {
-        let state = LinkState { params: p, scene: sc, view: View { vmax, npts, nth, tol: o.tol, method: o.method, loglog } };
+        let state = LinkState { params: p, scene: sc, view: View { vmax, npts, nth, tol: o.tol, method: o.method, loglog }, pinned: None };
         let link = format!("https://example.org/app/?{}", encode(&state));
         let d = decode(&link);
         prop_assert!(d.notices.is_empty(), "{:?}", d.notices);

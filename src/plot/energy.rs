@@ -257,6 +257,20 @@ pub fn draw_with<DB: DrawingBackend>(
     legend_on: bool,
     sc: Scale,
 ) -> Result<Layout, DrawingAreaErrorKind<DB::ErrorType>> {
+    draw_compare(area, c, ghost, None, legend_on, sc)
+}
+
+/// [`draw_with`] and the total energy of the design pinned as A (A/B
+/// comparison), dashed, labelled A, on the total's axis (`pinned` is
+/// sampled on the same θ grid, at A's own voltage).
+pub fn draw_compare<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    c: &EnergyCurves,
+    ghost: Option<&EnergyCurves>,
+    pinned: Option<&EnergyCurves>,
+    legend_on: bool,
+    sc: Scale,
+) -> Result<Layout, DrawingAreaErrorKind<DB::ErrorType>> {
     let style = |e| {
         let st = series_style(e);
         ShapeStyle {
@@ -272,9 +286,19 @@ pub fn draw_with<DB: DrawingBackend>(
         hi = hi.max(ghi);
     }
     let own = c.total_on_own_axis();
+    let (mut tlo, mut thi) = c.total_range();
+    if let Some(p) = pinned {
+        // A's total shares the total's axis: the right one if the total
+        // has its own, else the shared one.
+        let (plo, phi) = p.total_range();
+        if own {
+            (tlo, thi) = (tlo.min(plo), thi.max(phi));
+        } else {
+            (lo, hi) = (lo.min(plo), hi.max(phi));
+        }
+    }
     let (unit, k) = energy_unit(lo.abs().max(hi.abs()));
     let (y0, y1) = padded((lo, hi), k);
-    let (tlo, thi) = c.total_range();
     let (t_unit, tk) = energy_unit(tlo.abs().max(thi.abs()));
     let (ty0, ty1) = if own {
         padded((tlo, thi), tk)
@@ -383,6 +407,22 @@ pub fn draw_with<DB: DrawingBackend>(
         c.total_points().into_iter().map(|(t, v)| (t, v * tk_draw)),
         style(None),
     ))?;
+    if let Some(p) = pinned {
+        let pts: Vec<(f64, f64)> = p
+            .total_points()
+            .into_iter()
+            .filter(|(t, v)| v.is_finite() && *t >= x0.min(x1) && *t <= x0.max(x1))
+            .map(|(t, v)| (t, v * tk_draw))
+            .collect();
+        super::theta_v::draw_pinned(area, chart.secondary_plotting_area(), &[pts], None, sc)?;
+        if let Some((t, u)) = p.equilibrium {
+            chart.draw_secondary_series(std::iter::once(Circle::new(
+                (t, u * tk_draw),
+                sc.u(5),
+                super::theta_v::PINNED.stroke_width(sc.u(2)),
+            )))?;
+        }
+    }
     let font_px = sc.font(FONT_PX);
     if let Some((t, u)) = c.equilibrium {
         // Solid and light rather than dashed: one canvas path, not dozens.
@@ -454,6 +494,31 @@ mod tests {
     use crate::model::{Params, Scene};
     use crate::plot::test_util::svg;
     use crate::solver::Options;
+
+    #[test]
+    fn the_pinned_designs_total_is_drawn_dashed() {
+        let (m, st, end) = at(5.0, Scene::default());
+        let hi = EnergyCurves::range_rad(st.as_ref(), &end);
+        let c = EnergyCurves::compute(&m, 5.0, hi, 201, st.map(|s| s.theta_rad));
+        // A: stiffer (Y doubled) at 6 kV, on the same θ grid.
+        let pa = Params {
+            y: 0.52,
+            v_kv: 6.0,
+            ..Params::default()
+        };
+        let ma = pa.model(Scene::default()).unwrap();
+        let ta = ma.solve(6.0, &Options::default()).state().map(|s| s.theta_rad);
+        let a = EnergyCurves::compute(&ma, 6.0, hi, 201, ta);
+        let with = svg(560, 320, |ar| {
+            draw_compare(ar, &c, None, Some(&a), false, Scale::ONE).unwrap();
+        });
+        let without = svg(560, 320, |ar| {
+            draw_with(ar, &c, None, false, Scale::ONE).unwrap();
+        });
+        assert!(crate::plot::theta_v::shows_pinned(&with));
+        assert!(!crate::plot::theta_v::shows_pinned(&without));
+        assert!(!with.contains("NaN"));
+    }
 
     fn at(v_kv: f64, scene: Scene) -> (Model, Option<State>, BranchEnd) {
         let p = Params {

@@ -143,6 +143,19 @@ pub fn draw_with<DB: DrawingBackend>(
     annotate: bool,
     sc: Scale,
 ) -> DrawResult<DB> {
+    draw_compare(area, o, None, annotate, sc)
+}
+
+/// [`draw_with`] and the θ–V curve of the design pinned as A (A/B
+/// comparison), dashed and labelled A, up to the top of this chart's θ
+/// axis (A's own branch may run far past the presets' limits).
+pub fn draw_compare<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    o: &Overlay,
+    pinned: Option<&super::theta_v::ThetaCurve>,
+    annotate: bool,
+    sc: Scale,
+) -> DrawResult<DB> {
     area.fill(&WHITE)?;
     let (t0, t1) = o.theta_range();
     let font = (FONT, sc.font(13.0)).into_font().color(&INK);
@@ -179,6 +192,15 @@ pub fn draw_with<DB: DrawingBackend>(
             }
         }
     }
+    if let Some(a) = pinned {
+        let piece: Vec<(f64, f64)> = a
+            .points
+            .iter()
+            .copied()
+            .take_while(|&(v, t)| v <= o.v_max_kv && t <= t1 && t >= t0)
+            .collect();
+        super::theta_v::draw_pinned(area, chart.plotting_area(), &[piece], None, sc)?;
+    }
     if annotate {
         let rows: Vec<_> = o
             .curves
@@ -201,6 +223,30 @@ pub fn draw_with<DB: DrawingBackend>(
 mod tests {
     use super::*;
     use crate::model::scene::SceneKind;
+
+    #[test]
+    fn the_pinned_design_is_drawn_on_the_overlay() {
+        let scene = Scene::named(SceneKind::Materials);
+        let o = Overlay::compute(&Params::default(), scene, 15.0, 24, &Options::default());
+        let pa = Params {
+            h_a0: 0.4,
+            ..Params::default()
+        };
+        let a = crate::plot::theta_v::ThetaCurve::compute(
+            &pa.model(scene).unwrap(),
+            15.0,
+            61,
+            &Options::default(),
+        );
+        let with = super::super::test_util::svg(560, 320, |ar| {
+            draw_compare(ar, &o, Some(&a), false, Scale::ONE).unwrap()
+        });
+        assert!(crate::plot::theta_v::shows_pinned(&with));
+        let without = super::super::test_util::svg(560, 320, |ar| {
+            draw_with(ar, &o, false, Scale::ONE).unwrap()
+        });
+        assert!(!crate::plot::theta_v::shows_pinned(&without));
+    }
 
     #[test]
     fn one_curve_per_preset_each_to_its_limit() {

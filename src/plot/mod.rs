@@ -11,7 +11,8 @@
 //! * [`shape`]: the actuator drawn to scale in its bent state;
 //! * [`force`]: the gripper's tip force against θ at one voltage (the
 //!   work curve), with the blocked force and the current load;
-//! * [`materials`]: the θ–V curves of every material preset overlaid.
+//! * [`materials`]: the θ–V curves of every material preset overlaid;
+//! * [`residuals`]: a fit's residuals against the measured voltage.
 //!
 //! Nothing here knows the DOM. Every chart draws on one backend,
 //! [`record::Recorder`], into a display list ([`record::Picture`]) that the
@@ -32,6 +33,7 @@ pub mod layout;
 pub mod limits;
 pub mod materials;
 pub mod meta;
+pub mod residuals;
 pub mod record;
 pub mod shape;
 pub mod theta_v;

@@ -191,6 +191,18 @@ pub fn draw_with<DB: DrawingBackend>(
     annotate: bool,
     sc: Scale,
 ) -> DrawResult<DB> {
+    draw_compare(area, shape, None, annotate, sc)
+}
+
+/// [`draw_with`] and the outline of the design pinned as A (A/B
+/// comparison), dashed, labelled A at its tip, on the same scale.
+pub fn draw_compare<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    shape: &Shape,
+    pinned: Option<&Shape>,
+    annotate: bool,
+    sc: Scale,
+) -> DrawResult<DB> {
     area.fill(&WHITE)?;
     let t0 = shape.h_p0 + shape.h_c0 + shape.h_a;
     let clamp = [
@@ -207,10 +219,18 @@ pub fn draw_with<DB: DrawingBackend>(
         .iter()
         .map(|&(d0, d1, c)| (shape.band(d0, d1), c))
         .collect();
+    // A's whole section as one closed outline.
+    let outline_a: Option<Vec<(f64, f64)>> = pinned.map(|a| {
+        let mut p = a.band(0.0, a.h_p0 + a.h_c0 + a.h_a);
+        if let Some(&first) = p.first() {
+            p.push(first);
+        }
+        p
+    });
 
     // Bounding box of everything drawn, in mm.
     let (mut x0, mut x1, mut y0, mut y1) = (clamp[0].0, shape.l_opp, clamp[1].1, clamp[0].1);
-    for (p, _) in &polys {
+    for p in polys.iter().map(|(p, _)| p).chain(outline_a.iter()) {
         for &(x, y) in p {
             x0 = x0.min(x);
             x1 = x1.max(x);
@@ -255,6 +275,11 @@ pub fn draw_with<DB: DrawingBackend>(
         ],
         INK.mix(0.3).stroke_width(sc.u(1)),
     )))?;
+    if let (Some(a), Some(o)) = (pinned, &outline_a) {
+        // Labelled at A's tip (the outline ends back at the base).
+        let pieces = [o.clone()];
+        super::theta_v::draw_pinned(area, chart.plotting_area(), &pieces, Some(a.tip()), sc)?;
+    }
     // The clamp first: a coil that winds back over the base is drawn on top.
     chart.draw_series(std::iter::once(Rectangle::new(clamp, CLAMP.filled())))?;
     for (p, c) in &polys {
@@ -349,6 +374,20 @@ mod tests {
 
     fn geom() -> Geometry {
         Params::default().validate().unwrap().geometry
+    }
+
+    #[test]
+    fn the_pinned_designs_outline_is_drawn_dashed() {
+        let b = Shape::new(&geom(), 0.7, 1.05);
+        let a = Shape::new(&geom(), 1.6, 1.2);
+        let with = svg(560, 300, |ar| {
+            draw_compare(ar, &b, Some(&a), false, Scale::ONE).unwrap();
+        });
+        let without = svg(560, 300, |ar| {
+            draw_with(ar, &b, false, Scale::ONE).unwrap();
+        });
+        assert!(crate::plot::theta_v::shows_pinned(&with));
+        assert!(!crate::plot::theta_v::shows_pinned(&without));
     }
 
     #[test]

@@ -429,10 +429,12 @@ where
 }
 
 /// What the chart shows besides the curve: a faded copy of another curve
-/// (the design before an effect was switched off).
+/// (the design before an effect was switched off), and the curve of the
+/// design pinned as A in an A/B comparison (dashed, labelled A).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Extras<'a> {
     pub ghost: Option<&'a ThetaCurve>,
+    pub pinned: Option<&'a ThetaCurve>,
 }
 
 /// Draws the whole chart: [`draw_base`] then [`draw_marker`].
@@ -773,6 +775,9 @@ where
             )))?;
         }
     }
+    if let Some(p) = extras.pinned {
+        draw_pinned(area, chart.plotting_area(), &visible(&p.points, axes, w), None, sc)?;
+    }
     if let Some((v_end, _)) = curve.end {
         if v_end < w.v.1 {
             // Past the end: no equilibrium. Shade it.
@@ -809,6 +814,50 @@ where
 /// Colour of the ghost curve (the design before an effect was switched
 /// off): light grey, under everything else.
 pub const GHOST: RGBColor = RGBColor(0xb4, 0xb8, 0xc0);
+
+/// Colour of the pinned design's (A's) curves on every chart: dark grey,
+/// dashed, apart from the live design's colours and the ghost's.
+pub const PINNED: RGBColor = RGBColor(0x4a, 0x4a, 0x55);
+
+/// Whether an SVG shows the pinned design: A's dashed colour (many dash
+/// segments) and the label A.
+#[cfg(test)]
+pub(crate) fn shows_pinned(svg: &str) -> bool {
+    let hex = crate::plot::css_hex(PINNED).to_uppercase();
+    svg.matches(&format!("stroke=\"{hex}\"")).count() > 5 && svg.contains(">\nA\n</text>")
+}
+
+/// Draws A's curve (`pieces`, in the chart's coordinates) dashed, with
+/// the label "A" at `label_at` or else its last visible point. Shared by
+/// every chart that shows the pinned design. (`plot` is the chart's
+/// plotting area, primary or secondary.)
+pub fn draw_pinned<DB, X, Y>(
+    area: &DrawingArea<DB, Shift>,
+    plot: &DrawingArea<DB, Cartesian2d<X, Y>>,
+    pieces: &[Vec<(f64, f64)>],
+    label_at: Option<(f64, f64)>,
+    sc: Scale,
+) -> DrawResult<DB>
+where
+    DB: DrawingBackend,
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    for piece in pieces.iter().filter(|p| p.len() >= 2) {
+        plot.draw(&DashedPathElement::new(
+            piece.clone(),
+            sc.u(7),
+            sc.u(4),
+            PINNED.stroke_width(sc.u(2)),
+        ))?;
+    }
+    if let Some(end) = label_at.or_else(|| pieces.iter().rev().find_map(|p| p.last().copied())) {
+        let (x, y) = plot.map_coordinate(&end);
+        let font = (FONT, sc.font(FONT_PX)).into_font().color(&PINNED);
+        area.draw(&Text::new("A".to_string(), (x + sc.i(5), y - sc.i(18)), font))?;
+    }
+    Ok(())
+}
 
 /// Which edge an off-scale arrow points at.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -1384,6 +1433,41 @@ mod tests {
     }
 
     #[test]
+    fn the_pinned_design_is_drawn_dashed_and_labelled_a() {
+        let c = curve(25.0);
+        let stiffer = Params {
+            y: 0.5,
+            ..Params::default()
+        };
+        let m = stiffer.model(Scene::default()).unwrap();
+        let a = ThetaCurve::compute(&m, 25.0, 241, &Options::default());
+        let w = Window::auto(&c, Some(&a), Axes::Linear, None);
+        let hex = crate::plot::css_hex(PINNED).to_uppercase();
+        for axes in [Axes::Linear, Axes::LogLog] {
+            let w = if axes == Axes::Linear {
+                w
+            } else {
+                Window::auto(&c, Some(&a), axes, None)
+            };
+            let with = svg(640, 360, |ar| {
+                let ex = Extras {
+                    pinned: Some(&a),
+                    ..Extras::default()
+                };
+                draw_base(ar, &c, axes, &w, ex, Scale::ONE).unwrap();
+            });
+            let without = svg(640, 360, |ar| {
+                draw_base(ar, &c, axes, &w, Extras::default(), Scale::ONE).unwrap();
+            });
+            // Dashed: many short segments in A's colour; and the label.
+            let dashes = with.matches(&format!("stroke=\"{hex}\"")).count();
+            assert!(dashes > 10, "{axes:?}: {dashes} dashes");
+            assert!(with.contains(">\nA\n</text>"), "{axes:?}: label A");
+            assert!(!without.contains(&hex) && !without.contains(">\nA\n</text>"));
+        }
+    }
+
+    #[test]
     fn ghost_is_drawn_under_the_curve() {
         let c = curve(25.0);
         let m = Params::default()
@@ -1400,7 +1484,10 @@ mod tests {
                 &without_bending,
                 Axes::Linear,
                 &w,
-                Extras { ghost: Some(&c) },
+                Extras {
+                    ghost: Some(&c),
+                    ..Extras::default()
+                },
                 Scale::ONE,
             )
             .unwrap();

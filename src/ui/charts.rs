@@ -9,7 +9,7 @@ use plotters::prelude::*;
 use web_sys::HtmlCanvasElement;
 
 use super::controls::FieldError;
-use super::ghost::GhostCurves;
+use super::ghost::{GhostCurves, PinnedCurves};
 use super::scenes::{LimitsNote, LimitsOverlay};
 use super::state::{Derived, Design, Effects, ThetaLogLog, Viewport};
 use crate::model::Solution;
@@ -129,7 +129,7 @@ fn publish(canvas: &HtmlCanvasElement, layout: Option<Layout>) {
 /// Keeps the canvas at `node` painted with `draw` over the value of
 /// `data`: repainted when the data changes or the canvas changes size or
 /// pixel density, and only then.
-fn keep_painted<T: Send + Sync + 'static>(
+pub(crate) fn keep_painted<T: Send + Sync + 'static>(
     node: NodeRef<Canvas>,
     data: Memo<Option<T>>,
     draw: impl Fn(&DrawingArea<Recorder, Shift>, &T, Scale) -> Option<Layout> + 'static,
@@ -178,6 +178,7 @@ pub fn ThetaVChart() -> impl IntoView {
     let d = expect_context::<Derived>();
     let Design(design) = expect_context::<Design>();
     let ghosts = expect_context::<GhostCurves>();
+    let pinned = expect_context::<PinnedCurves>();
     let base = NodeRef::<Canvas>::new();
     let surface = canvas_surface(base);
     // The user's zoom/pan (None: the automatic window) and θ range.
@@ -205,7 +206,15 @@ pub fn ThetaVChart() -> impl IntoView {
         let auto = d.curve.with(|c| {
             let c = c.as_ref()?;
             ghosts.theta_v.with(|g| {
-                Some(Window::auto(&c.value, g.as_ref(), axes, tmax).fit_limit(axes, limit_deg))
+                let w = Window::auto(&c.value, g.as_ref(), axes, tmax);
+                // The pinned design (A) widens the θ axis to hold its curve too.
+                let w = pinned.theta_v.with(|a| {
+                    a.as_ref().map_or(w, |a| {
+                        let wa = Window::auto(&c.value, Some(a), axes, tmax);
+                        Window { theta: (w.theta.0.min(wa.theta.0), w.theta.1.max(wa.theta.1)), ..w }
+                    })
+                });
+                Some(w.fit_limit(axes, limit_deg))
             })
         })?;
         Some(zoomed.get().filter(Window::is_usable).unwrap_or(auto))
@@ -228,8 +237,8 @@ pub fn ThetaVChart() -> impl IntoView {
         let Some(canvas) = base.get() else { return };
         d.curve.with(|c| {
             let Some(c) = c else { return };
-            ghosts.theta_v.with(|g| {
-                let extras = Extras { ghost: g.as_ref() };
+            ghosts.theta_v.with(|g| pinned.theta_v.with(|a| {
+                let extras = Extras { ghost: g.as_ref(), pinned: a.as_ref() };
                 let layout = paint(&canvas, surface, |a| {
                     plot::theta_v::draw_base(a, &c.value, axes, &w, extras, surface.scale()).ok()
                 })
@@ -242,7 +251,7 @@ pub fn ThetaVChart() -> impl IntoView {
                     y1: (f64::from(p.y1) / r) as i32,
                 }));
                 publish(&canvas, layout);
-            });
+            }));
         });
     });
     // In device pixels, as the canvas: the overlay's viewBox is the
@@ -331,8 +340,9 @@ pub fn ThetaVChart() -> impl IntoView {
     let ring = move || px.get().and_then(|p| p.ring);
     let off = move || px.get().and_then(|p| p.off);
     let has_ghost = move || ghosts.theta_v.with(Option::is_some);
+    let has_pinned = move || pinned.theta_v.with(Option::is_some).then_some("1");
     view! {
-        <figure class="chart chart-theta-v" id="chart-theta-v" data-ghost=move || has_ghost().then_some("1")>
+        <figure class="chart chart-theta-v" id="chart-theta-v" data-ghost=move || has_ghost().then_some("1") data-pinned=has_pinned>
             <figcaption class="chart-head">
                 <span>"Bending angle θ against voltage V"</span>
                 <label class="check">
@@ -493,16 +503,20 @@ pub fn EnergyChart() -> impl IntoView {
     let d = expect_context::<Derived>();
     let node = NodeRef::<Canvas>::new();
     let ghosts = expect_context::<GhostCurves>();
-    // The ghost is read inside the drawing effect, so it redraws the
-    // chart too (no copy of the curves per V step).
+    let pinned = expect_context::<PinnedCurves>();
+    // The ghost (and A) are read inside the drawing effect, so they redraw
+    // the chart too (no copy of the curves per V step).
     keep_painted(node, d.energy, move |a, e, scale| {
-        ghosts
-            .energy
-            .with(|g| plot::energy::draw_with(a, &e.value, g.as_ref(), false, scale).ok())
+        ghosts.energy.with(|g| {
+            pinned.energy.with(|p| {
+                plot::energy::draw_compare(a, &e.value, g.as_ref(), p.as_ref(), false, scale).ok()
+            })
+        })
     });
     let has_ghost = move || ghosts.energy.with(Option::is_some);
+    let has_pinned = move || pinned.energy.with(Option::is_some).then_some("1");
     view! {
-        <figure class="chart chart-energy" data-ghost=move || has_ghost().then_some("1")>
+        <figure class="chart chart-energy" data-ghost=move || has_ghost().then_some("1") data-pinned=has_pinned>
             <figcaption>"Energy terms against θ at the current V"</figcaption>
             <canvas
                 node_ref=node
@@ -520,8 +534,11 @@ pub fn EnergyChart() -> impl IntoView {
 pub fn ShapeChart() -> impl IntoView {
     let d = expect_context::<Derived>();
     let node = NodeRef::<Canvas>::new();
-    keep_painted(node, d.shape, |a, s, scale| {
-        let _ = plot::shape::draw_with(a, s, false, scale);
+    let pinned = expect_context::<PinnedCurves>();
+    keep_painted(node, d.shape, move |a, s, scale| {
+        pinned.shape.with(|p| {
+            let _ = plot::shape::draw_compare(a, s, p.as_ref(), false, scale);
+        });
         None
     });
     let caption = move || {
@@ -536,7 +553,7 @@ pub fn ShapeChart() -> impl IntoView {
         }
     };
     view! {
-        <figure class="chart chart-shape">
+        <figure class="chart chart-shape" data-pinned=move || pinned.shape.with(Option::is_some).then_some("1")>
             <figcaption>"The actuator, side view"</figcaption>
             <canvas
                 node_ref=node
@@ -666,8 +683,11 @@ pub fn MaterialsChart() -> impl IntoView {
     let d = expect_context::<Derived>();
     let node = NodeRef::<Canvas>::new();
     let data = Memo::new(move |_| d.overlay.with(|o| o.as_ref().map(|o| o.value.clone())));
-    keep_painted(node, data, |a, o, scale| {
-        let _ = plot::materials::draw_with(a, o, false, scale);
+    let pinned = expect_context::<PinnedCurves>();
+    keep_painted(node, data, move |a, o, scale| {
+        pinned.theta_v.with(|p| {
+            let _ = plot::materials::draw_compare(a, o, p.as_ref(), false, scale);
+        });
         None
     });
     let curves = move || data.with(|o| o.as_ref().map(|o| o.drawn().to_string()));
@@ -700,7 +720,7 @@ pub fn MaterialsChart() -> impl IntoView {
         })
     };
     view! {
-        <figure class="chart chart-materials">
+        <figure class="chart chart-materials" data-pinned=move || pinned.theta_v.with(Option::is_some).then_some("1")>
             <figcaption>"θ against V for every material preset at this geometry"</figcaption>
             <canvas
                 node_ref=node

@@ -4,12 +4,19 @@
 //! curves are memos of the design like the live ones, so they stay right
 //! while V or any parameter moves. Switching the effect back on (or any
 //! scene that is not a strict subset of the ghost's) removes the ghost.
+//!
+//! The same machinery draws the design pinned as A in an A/B comparison
+//! ([`super::compare`]): [`second_curves`] derives a second design's θ–V
+//! and energy curves on the live chart's grids, for the ghost (the live
+//! design in the ghost's scene) and for A (A's design, scene and V).
 
 use leptos::prelude::*;
 
-use super::state::{Accuracy, Derived, Design, Effects, SweepPoints, VMax};
-use crate::model::{Effect as PhysEffect, Scene};
+use super::state::{Accuracy, Derived, Design, Effects, PinnedDesign, SweepPoints, VMax};
+use crate::model::kinematics::Kinematics;
+use crate::model::{Effect as PhysEffect, Model, Scene, Solution};
 use crate::plot::energy::EnergyCurves;
+use crate::plot::shape::Shape;
 use crate::plot::theta_v::ThetaCurve;
 
 /// The scene the ghost curves are drawn for (None: no ghost), in context.
@@ -63,21 +70,38 @@ pub fn provide(derived: Derived) -> Ghost {
         }
     });
     let Design(design) = expect_context::<Design>();
-    let Accuracy(acc) = expect_context::<Accuracy>();
-    let VMax(v_max) = expect_context::<VMax>();
-    let SweepPoints(npts) = expect_context::<SweepPoints>();
     let ghost_model = Memo::new(move |_| {
         let g = ghost.0.get()?;
         design.with(|p| p.model(g).ok())
     });
+    let v = Memo::new(move |_| design.with(|p| p.v_kv));
+    let (theta_v, energy) = second_curves(derived, ghost_model, v, None);
+    provide_context(GhostCurves { theta_v, energy });
+    provide_pinned(derived);
+    ghost
+}
+
+/// θ–V and energy curves of a second `model` at voltage `v_kv`, derived
+/// like the live ones: the θ–V curve over the live chart's V range and
+/// points, the energy on the live chart's θ grid (so the two line up
+/// sample by sample), with the equilibrium `theta` marked if given.
+fn second_curves(
+    derived: Derived,
+    model: Memo<Option<Model>>,
+    v_kv: Memo<f64>,
+    theta: Option<Memo<Option<f64>>>,
+) -> (Memo<Option<ThetaCurve>>, Memo<Option<EnergyCurves>>) {
+    let Accuracy(acc) = expect_context::<Accuracy>();
+    let VMax(v_max) = expect_context::<VMax>();
+    let SweepPoints(npts) = expect_context::<SweepPoints>();
     let theta_v = Memo::new(move |_| {
-        let m = ghost_model.get()?;
+        let m = model.get()?;
         Some(ThetaCurve::compute(&m, v_max.get(), npts.get(), &acc.get()))
     });
     let energy = Memo::new(move |_| {
-        let m = ghost_model.get()?;
-        let v = design.with(|p| p.v_kv);
-        // On the live chart's θ grid, so the two line up sample by sample.
+        let m = model.get()?;
+        let v = v_kv.get();
+        let at = theta.and_then(|t| t.get());
         derived.energy.with(|e| {
             let e = e.as_ref()?;
             let hi = e.value.theta_deg.last()?.to_radians();
@@ -86,10 +110,50 @@ pub fn provide(derived: Derived) -> Ghost {
                 v,
                 hi,
                 e.value.theta_deg.len(),
-                None,
+                at,
             ))
         })
     });
-    provide_context(GhostCurves { theta_v, energy });
-    ghost
+    (theta_v, energy)
+}
+
+/// The pinned design's (A's) model, equilibrium and curves, in context;
+/// each None while nothing is pinned (or A's design is invalid).
+#[derive(Clone, Copy)]
+pub struct PinnedCurves {
+    pub model: Memo<Option<Model>>,
+    /// A's own voltage, kV.
+    pub v_kv: Memo<f64>,
+    pub solution: Memo<Option<Solution>>,
+    pub theta_v: Memo<Option<ThetaCurve>>,
+    pub energy: Memo<Option<EnergyCurves>>,
+    pub shape: Memo<Option<Shape>>,
+}
+
+fn provide_pinned(derived: Derived) {
+    let PinnedDesign(pinned) = expect_context::<PinnedDesign>();
+    let Accuracy(acc) = expect_context::<Accuracy>();
+    let model = Memo::new(move |_| pinned.with(|p| p.as_ref()?.params.model(p.as_ref()?.scene).ok()));
+    let v_kv = Memo::new(move |_| pinned.with(|p| p.as_ref().map_or(0.0, |p| p.params.v_kv)));
+    let solution = Memo::new(move |_| Some(model.get()?.solve(v_kv.get(), &acc.get())));
+    let theta = Memo::new(move |_| solution.with(|s| s.as_ref()?.state().map(|st| st.theta_rad)));
+    let (theta_v, energy) = second_curves(derived, model, v_kv, Some(theta));
+    let shape = Memo::new(move |_| {
+        let g = model.get()?.design.geometry;
+        solution.with(|s| match s.as_ref()? {
+            Solution::Ok(st) => Some(Shape::new(&g, st.theta_rad, st.lambda1)),
+            Solution::NoEquilibrium { end, .. } => {
+                let t = end.theta_rad();
+                Some(Shape::new(&g, t, Kinematics::at(&g, t).lambda1))
+            }
+        })
+    });
+    provide_context(PinnedCurves {
+        model,
+        v_kv,
+        solution,
+        theta_v,
+        energy,
+        shape,
+    });
 }

@@ -7,8 +7,10 @@
 pub mod accuracy;
 pub mod canvas;
 pub mod charts;
+pub mod compare;
 pub mod controls;
 pub mod export;
+pub mod fit;
 pub mod ghost;
 pub mod link;
 pub mod loads;
@@ -138,6 +140,8 @@ pub fn App() -> impl IntoView {
                     <Show when=scenes::shows(state.effects.0, Chart::Energy)><EnergyChart /></Show>
                     <Show when=scenes::shows(state.effects.0, Chart::Shape)><ShapeChart /></Show>
                 </div>
+                <compare::ComparePanel />
+                <fit::FitPanel />
                 <TeachingPanel />
                 <WeightLesson />
                 <StabilityLesson />

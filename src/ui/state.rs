@@ -16,7 +16,7 @@ use crate::plot::force::ForceCurve;
 use crate::plot::materials::Overlay;
 use crate::plot::shape::Shape;
 use crate::plot::theta_v::{Axes, ThetaCurve};
-use crate::share::{LinkState, View};
+use crate::share::{LinkState, Pinned, View};
 use crate::solver::Options;
 
 /// The design being edited, in user units (kV, mm, MPa).
@@ -48,6 +48,11 @@ pub struct EnergyPoints(pub RwSignal<usize>);
 #[derive(Clone, Copy)]
 pub struct ThetaLogLog(pub RwSignal<bool>);
 
+/// The design pinned as A for an A/B comparison (the link's `ab=1` and
+/// `a.` keys; None: nothing pinned). See [`super::compare`].
+#[derive(Clone, Copy)]
+pub struct PinnedDesign(pub RwSignal<Option<Pinned>>);
+
 /// Bumped when the window is resized: charts re-measure their canvas.
 #[derive(Clone, Copy)]
 pub struct Viewport(pub RwSignal<u32>);
@@ -63,6 +68,7 @@ pub struct LinkSignals {
     pub npts: SweepPoints,
     pub nth: EnergyPoints,
     pub loglog: ThetaLogLog,
+    pub pinned: PinnedDesign,
 }
 
 impl LinkSignals {
@@ -76,6 +82,7 @@ impl LinkSignals {
             npts: SweepPoints(RwSignal::new(s.view.npts)),
             nth: EnergyPoints(RwSignal::new(s.view.nth)),
             loglog: ThetaLogLog(RwSignal::new(s.view.loglog)),
+            pinned: PinnedDesign(RwSignal::new(s.pinned)),
         }
     }
 
@@ -89,6 +96,7 @@ impl LinkSignals {
         provide_context(self.npts);
         provide_context(self.nth);
         provide_context(self.loglog);
+        provide_context(self.pinned);
     }
 
     /// The current state (tracked: an effect calling this reruns on any
@@ -106,6 +114,7 @@ impl LinkSignals {
                 method: opts.method,
                 loglog: self.loglog.0.get(),
             },
+            pinned: self.pinned.0.get(),
         }
     }
 
@@ -137,6 +146,7 @@ impl LinkSignals {
         put(self.npts.0, s.view.npts);
         put(self.nth.0, s.view.nth);
         put(self.loglog.0, s.view.loglog);
+        put(self.pinned.0, s.pinned);
     }
 }
 
@@ -220,6 +230,7 @@ impl Derived {
             npts,
             nth,
             loglog,
+            ..
         } = link;
         let axes = Memo::new(move |_| Axes::from_loglog(loglog.0.get()));
         // The model holds no voltage, so it is equal (and nothing derived
