@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Whole-process throughput of `dea sweep` and `dea batch` (issue 11), and
 # the scipy baseline, in one run. Prints median and p95 over R runs of
-# wall time per row (sweep) and designs per second (batch), and the peak
-# RSS (GNU time's %M). Needs a release build of dea (path in $DEA) and,
+# wall time per row (sweep) and designs per second (batch), the median CPU
+# time (user + sys: what the work costs when other processes share the
+# cores) and the peak RSS (GNU time's %M). Needs a release build of dea (path in $DEA) and,
 # for the baseline, scipy (pip install scipy).
 #
 #   cargo build --release --bin dea && bash benches/cli_throughput.sh
@@ -15,19 +16,21 @@ tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 # median and p95 (nearest rank) of numbers on stdin
 stats() { sort -g | awk '{a[NR]=$1} END {m=a[int((NR+1)/2)]; p=a[int(0.95*NR+0.999)]; printf "%s %s\n", m, p}'; }
 
-run() { # label rows cmd... : R timed runs, per-row ns, max RSS
+run() { # label rows cmd... : R timed runs, per-row ns, CPU time, max RSS
   local label=$1 rows=$2; shift 2
-  : > "$tmp/t"; : > "$tmp/m"
+  : > "$tmp/t"; : > "$tmp/c"; : > "$tmp/m"
   for _ in $(seq "$R"); do
-    /usr/bin/time -f "%e %M" -o "$tmp/one" "$@" > /dev/null 2>"$tmp/err"
-    read -r secs kb < "$tmp/one"
-    echo "$secs" >> "$tmp/t"; echo "$kb" >> "$tmp/m"
+    /usr/bin/time -f "%e %U %S %M" -o "$tmp/one" "$@" > /dev/null 2>"$tmp/err"
+    read -r secs user sys kb < "$tmp/one"
+    echo "$secs" >> "$tmp/t"; echo "$user $sys" | awk '{print $1 + $2}' >> "$tmp/c"
+    echo "$kb" >> "$tmp/m"
   done
   read -r med p95 < <(stats < "$tmp/t")
+  read -r cmed _ < <(stats < "$tmp/c")
   rss=$(sort -n "$tmp/m" | tail -1)
-  awk -v l="$label" -v m="$med" -v p="$p95" -v n="$rows" -v r="$rss" 'BEGIN {
-    printf "%-34s median %6.3f s = %6.0f ns/row (%8.0f rows/s), p95 %6.3f s = %6.0f ns/row, peak RSS %.1f MB\n",
-      l, m, m/n*1e9, n/m, p, p/n*1e9, r/1024 }'
+  awk -v l="$label" -v m="$med" -v p="$p95" -v c="$cmed" -v n="$rows" -v r="$rss" 'BEGIN {
+    printf "%-34s median %6.3f s = %6.0f ns/row (%8.0f rows/s), p95 %6.3f s = %6.0f ns/row, CPU %6.0f ns/row, peak RSS %.1f MB\n",
+      l, m, m/n*1e9, n/m, p, p/n*1e9, c/n*1e9, r/1024 }'
 }
 
 echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), load $(cut -d' ' -f1-3 /proc/loadavg)"

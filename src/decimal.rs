@@ -19,6 +19,168 @@
 /// ```
 #[inline]
 pub fn push_f64(out: &mut String, x: f64) {
+    let mut b = [b'0'; SMALL];
+    match small(x, &mut b) {
+        Some(n) => out.push_str(ascii(&b[..n])),
+        None => push_slow(out, x),
+    }
+}
+
+/// [`push_f64`] into bytes: the same text, appended to a byte buffer (what
+/// `dea sweep` writes). The buffer is first extended by a constant-length
+/// run of `0`s, the number laid out over it (its padding zeros are already
+/// there) with fixed-size copies only, and the rest cut off: no calls to
+/// `memcpy` and no re-reading of just-written bytes on the common path.
+///
+/// ```
+/// let mut v = Vec::new();
+/// dea::decimal::push_f64_bytes(&mut v, -2.5e-7);
+/// assert_eq!(v, b"-0.00000025");
+/// ```
+#[inline]
+pub fn push_f64_bytes(out: &mut Vec<u8>, x: f64) {
+    let len = out.len();
+    out.extend_from_slice(&[b'0'; SMALL]);
+    let tail: &mut [u8; SMALL] = (&mut out[len..]).try_into().expect("SMALL bytes");
+    match small(x, tail) {
+        Some(n) => out.truncate(len + n),
+        None => {
+            out.truncate(len);
+            let mut s = String::new();
+            push_slow(&mut s, x);
+            out.extend_from_slice(s.as_bytes());
+        }
+    }
+}
+
+/// Where text can be appended: a `String` (the browser's CSV) or a byte
+/// buffer (the CLI's streamed CSV). Numbers go through [`push_f64`] or
+/// [`push_f64_bytes`], so both write the same bytes.
+pub trait Out {
+    fn put_f64(&mut self, x: f64);
+    fn put_str(&mut self, s: &str);
+}
+
+impl Out for String {
+    #[inline]
+    fn put_f64(&mut self, x: f64) {
+        push_f64(self, x)
+    }
+    #[inline]
+    fn put_str(&mut self, s: &str) {
+        self.push_str(s)
+    }
+}
+
+impl Out for Vec<u8> {
+    #[inline]
+    fn put_f64(&mut self, x: f64) {
+        push_f64_bytes(self, x)
+    }
+    #[inline]
+    fn put_str(&mut self, s: &str) {
+        self.extend_from_slice(s.as_bytes())
+    }
+}
+
+/// Width of the stack buffer of the fast path: `{}` of every |x| in
+/// [1e-40, 1e48) fits (at most 17 digits, a sign, "0." and the zeros).
+const SMALL: usize = 64;
+
+/// The common case of [`push_f64`]: lays `x` out in `b` (pre-filled with
+/// ASCII zeros, which become the padding zeros) and returns its length;
+/// None where the text would not fit, where a tie is possible, or for NaN
+/// and infinities (then [`push_slow`]).
+#[inline]
+fn small(x: f64, b: &mut [u8; SMALL]) -> Option<usize> {
+    if !x.is_finite() || may_tie(x) {
+        return None;
+    }
+    let mut buf = zmij::Buffer::new();
+    let text = buf.format_finite(x).as_bytes();
+    // zmij prints 1e-5 ≤ |x| < 1e16 positionally, as std does except for
+    // integers' ".0"; others as d[.ddd]e±k, never with trailing zeros.
+    // Deciding by the value (with a margin for the rounding of the digits)
+    // saves scanning every number for an `e`.
+    let a = x.abs();
+    let positional = a == 0.0 || (1.0001e-5..9.999e15).contains(&a);
+    let e_at = if positional {
+        debug_assert!(!text.contains(&b'e'), "{x:e}");
+        None
+    } else {
+        text.iter().rposition(|&c| c == b'e')
+    };
+    let Some(e_at) = e_at else {
+        let t = text.strip_suffix(b".0").unwrap_or(text);
+        copy_small(b, 0, t)?;
+        return Some(t.len());
+    };
+    let (neg, mantissa) = match text[..e_at].split_first() {
+        Some((b'-', m)) => (true, m),
+        _ => (false, &text[..e_at]),
+    };
+    let k = parse_exp(&text[e_at + 1..]);
+    // The digits are mantissa[..1] followed by mantissa[2..] (after ".").
+    let (first, rest) = (mantissa[0], mantissa.get(2..).unwrap_or(&[]));
+    let mut at = usize::from(neg);
+    if neg {
+        b[0] = b'-';
+    }
+    if k < 0 {
+        // 0.000ddd: the first digit is at position −k after the point; the
+        // zeros between are already in `b`.
+        let zeros = (-k - 1) as usize;
+        let n = at + 2 + zeros + 1 + rest.len();
+        if n > SMALL {
+            return None;
+        }
+        b[at + 1] = b'.';
+        at += 2 + zeros;
+        b[at] = first;
+        copy_small(b, at + 1, rest)?;
+        Some(n)
+    } else {
+        // ddd000: k + 1 integer digits (k ≥ 16 here, so no point).
+        let n = at + 1 + (k as usize).max(rest.len());
+        if n > SMALL {
+            return None;
+        }
+        b[at] = first;
+        copy_small(b, at + 1, rest)?;
+        Some(n)
+    }
+}
+
+/// Copies `src` (at most 32 bytes) to `b[at..]` with fixed-size moves (two
+/// overlapping ones), which compile to a few vector stores instead of a
+/// call to `memcpy`; None if it does not fit.
+#[inline(always)]
+fn copy_small(b: &mut [u8; SMALL], at: usize, src: &[u8]) -> Option<()> {
+    let n = src.len();
+    let dst = b.get_mut(at..at + n)?;
+    if n >= 16 {
+        if n > 32 {
+            return None;
+        }
+        dst[..16].copy_from_slice(&src[..16]);
+        dst[n - 16..].copy_from_slice(&src[n - 16..]);
+    } else if n >= 8 {
+        dst[..8].copy_from_slice(&src[..8]);
+        dst[n - 8..].copy_from_slice(&src[n - 8..]);
+    } else if n >= 4 {
+        dst[..4].copy_from_slice(&src[..4]);
+        dst[n - 4..].copy_from_slice(&src[n - 4..]);
+    } else {
+        for (d, s) in dst.iter_mut().zip(src) {
+            *d = *s;
+        }
+    }
+    Some(())
+}
+
+/// Every other case: non-finite values, possible ties, very long texts.
+#[cold]
+fn push_slow(out: &mut String, x: f64) {
     if !x.is_finite() {
         // "NaN", "inf", "-inf", as std.
         out.push_str(if x.is_nan() {
@@ -32,35 +194,7 @@ pub fn push_f64(out: &mut String, x: f64) {
     }
     let mut buf = zmij::Buffer::new();
     let text = buf.format_finite(x);
-    if may_tie(x) {
-        return push_general(out, x, text);
-    }
-    // zmij prints 1e-5 ≤ |x| < 1e16 positionally, as std does except for
-    // integers' ".0"; others as d[.ddd]e±k, never with trailing zeros.
-    let Some(e_at) = text.bytes().rposition(|c| c == b'e') else {
-        out.push_str(text.strip_suffix(".0").unwrap_or(text));
-        return;
-    };
-    let (sign, mantissa) = match text[..e_at].strip_prefix('-') {
-        Some(m) => ("-", m),
-        None => ("", &text[..e_at]),
-    };
-    let k = parse_exp(&text.as_bytes()[e_at + 1..]);
-    // The digits are mantissa[..1] followed by mantissa[2..] (after ".").
-    let (first, rest) = (&mantissa[..1], mantissa.get(2..).unwrap_or(""));
-    out.push_str(sign);
-    if k < 0 {
-        // 0.000ddd: the first digit is at position −k after the point.
-        out.push_str("0.");
-        push_zeros(out, (-k - 1) as usize);
-        out.push_str(first);
-        out.push_str(rest);
-    } else {
-        // ddd000: k + 1 integer digits (k ≥ 16 here, so no point).
-        out.push_str(first);
-        out.push_str(rest);
-        push_zeros(out, (k as usize).saturating_sub(rest.len()));
-    }
+    push_general(out, x, text);
 }
 
 /// Whether |x| = M·2^E (M odd) has E ≥ −25: a necessary condition for a
@@ -230,6 +364,9 @@ mod tests {
         let mut s = String::new();
         push_f64(&mut s, x);
         assert_eq!(s, format!("{x}"), "bits {:#018x}", x.to_bits());
+        let mut v = b"prefix,".to_vec();
+        push_f64_bytes(&mut v, x);
+        assert_eq!(&v[7..], s.as_bytes(), "bytes, bits {:#018x}", x.to_bits());
         if x.is_finite() {
             // The general path (taken only where a tie is possible) must
             // be right everywhere.

@@ -3,7 +3,7 @@
 
 use std::fmt::Write;
 
-use crate::decimal::push_f64;
+use crate::decimal::Out;
 use crate::model::effects::stability::Direction;
 use crate::model::{Scene, State, Sweep};
 use crate::plot::energy::EnergyCurves;
@@ -29,33 +29,34 @@ pub fn sweep_header(scene: &Scene) -> String {
 }
 
 /// One CSV row (without newline) at voltage `v` (kV) for `scene`. Numbers
-/// are written by [`push_f64`]: the bytes of Rust's `{}`, several times
-/// faster.
-pub fn sweep_row(out: &mut String, scene: &Scene, v: f64, p: Option<&State>) {
-    push_f64(out, v);
+/// are written by [`crate::decimal::push_f64`]: the bytes of Rust's `{}`, several times
+/// faster. `out` is a `String` or, in the CLI's streamed sweep, a byte
+/// buffer ([`Out`]): the same bytes either way.
+pub fn sweep_row<O: Out>(out: &mut O, scene: &Scene, v: f64, p: Option<&State>) {
+    out.put_f64(v);
     match p {
         Some(s) => {
-            out.push(',');
-            push_f64(out, s.theta_deg);
-            out.push(',');
-            push_f64(out, s.lambda1);
+            out.put_str(",");
+            out.put_f64(s.theta_deg);
+            out.put_str(",");
+            out.put_f64(s.lambda1);
             for e in scene.energies() {
-                out.push(',');
+                out.put_str(",");
                 if let Some(u) = s.energy(e) {
-                    push_f64(out, u);
+                    out.put_f64(u);
                 }
             }
-            out.push(',');
-            push_f64(out, s.u_total_j);
-            out.push(',');
-            push_f64(out, s.field_v_per_m);
+            out.put_str(",");
+            out.put_f64(s.u_total_j);
+            out.put_str(",");
+            out.put_f64(s.field_v_per_m);
             for e in scene.effects().filter(|e| !e.check_key().is_empty()) {
-                out.push(',');
+                out.put_str(",");
                 if let Some(c) = s.check(e) {
-                    push_f64(out, c.value);
+                    out.put_f64(c.value);
                 }
             }
-            out.push_str(",ok");
+            out.put_str(",ok");
         }
         None => {
             let n = 5
@@ -65,9 +66,9 @@ pub fn sweep_row(out: &mut String, scene: &Scene, v: f64, p: Option<&State>) {
                     .filter(|e| !e.check_key().is_empty())
                     .count();
             for _ in 0..n {
-                out.push(',');
+                out.put_str(",");
             }
-            out.push_str("no_equilibrium");
+            out.put_str("no_equilibrium");
         }
     }
 }

@@ -115,6 +115,39 @@ fn bad_lines_give_their_own_invalid_objects_in_order_and_the_rest_is_dea_solve()
     }
 }
 
+/// `dea batch` writes its objects directly, without serde_json: each line
+/// is, byte for byte, what `dea solve` prints for that query (serde_json's
+/// key order, number text and escapes), over random designs in every
+/// built-in scene, on and past the branch, with and without limits.
+#[test]
+fn batch_lines_are_byte_for_byte_what_dea_solve_prints() {
+    let scenes = ["si", "limits", "gripper", "materials"];
+    let mut qs = designs(150, 17);
+    for (i, q) in qs.iter_mut().enumerate() {
+        let scene = scenes[i % scenes.len()];
+        *q = q.replacen("scene=si", &format!("scene={scene}"), 1);
+        *q = q.replacen("scene=limits", &format!("scene={scene}"), 1);
+    }
+    let input = qs.join("\n") + "\n";
+    let out = dea_with_input(&["batch"], input.as_bytes());
+    assert_eq!(out.status.code(), Some(0));
+    let text = String::from_utf8(out.stdout).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), qs.len());
+    let mut statuses = std::collections::BTreeSet::new();
+    for (line, q) in lines.iter().zip(&qs) {
+        let solo = Command::new(env!("CARGO_BIN_EXE_dea"))
+            .args(["solve", q])
+            .output()
+            .unwrap();
+        let solo = String::from_utf8(solo.stdout).unwrap();
+        assert_eq!(*line, solo.trim_end(), "{q}");
+        statuses.insert(serde_json::from_str::<Value>(line).unwrap()["status"].to_string());
+    }
+    // The designs reach both outcomes (V up to 25 kV is past pull-in for many).
+    assert!(statuses.len() >= 2, "{statuses:?}");
+}
+
 #[test]
 fn fields_print_only_those_fields_in_that_order() {
     let qs = designs(40, 3);

@@ -21,6 +21,8 @@ mod batch;
 mod fit;
 #[path = "dea/inverse.rs"]
 mod inverse;
+#[path = "dea/json.rs"]
+mod json;
 #[path = "dea/map.rs"]
 mod map;
 #[path = "dea/optimize.rs"]
@@ -40,6 +42,7 @@ use dea::model::params::{fmt_num, SPECS};
 use dea::model::scene::SCENES;
 use dea::model::{Grid, Limits, Model, Solution, State, SweepCost};
 use dea::share::{decode, Decoded, LinkState, Notice};
+use json::{Obj, Val};
 use serde_json::{json, Map, Value};
 
 const USAGE: &str = "usage:
@@ -185,9 +188,23 @@ pub(crate) const LIMIT_KEYS: &[&str] = &[
 ];
 
 /// The `dea solve` object for a decoded query (`Err`: the `invalid`
-/// object). With [`Wanted::Only`], the limits and the per-effect counts
-/// are computed only if a wanted field comes from them.
+/// object), as a `Value`: what `dea solve` prints.
 pub(crate) fn solve_value(state: &LinkState, wanted: &Wanted) -> Result<Value, Value> {
+    let mut m = Map::new();
+    solve_into(state, wanted, &mut m)?;
+    Ok(Value::Object(m))
+}
+
+/// Puts the fields of the `dea solve` object for a decoded query into
+/// `out` (`Err`: the `invalid` object). With [`Wanted::Only`], the limits
+/// and the per-effect counts are computed only if a wanted field comes
+/// from them. One function for both writers ([`json`]), so `dea batch`
+/// prints what `dea solve` prints.
+pub(crate) fn solve_into(
+    state: &LinkState,
+    wanted: &Wanted,
+    out: &mut impl Obj,
+) -> Result<(), Value> {
     let model = state
         .params
         .model(state.scene)
@@ -195,132 +212,255 @@ pub(crate) fn solve_value(state: &LinkState, wanted: &Wanted) -> Result<Value, V
     // Per thread: this solve runs on one thread from start to end.
     reset_counts();
     let opts = state.solver_options();
-    let mut out = match model.solve(state.params.v_kv, &opts) {
-        Solution::Ok(s) => state_json(&model, &s),
+    match model.solve(state.params.v_kv, &opts) {
+        Solution::Ok(s) => state_json(&model, &s, out),
         Solution::NoEquilibrium {
             end,
             iterations,
             evaluations,
-        } => json!({
-            "status": "no_equilibrium",
-            "pull_in_kV": finite_or_null(end.v_kv()),
-            "reason": end,
-            "message": end.describe(),
-            "iterations": iterations,
-            "evaluations": evaluations,
-        }),
-    };
+        } => {
+            out.put("status", "no_equilibrium".into());
+            out.put("pull_in_kV", end.v_kv().into());
+            out.put("reason", Val::Json(json!(end)));
+            out.put("message", end.describe().into());
+            out.put("iterations", iterations.into());
+            out.put("evaluations", evaluations.into());
+        }
+    }
     // The limits, only for the scenes that call for them.
     if (model.scene.has(Effect::Breakdown) || model.scene.has(Effect::Stability))
         && wanted.any(LIMIT_KEYS)
     {
-        limits_json(&model, &model.limits(&opts), &mut out);
+        limits_json(&model, &model.limits(&opts), out);
     }
     if wanted.any(&["evaluations_by_effect"]) {
-        let by: Map<String, Value> = model
+        let by = model
             .scene
             .effects()
-            .map(|e| (e.key().to_string(), json!(counts()[e as usize])))
+            .map(|e| (e.key(), Val::U64(counts()[e as usize])))
             .collect();
-        out["evaluations_by_effect"] = Value::Object(by);
+        out.put("evaluations_by_effect", Val::Map(by));
     }
     if let Some(f) = model.blocked_force(state.params.v_kv) {
-        out["blocked_force_mN"] = json!(f);
+        out.put("blocked_force_mN", f.into());
     }
-    Ok(out)
+    Ok(())
 }
 
 /// The limit fields of `dea solve` (issue: scenes and limits).
-fn limits_json(model: &Model, l: &Limits, out: &mut Value) {
+fn limits_json(model: &Model, l: &Limits, out: &mut impl Obj) {
     let deg = |t: Option<f64>| t.map(f64::to_degrees);
     if let Some(b) = &l.breakdown {
-        out["V_breakdown_kV"] = json!(b.v_kv);
-        out["theta_breakdown_deg"] = json!(deg(b.theta_rad));
+        out.put("V_breakdown_kV", b.v_kv.into());
+        out.put("theta_breakdown_deg", deg(b.theta_rad).into());
         let limit = l.limit();
-        out["limit_kV"] = json!(limit.map(|x| x.0));
-        out["limited_by"] = json!(limit.map(|x| x.1.key()));
-        out["limit_theta_deg"] = json!(deg(l.limit_theta()));
+        out.put("limit_kV", limit.map(|x| x.0).into());
+        out.put("limited_by", limit.map(|x| x.1.key()).into());
+        out.put("limit_theta_deg", deg(l.limit_theta()).into());
     }
     if model.scene.has(Effect::Stability) {
         let p = l.pull_in();
-        out["pull_in_kV"] = json!(p.map(|x| x.0));
-        out["pull_in_theta_deg"] = json!(p.map(|x| x.1.to_degrees()));
+        out.put("pull_in_kV", p.map(|x| x.0).into());
+        out.put("pull_in_theta_deg", p.map(|x| x.1.to_degrees()).into());
         if let Some(h) = &l.hysteresis {
-            let reason = |r: &NoneReason| json!({ "kind": r, "message": r.describe() });
+            let reason = |r: &NoneReason| Val::Json(json!({ "kind": r, "message": r.describe() }));
             match &h.snap {
-                Ok(st) => out["snap_theta_deg"] = json!(st.theta_deg),
+                Ok(st) => out.put("snap_theta_deg", st.theta_deg.into()),
                 Err(r) => {
-                    out["snap_theta_deg"] = Value::Null;
-                    out["snap"] = reason(r);
+                    out.put("snap_theta_deg", Val::Null);
+                    out.put("snap", reason(r));
                 }
             }
             match &h.release {
                 Ok((v, t)) => {
-                    out["release_kV"] = json!(v);
-                    out["release_theta_deg"] = json!(t.to_degrees());
+                    out.put("release_kV", (*v).into());
+                    out.put("release_theta_deg", t.to_degrees().into());
                 }
                 Err(r) => {
-                    out["release_kV"] = Value::Null;
-                    out["release_theta_deg"] = Value::Null;
-                    out["release"] = reason(r);
+                    out.put("release_kV", Val::Null);
+                    out.put("release_theta_deg", Val::Null);
+                    out.put("release", reason(r));
                 }
             }
             match &h.ret {
-                Ok(st) => out["return_theta_deg"] = json!(st.theta_deg),
+                Ok(st) => out.put("return_theta_deg", st.theta_deg.into()),
                 Err(r) => {
-                    out["return_theta_deg"] = Value::Null;
-                    out["return"] = reason(r);
+                    out.put("return_theta_deg", Val::Null);
+                    out.put("return", reason(r));
                 }
             }
         }
     }
-    out["limits_iterations"] = json!(l.iterations);
-    out["limits_evaluations"] = json!(l.evaluations);
+    out.put("limits_iterations", l.iterations.into());
+    out.put("limits_evaluations", l.evaluations.into());
 }
 
-fn finite_or_null(x: f64) -> Value {
-    if x.is_finite() {
-        json!(x)
-    } else {
-        Value::Null
+/// `U_<effect>_J` for every effect, made once, so that the keys can be
+/// `&'static str` like the literal ones.
+fn energy_key(e: Effect) -> &'static str {
+    static KEYS: std::sync::OnceLock<Vec<String>> = std::sync::OnceLock::new();
+    &KEYS.get_or_init(|| Effect::ALL.iter().map(|e| e.energy_key()).collect())[e as usize]
+}
+
+/// How a solve stopped, as serde writes [`dea::solver::Stop`] (a test
+/// compares the two).
+fn stop_key(s: dea::solver::Stop) -> &'static str {
+    use dea::solver::Stop;
+    match s {
+        Stop::Converged => "converged",
+        Stop::BracketCollapsed => "bracket_collapsed",
+        Stop::MaxIterations => "max_iterations",
     }
 }
 
-fn state_json(model: &Model, s: &State) -> Value {
-    let mut m = Map::new();
-    let mut put = |k: &str, v: Value| {
-        m.insert(k.to_string(), v);
-    };
-    put("status", json!("ok"));
-    put("V_kV", json!(s.v_kv));
-    put("theta_rad", json!(s.theta_rad));
-    put("theta_deg", json!(s.theta_deg));
-    put("coiled", json!(s.coiled));
-    put("lambda1", json!(s.lambda1));
-    put("l_m", json!(s.l_m));
-    put("radius_m", json!(s.radius_m));
-    put("curvature_per_m", json!(s.curvature_per_m));
-    put("tip_x_m", json!(s.tip_x_m));
-    put("tip_y_m", json!(s.tip_y_m));
-    put("tip_displacement_m", json!(s.tip_displacement_m));
+fn state_json(model: &Model, s: &State, out: &mut impl Obj) {
+    out.put("status", "ok".into());
+    out.put("V_kV", s.v_kv.into());
+    out.put("theta_rad", s.theta_rad.into());
+    out.put("theta_deg", s.theta_deg.into());
+    out.put("coiled", s.coiled.into());
+    out.put("lambda1", s.lambda1.into());
+    out.put("l_m", s.l_m.into());
+    out.put("radius_m", s.radius_m.into());
+    out.put("curvature_per_m", s.curvature_per_m.into());
+    out.put("tip_x_m", s.tip_x_m.into());
+    out.put("tip_y_m", s.tip_y_m.into());
+    out.put("tip_displacement_m", s.tip_displacement_m.into());
     // Every energy the model knows: null when the scene leaves it out.
     for e in Effect::ALL.into_iter().filter(|e| e.has_energy()) {
-        put(&e.energy_key(), json!(s.energy(e)));
+        out.put(energy_key(e), s.energy(e).into());
     }
-    put("U_total_J", json!(s.u_total_j));
+    out.put("U_total_J", s.u_total_j.into());
     for e in model.scene.effects() {
         if let Some(c) = s.check(e) {
-            put(c.key, json!(c.value));
+            out.put(c.key, c.value.into());
         }
     }
-    put("field_V_per_m", json!(s.field_v_per_m));
-    put("capacitance_F", json!(s.capacitance_f));
-    put("residual_J_per_rad", json!(s.residual));
-    put("stiffness_J_per_rad2", json!(s.stiffness));
-    put("iterations", json!(s.iterations));
-    put("evaluations", json!(s.evaluations));
-    put("stop", json!(s.stop));
-    Value::Object(m)
+    out.put("field_V_per_m", s.field_v_per_m.into());
+    out.put("capacitance_F", s.capacitance_f.into());
+    out.put("residual_J_per_rad", s.residual.into());
+    out.put("stiffness_J_per_rad2", s.stiffness.into());
+    out.put("iterations", s.iterations.into());
+    out.put("evaluations", s.evaluations.into());
+    out.put("stop", stop_key(s.stop).into());
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn stop_keys_are_what_serde_writes() {
+        use dea::solver::Stop;
+        for s in [Stop::Converged, Stop::BracketCollapsed, Stop::MaxIterations] {
+            assert_eq!(json!(s), Value::from(stop_key(s)));
+        }
+    }
+}
+
+/// The one argument parser of the subcommands: an optional QUERY (the
+/// first argument that does not start with `--`), `--flag VALUE` pairs and
+/// bare `--switch`es, in any order (a repeated flag: the last one counts).
+/// Every error is an `invalid` object whose `key` is the flag.
+pub(crate) struct Flags<'a> {
+    pub query: Option<&'a String>,
+    pairs: Vec<(&'a str, &'a str)>,
+}
+
+impl<'a> Flags<'a> {
+    /// `valued`: the flags that take a value; `switches`: those that don't.
+    /// Anything else is an unexpected argument.
+    pub(crate) fn parse(
+        args: &'a [String],
+        valued: &[&str],
+        switches: &[&str],
+    ) -> Result<Self, Value> {
+        let mut f = Flags {
+            query: None,
+            pairs: Vec::new(),
+        };
+        let mut it = args.iter();
+        while let Some(a) = it.next() {
+            let a_str = a.as_str();
+            if valued.contains(&a_str) {
+                let v = it
+                    .next()
+                    .ok_or_else(|| invalid(a_str, &format!("{a_str} needs a value")))?;
+                f.pairs.push((a_str, v.as_str()));
+            } else if switches.contains(&a_str) {
+                f.pairs.push((a_str, ""));
+            } else if f.query.is_none() && !a_str.starts_with("--") {
+                f.query = Some(a);
+            } else {
+                return Err(invalid("args", &format!("unexpected argument `{a}`")));
+            }
+        }
+        Ok(f)
+    }
+
+    /// The value of `flag` (its last occurrence), if given.
+    pub(crate) fn get(&self, flag: &str) -> Option<&'a str> {
+        self.pairs.iter().rev().find(|p| p.0 == flag).map(|p| p.1)
+    }
+
+    /// Whether the switch `flag` was given.
+    pub(crate) fn has(&self, flag: &str) -> bool {
+        self.get(flag).is_some()
+    }
+
+    /// The value of a required flag; `usage` says what it looks like
+    /// (`--data FILE.csv`): "`usage` is required" when it is missing.
+    pub(crate) fn required(&self, flag: &str, usage: &str) -> Result<&'a str, Value> {
+        self.get(flag)
+            .ok_or_else(|| invalid(flag, &format!("{usage} is required")))
+    }
+
+    /// `flag`'s value parsed by `parse`, which says what is wrong with a
+    /// bad one (`must be …`): None if the flag is absent.
+    pub(crate) fn value<T>(
+        &self,
+        flag: &str,
+        parse: impl FnOnce(&str) -> Result<T, String>,
+    ) -> Result<Option<T>, Value> {
+        self.get(flag)
+            .map(|v| parse(v).map_err(|why| invalid(flag, &format!("{flag} = {v}: {why}"))))
+            .transpose()
+    }
+
+    /// A whole number in `range` (a count: steps, jobs, iterations).
+    pub(crate) fn count<T>(
+        &self,
+        flag: &str,
+        range: std::ops::RangeInclusive<T>,
+    ) -> Result<Option<T>, Value>
+    where
+        T: std::str::FromStr + PartialOrd + std::fmt::Display,
+    {
+        self.value(flag, |v| count(v, &range))
+    }
+}
+
+/// A whole number in `range`, or what it must be.
+fn count<T>(v: &str, range: &std::ops::RangeInclusive<T>) -> Result<T, String>
+where
+    T: std::str::FromStr + PartialOrd + std::fmt::Display,
+{
+    v.parse::<T>()
+        .ok()
+        .filter(|n| range.contains(n))
+        .ok_or_else(|| {
+            format!(
+                "must be a whole number ≥ {} and ≤ {}",
+                range.start(),
+                range.end()
+            )
+        })
+}
+
+/// `--jobs N` (default: the available cores).
+pub(crate) fn jobs_flag(f: &Flags) -> Result<usize, Value> {
+    Ok(f.count("--jobs", 1..=MAX_JOBS)?
+        .unwrap_or_else(dea::parallel::available_jobs))
 }
 
 /// `dea sweep`'s arguments.
@@ -336,65 +476,27 @@ struct SweepArgs<'a> {
 /// Parses `--from KV --to KV --steps N [--jobs N] [--hysteresis]` around
 /// an optional QUERY.
 fn sweep_args(args: &[String]) -> Result<SweepArgs<'_>, Value> {
-    let (mut query, mut from, mut to, mut steps) = (None, None, None, None);
-    let mut hysteresis = false;
-    let mut jobs = dea::parallel::available_jobs();
-    let mut it = args.iter();
-    while let Some(a) = it.next() {
-        let mut value = |flag: &str| {
-            it.next()
-                .ok_or_else(|| invalid(flag, &format!("{flag} needs a value")))
-        };
-        match a.as_str() {
-            "--from" => from = Some(number("--from", value("--from")?)?),
-            "--to" => to = Some(number("--to", value("--to")?)?),
-            "--steps" => {
-                let v = value("--steps")?;
-                let n = v
-                    .parse::<usize>()
-                    .ok()
-                    .filter(|n| (1..=MAX_STEPS).contains(n));
-                steps = Some(n.ok_or_else(|| {
-                    invalid(
-                        "--steps",
-                        &format!("--steps = {v}: must be a whole number ≥ 1 and ≤ {MAX_STEPS}"),
-                    )
-                })?);
-            }
-            "--hysteresis" => hysteresis = true,
-            "--jobs" => jobs = jobs_value(value("--jobs")?)?,
-            _ if query.is_none() && !a.starts_with("--") => query = Some(a),
-            _ => return Err(invalid("args", &format!("unexpected argument `{a}`"))),
-        }
-    }
-    let need =
-        |x: Option<f64>, flag: &str| x.ok_or_else(|| invalid(flag, &format!("{flag} is required")));
+    let f = Flags::parse(
+        args,
+        &["--from", "--to", "--steps", "--jobs"],
+        &["--hysteresis"],
+    )?;
+    let kv = |flag: &str| -> Result<f64, Value> { number(flag, f.required(flag, flag)?) };
     Ok(SweepArgs {
-        query,
-        from: need(from, "--from")?,
-        to: need(to, "--to")?,
-        steps: steps.ok_or_else(|| invalid("--steps", "--steps is required"))?,
-        hysteresis,
-        jobs,
+        query: f.query,
+        from: kv("--from")?,
+        to: kv("--to")?,
+        steps: f
+            .count("--steps", 1..=MAX_STEPS)?
+            .ok_or_else(|| invalid("--steps", "--steps is required"))?,
+        hysteresis: f.has("--hysteresis"),
+        jobs: jobs_flag(&f)?,
     })
 }
 
 /// Most threads `--jobs` accepts: far more than any machine this runs on
 /// has cores; a bound so that a typo cannot start a million threads.
 const MAX_JOBS: usize = 256;
-
-/// `--jobs N`: a whole number of threads, 1 to [`MAX_JOBS`].
-pub(crate) fn jobs_value(v: &str) -> Result<usize, Value> {
-    v.parse::<usize>()
-        .ok()
-        .filter(|n| (1..=MAX_JOBS).contains(n))
-        .ok_or_else(|| {
-            invalid(
-                "--jobs",
-                &format!("--jobs = {v}: must be a whole number ≥ 1 and ≤ {MAX_JOBS}"),
-            )
-        })
-}
 
 /// A voltage flag: the same range as the `V` parameter.
 fn number(flag: &str, text: &str) -> Result<f64, Value> {
@@ -462,17 +564,17 @@ fn sweep(args: &[String]) -> ExitCode {
             (0..a.steps.div_ceil(SWEEP_CHUNK)).map(|c| c * SWEEP_CHUNK),
             a.jobs,
             |_, first| {
-                let mut csv = String::with_capacity(SWEEP_CHUNK * 200);
+                let mut csv = Vec::with_capacity(SWEEP_CHUNK * 200);
                 let range = first..(first + SWEEP_CHUNK).min(a.steps);
                 let cost = model.sweep_each(grid, range, end, &opts, |v, st| {
-                    dea::export::sweep_row(&mut csv, &model.scene, v, st.as_ref());
-                    csv.push('\n');
+                    dea::export::sweep_row(&mut csv, &model.scene, v, st);
+                    csv.push(b'\n');
                 });
                 (csv, cost)
             },
             |(csv, cost)| {
                 total.add(cost);
-                w.write_all(csv.as_bytes())
+                w.write_all(&csv)
             },
         )?;
         w.flush()

@@ -636,80 +636,27 @@ impl Model {
     /// Equilibria at `steps` voltages from `from_kv` to `to_kv` (both ends
     /// included; either direction). Each point starts from the previous one
     /// (tangent predictor dθ/ds = −P'/U'' and a bracket between it and the
-    /// branch end), so a point costs a few Newton steps.
+    /// branch end), so a point costs a few Newton steps. The loop is
+    /// [`Model::sweep_each`] over the whole grid, collected.
     pub fn sweep(&self, from_kv: f64, to_kv: f64, steps: usize, opts: &solver::Options) -> Sweep {
-        let mut out = Sweep {
-            scene: self.scene,
-            points: Vec::with_capacity(steps),
-            end: self.branch_end(opts),
-            iterations: 0,
-            evaluations: 0,
-        };
-        let end_theta = out.end.theta_rad();
-        let has_load = !matches!(out.end, BranchEnd::NoLoad);
-        let theta0 = self.rest_theta();
-        let end_s = {
-            let v = out.end.v_kv() * 1e3;
-            v * v
-        };
+        let end = self.branch_end(opts);
         let grid = super::stream::Grid {
             from_kv,
             to_kv,
             steps,
         };
-        // Previous equilibrium: θ, s, dθ/ds.
-        let mut prev: Option<(f64, f64, f64)> = None;
-        for i in 0..steps {
-            // The grid of `dea sweep` and the page: exact decimals.
-            let v_kv = grid.voltage(i);
-            let v = v_kv * 1e3;
-            let s = v * v;
-            let (sol, slope) = if s == 0.0 || !has_load {
-                (self.at_rest(v, &mut Cost::default()), None)
-            } else if s >= end_s {
-                (
-                    Solution::NoEquilibrium {
-                        end: out.end,
-                        iterations: 0,
-                        evaluations: 0,
-                    },
-                    None,
-                )
-            } else {
-                match prev {
-                    // Warm start: bracket between the previous point and the
-                    // branch end (or θ = 0), tangent predictor as first guess.
-                    Some((t, sp, dtds)) if t > theta0 || s > sp => {
-                        let (lo, hi) = if s > sp { (t, end_theta) } else { (theta0, t) };
-                        let x0 = t + dtds * (s - sp);
-                        self.root_in(v, lo, hi, x0, opts, Cost::default())
-                    }
-                    _ => (self.solve(v_kv, opts), None),
-                }
-            };
-            match sol {
-                Solution::Ok(st) => {
-                    out.iterations += st.iterations;
-                    out.evaluations += st.evaluations;
-                    // Cold solves and θ = 0 come without a slope: one more
-                    // evaluation, at most once per sweep in practice.
-                    let sl = slope.unwrap_or_else(|| self.slope(st.theta_rad));
-                    let dtds = -sl.per_v2_d1 / st.stiffness;
-                    prev = Some((st.theta_rad, s, dtds));
-                    out.points.push((v_kv, Some(st)));
-                }
-                Solution::NoEquilibrium {
-                    iterations,
-                    evaluations,
-                    ..
-                } => {
-                    out.iterations += iterations;
-                    out.evaluations += evaluations;
-                    out.points.push((v_kv, None));
-                }
-            }
+        let mut points = Vec::with_capacity(steps);
+        let cost = self.sweep_each(grid, 0..steps, end, opts, |v, st| {
+            points.push((v, st.cloned()))
+        });
+        Sweep {
+            scene: self.scene,
+            points,
+            end,
+            // Counts of a sweep that fits in memory fit in u32.
+            iterations: u32::try_from(cost.iterations).unwrap_or(u32::MAX),
+            evaluations: u32::try_from(cost.evaluations).unwrap_or(u32::MAX),
         }
-        out
     }
 }
 

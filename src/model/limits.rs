@@ -76,6 +76,19 @@ impl Limits {
 impl Model {
     /// The branch end and the limits the scene calls for.
     pub fn limits(&self, opts: &solver::Options) -> Limits {
+        self.limits_with(opts, true)
+    }
+
+    /// [`Model::limits`] without the hysteresis loop (`hysteresis` is
+    /// None): the branch end and breakdown, all that [`Limits::limit`] and
+    /// [`Limits::limit_theta`] need (`dea map --out limit_kV`). The same
+    /// numbers as [`Model::limits`] gives them, at the cost of the march
+    /// and the breakdown search only.
+    pub fn limit_only(&self, opts: &solver::Options) -> Limits {
+        self.limits_with(opts, false)
+    }
+
+    fn limits_with(&self, opts: &solver::Options, with_hysteresis: bool) -> Limits {
         let mut cost = Cost::default();
         let (end, trail) = if !self.has_load() {
             (BranchEnd::NoLoad, Vec::new())
@@ -94,7 +107,11 @@ impl Model {
             }
         };
         let breakdown = self.breakdown_on(&trail, &end, opts, Cost::default());
-        let hysteresis = self.hysteresis(opts);
+        let hysteresis = if with_hysteresis {
+            self.hysteresis(opts)
+        } else {
+            None
+        };
         let mut total = cost;
         if let Some(b) = &breakdown {
             total.iterations += b.iterations;
@@ -110,6 +127,33 @@ impl Model {
             hysteresis,
             iterations: total.iterations,
             evaluations: total.evaluations,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::model::{Params, Scene};
+    use crate::solver::Options;
+
+    /// The limits-only entry gives the same limit, bit for bit, as the
+    /// full one, without the hysteresis loop, and costs less (the loop's
+    /// fold scan is skipped), over designs limited by breakdown and by
+    /// pull-in.
+    #[test]
+    fn limit_only_is_the_limit_without_the_hysteresis_loop() {
+        let o = Options::default();
+        let scene = Scene::from_key("limits").unwrap();
+        for q in [(0.5, 0.26), (0.2, 0.1), (1.0, 0.6), (0.3, 2.0)] {
+            let mut p = Params::default();
+            (p.h_a0, p.y) = q;
+            let m = p.model(scene).unwrap();
+            let (full, only) = (m.limits(&o), m.limit_only(&o));
+            assert!(full.hysteresis.is_some() && only.hysteresis.is_none());
+            assert_eq!(only.limit(), full.limit(), "{q:?}");
+            assert_eq!(only.limit_theta(), full.limit_theta(), "{q:?}");
+            assert_eq!((only.end, only.breakdown), (full.end, full.breakdown));
+            assert!(only.evaluations < full.evaluations, "{q:?}");
         }
     }
 }

@@ -6,7 +6,8 @@
 //! - `theta_deg`: θ of [`Model::solve`] at the design's V, in its scene;
 //! - `field_over_breakdown`: the `breakdown` check of that state
 //!   ([`State::check`]), the scene with `breakdown` added;
-//! - `limit_kV`: [`Limits::limit`] of [`Model::limits`], the scene with
+//! - `limit_kV`: [`Limits::limit`] of [`Model::limit_only`] (no hysteresis
+//!   loop: the limit does not need it), the scene with
 //!   `breakdown` and `stability` added (as the `limits` scene has them:
 //!   `stability` makes the march look for narrow fold pairs, so pull-in is
 //!   the one `dea solve 'scene=limits&…'` reports).
@@ -175,7 +176,8 @@ pub fn cell(
         Err(e) => return done(None, CellStatus::Invalid(e)),
     };
     match out {
-        MapOut::LimitKv => match model.limits(opts).limit() {
+        // Only the limit: the hysteresis loop is not computed.
+        MapOut::LimitKv => match model.limit_only(opts).limit() {
             Some((v, _)) => done(Some(v), CellStatus::Ok),
             None => done(None, CellStatus::NoLimit),
         },

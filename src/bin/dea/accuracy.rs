@@ -11,7 +11,7 @@ use dea::model::Solution;
 use dea::solver::Method;
 use serde_json::{json, Value};
 
-use super::{emit_invalid, invalid, read_query};
+use super::{emit_invalid, invalid, read_query, Flags};
 
 /// Median of `batches` timings of `reps` calls, ns per call.
 fn time_ns(mut f: impl FnMut(), reps: u32, batches: usize) -> f64 {
@@ -29,26 +29,18 @@ fn time_ns(mut f: impl FnMut(), reps: u32, batches: usize) -> f64 {
 }
 
 pub fn run(args: &[String]) -> ExitCode {
-    let mut query = None;
-    let mut csv = false;
-    let mut it = args.iter();
-    while let Some(a) = it.next() {
-        match a.as_str() {
-            "--format" => match it.next().map(String::as_str) {
-                Some("json") => csv = false,
-                Some("csv") => csv = true,
-                other => {
-                    let v = other.unwrap_or("");
-                    return emit_invalid(invalid(
-                        "--format",
-                        &format!("--format = {v}: must be `json` or `csv`"),
-                    ));
-                }
-            },
-            _ if query.is_none() && !a.starts_with("--") => query = Some(a),
-            _ => return emit_invalid(invalid("args", &format!("unexpected argument `{a}`"))),
-        }
-    }
+    let parsed = Flags::parse(args, &["--format"], &[]).and_then(|f| {
+        let csv = f.value("--format", |v| match v {
+            "json" => Ok(false),
+            "csv" => Ok(true),
+            _ => Err("must be `json` or `csv`".to_string()),
+        })?;
+        Ok((f.query, csv.unwrap_or(false)))
+    });
+    let (query, csv) = match parsed {
+        Ok(p) => p,
+        Err(v) => return emit_invalid(v),
+    };
     let state = match read_query(query) {
         Ok(s) => s,
         Err(v) => return emit_invalid(v),

@@ -27,8 +27,10 @@ use dea::model::Effect;
 use dea::share::decode;
 use serde_json::Value;
 
+use super::json::{self, Fast, Orders};
 use super::{
-    decode_query, emit_invalid, finish_output, invalid, jobs_value, solve_value, Wanted, LIMIT_KEYS,
+    decode_query, emit_invalid, finish_output, invalid, jobs_flag, solve_into, solve_value, Flags,
+    Wanted, LIMIT_KEYS,
 };
 
 /// Longest input line read, bytes. Links are capped at 4096 characters
@@ -52,7 +54,7 @@ type Line = (u64, Result<String, String>);
 /// What one chunk produced: the JSON lines, the warnings, how many lines
 /// and how many of them were invalid.
 struct Chunk {
-    json: String,
+    json: Vec<u8>,
     warnings: Vec<String>,
     lines: u64,
     invalid: u64,
@@ -86,7 +88,7 @@ pub fn run(args: &[String]) -> ExitCode {
                     hidden += 1;
                 }
             }
-            out.write_all(c.json.as_bytes())?;
+            out.write_all(&c.json)?;
             out.flush()
         },
     );
@@ -110,26 +112,18 @@ pub fn run(args: &[String]) -> ExitCode {
 
 /// `[--fields a,b,c] [--jobs N]`.
 fn batch_args(args: &[String]) -> Result<(Wanted, usize), Value> {
-    let mut wanted = Wanted::All;
-    let mut jobs = dea::parallel::available_jobs();
-    let mut it = args.iter();
-    while let Some(a) = it.next() {
-        let mut value = |flag: &str| {
-            it.next()
-                .ok_or_else(|| invalid(flag, &format!("{flag} needs a value")))
-        };
-        match a.as_str() {
-            "--jobs" => jobs = jobs_value(value("--jobs")?)?,
-            "--fields" => wanted = fields_value(value("--fields")?)?,
-            _ => {
-                return Err(invalid(
-                    "args",
-                    &format!("unexpected argument `{a}` (batch reads its queries from stdin)"),
-                ))
-            }
-        }
+    let f = Flags::parse(args, &["--fields", "--jobs"], &[])?;
+    if let Some(q) = f.query {
+        return Err(invalid(
+            "args",
+            &format!("unexpected argument `{q}` (batch reads its queries from stdin)"),
+        ));
     }
-    Ok((wanted, jobs))
+    let wanted = match f.get("--fields") {
+        Some(v) => fields_value(v)?,
+        None => Wanted::All,
+    };
+    Ok((wanted, jobs_flag(&f)?))
 }
 
 /// `--fields a,b,c`: each must be a field some `dea solve` object has.
@@ -181,46 +175,54 @@ fn known_fields() -> BTreeSet<String> {
 /// Solves a chunk of lines on this thread.
 fn solve_chunk(chunk: Vec<Line>, wanted: &Wanted) -> Chunk {
     let mut c = Chunk {
-        json: String::with_capacity(chunk.len() * 700),
+        json: Vec::with_capacity(chunk.len() * 700),
         warnings: Vec::new(),
         lines: chunk.len() as u64,
         invalid: 0,
     };
+    let mut orders = Orders::default();
+    // One object, emptied per line: its memory is reused.
+    let mut obj = Fast::default();
     for (no, text) in chunk {
+        obj.clear();
         let result = text.map_err(|why| invalid("query", &why)).and_then(|q| {
             let state = decode_query(q.trim(), |n| {
                 c.warnings.push(format!("dea: line {no}: warning: {n}"))
             })?;
-            solve_value(&state, wanted)
+            solve_into(&state, wanted, &mut obj)
         });
         match result {
-            Ok(v) => push_selected(&mut c.json, &v, wanted),
+            Ok(()) => push_selected(&mut c.json, &obj, wanted, &mut orders),
             Err(mut v) => {
                 c.invalid += 1;
                 v["line"] = Value::from(no);
-                c.json.push_str(&v.to_string());
+                // Writing to a Vec cannot fail.
+                let _ = serde_json::to_writer(&mut c.json, &v);
             }
         }
-        c.json.push('\n');
+        c.json.push(b'\n');
     }
     c
 }
 
 /// The object, or only the wanted fields of it in the order asked.
-fn push_selected(out: &mut String, v: &Value, wanted: &Wanted) {
+fn push_selected(out: &mut Vec<u8>, obj: &Fast, wanted: &Wanted, orders: &mut Orders) {
     match wanted {
-        Wanted::All => out.push_str(&v.to_string()),
+        Wanted::All => obj.write(out, orders),
         Wanted::Only(fields) => {
-            out.push('{');
+            out.push(b'{');
             for (i, f) in fields.iter().enumerate() {
                 if i > 0 {
-                    out.push(',');
+                    out.push(b',');
                 }
-                out.push_str(&Value::from(f.as_str()).to_string());
-                out.push(':');
-                out.push_str(&v.get(f).unwrap_or(&Value::Null).to_string());
+                json::push_string(out, f);
+                out.push(b':');
+                match obj.get(f) {
+                    Some(v) => v.write(out),
+                    None => out.extend_from_slice(b"null"),
+                }
             }
-            out.push('}');
+            out.push(b'}');
         }
     }
 }
@@ -292,5 +294,92 @@ impl<R: Read> LineReader<R> {
             String::from_utf8(buf).map_err(|_| format!("line {}: not valid UTF-8", self.n))
         };
         Some((self.n, text))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use dea::model::params::{CHOICES, SPECS};
+
+    /// Random designs in every built-in scene: every parameter (effect
+    /// settings included) drawn in its slider range, every choice drawn,
+    /// `bend_len` and V up to past pull-in; some are invalid, some have no
+    /// equilibrium, all are solved.
+    fn random_queries(n: usize, seed: u64) -> Vec<String> {
+        let mut s = seed;
+        let mut u = move || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        (0..n)
+            .map(|i| {
+                let mut q = format!("scene={}", SCENES[i % SCENES.len()].key);
+                for spec in SPECS {
+                    // Half the keys keep their default, so most designs
+                    // are near the SI's and valid.
+                    if u() < 0.5 {
+                        let x = spec.slider_min + (spec.slider_max - spec.slider_min) * u();
+                        q.push_str(&format!("&{}={x:.5}", spec.key));
+                    }
+                }
+                for c in CHOICES {
+                    let k = (u() * c.options.len() as f64) as usize;
+                    q.push_str(&format!("&{}={}", c.key, c.options[k].0));
+                }
+                if u() < 0.3 {
+                    q.push_str("&bend_len=opp");
+                }
+                q
+            })
+            .collect()
+    }
+
+    /// `dea batch`'s direct writer prints, byte for byte, what `dea solve`
+    /// prints (`println!("{}", solve_value(..))`, serde_json's `Value`),
+    /// over 3000 random designs in every scene, and `--fields` picks the
+    /// same values as the `Value` holds.
+    #[test]
+    fn the_direct_writer_prints_what_dea_solve_prints() {
+        let (mut ok, mut other) = (0, 0);
+        let mut orders = Orders::default();
+        for q in random_queries(3000, 42) {
+            let state = decode(&q).state;
+            let Ok(want) = solve_value(&state, &Wanted::All) else {
+                continue;
+            };
+            let mut obj = Fast::default();
+            solve_into(&state, &Wanted::All, &mut obj).unwrap();
+            let mut got = Vec::new();
+            push_selected(&mut got, &obj, &Wanted::All, &mut orders);
+            assert_eq!(String::from_utf8(got).unwrap(), want.to_string(), "{q}");
+            if want["status"] == "ok" {
+                ok += 1;
+            } else {
+                other += 1;
+            }
+            let fields = [
+                "theta_deg",
+                "status",
+                "limit_kV",
+                "evaluations_by_effect",
+                "reason",
+            ];
+            let wanted = Wanted::Only(fields.iter().map(|f| f.to_string()).collect());
+            let mut sel = Vec::new();
+            push_selected(&mut sel, &obj, &wanted, &mut orders);
+            // Compared as text: serde_json's parser is not correctly
+            // rounded (it can read 242.27237601417463 as …465).
+            let expect: Vec<String> = fields
+                .iter()
+                .map(|f| format!("\"{f}\":{}", want.get(f).unwrap_or(&Value::Null)))
+                .collect();
+            let expect = format!("{{{}}}", expect.join(","));
+            assert_eq!(String::from_utf8(sel).unwrap(), expect, "{q}");
+        }
+        // Both outcomes really occur (the ranges reach past pull-in).
+        assert!(ok > 1000 && other > 50, "{ok} ok, {other} other");
     }
 }

@@ -12,7 +12,7 @@ use dea::model::fit::{fit, parse_csv, FitError, FitOptions};
 use dea::share::{encode, LinkState};
 use serde_json::{json, Map, Value};
 
-use super::{emit_invalid, invalid, read_query};
+use super::{emit_invalid, invalid, read_query, Flags};
 
 fn fit_invalid(e: &FitError) -> Value {
     let mut v = invalid(&e.key, &e.message);
@@ -31,46 +31,20 @@ fn num_or_null(x: f64) -> Value {
 }
 
 pub fn run(args: &[String]) -> ExitCode {
-    let (mut query, mut data, mut keys) = (None, None, None);
-    let mut fo = FitOptions::default();
-    let mut it = args.iter();
-    while let Some(a) = it.next() {
-        let mut value = |flag: &str| {
-            it.next()
-                .ok_or_else(|| invalid(flag, &format!("{flag} needs a value")))
-        };
-        let r = match a.as_str() {
-            "--data" => value("--data").map(|v| data = Some(v.clone())),
-            "--fit" => value("--fit").map(|v| keys = Some(v.clone())),
-            "--max-iter" => value("--max-iter").and_then(|v| {
-                v.parse::<u32>()
-                    .ok()
-                    .filter(|n| (1..=10_000).contains(n))
-                    .map(|n| fo.max_iter = n)
-                    .ok_or_else(|| {
-                        invalid(
-                            "--max-iter",
-                            &format!("--max-iter = {v}: must be 1 to 10000"),
-                        )
-                    })
-            }),
-            _ if query.is_none() && !a.starts_with("--") => {
-                query = Some(a.clone());
-                Ok(())
-            }
-            _ => Err(invalid("args", &format!("unexpected argument `{a}`"))),
-        };
-        if let Err(v) = r {
-            return emit_invalid(v);
+    let parsed = Flags::parse(args, &["--data", "--fit", "--max-iter"], &[]).and_then(|f| {
+        let mut fo = FitOptions::default();
+        if let Some(n) = f.count("--max-iter", 1..=10_000)? {
+            fo.max_iter = n;
         }
-    }
-    let Some(path) = data else {
-        return emit_invalid(invalid("--data", "--data FILE.csv is required"));
+        let path = f.required("--data", "--data FILE.csv")?;
+        let keys = f.required("--fit", "--fit KEY,KEY,…")?;
+        Ok((f.query, path, keys, fo))
+    });
+    let (query, path, keys, fo) = match parsed {
+        Ok(p) => p,
+        Err(v) => return emit_invalid(v),
     };
-    let Some(keys) = keys else {
-        return emit_invalid(invalid("--fit", "--fit KEY,KEY,… is required"));
-    };
-    let state = match read_query(query.as_ref()) {
+    let state = match read_query(query) {
         Ok(s) => s,
         Err(v) => return emit_invalid(v),
     };

@@ -11,7 +11,7 @@ use std::process::ExitCode;
 use dea::model::map::{row, Axis, CellStatus, MapOut};
 use serde_json::Value;
 
-use super::{emit_invalid, finish_output, invalid, jobs_value, read_query};
+use super::{emit_invalid, finish_output, invalid, jobs_flag, read_query, Flags};
 
 pub fn run(args: &[String]) -> ExitCode {
     match parse(args) {
@@ -29,44 +29,19 @@ struct Args {
 }
 
 fn parse(args: &[String]) -> Result<Args, Value> {
-    let (mut query, mut x, mut y) = (None, None, None);
-    let mut out = MapOut::ThetaDeg;
-    let mut jobs = dea::parallel::available_jobs();
-    let mut it = args.iter();
-    while let Some(a) = it.next() {
-        let mut value = |flag: &str| {
-            it.next()
-                .ok_or_else(|| invalid(flag, &format!("{flag} needs a value")))
-        };
-        match a.as_str() {
-            "--x" | "--y" => {
-                let flag = a.as_str();
-                let ax =
-                    Axis::parse(value(flag)?).map_err(|m| invalid(flag, &format!("{flag} {m}")))?;
-                if flag == "--x" {
-                    x = Some(ax)
-                } else {
-                    y = Some(ax)
-                }
-            }
-            "--out" => {
-                let v = value("--out")?;
-                out = MapOut::parse(v).ok_or_else(|| {
-                    invalid(
-                        "--out",
-                        &format!(
-                            "--out = {v}: must be theta_deg, limit_kV or field_over_breakdown"
-                        ),
-                    )
-                })?;
-            }
-            "--jobs" => jobs = jobs_value(value("--jobs")?)?,
-            _ if query.is_none() && !a.starts_with("--") => query = Some(a.clone()),
-            _ => return Err(invalid("args", &format!("unexpected argument `{a}`"))),
-        }
-    }
-    let x = x.ok_or_else(|| invalid("--x", "--x KEY:FROM:TO:N is required"))?;
-    let y = y.ok_or_else(|| invalid("--y", "--y KEY:FROM:TO:N is required"))?;
+    let f = Flags::parse(args, &["--x", "--y", "--out", "--jobs"], &[])?;
+    let axis = |flag: &str| -> Result<Axis, Value> {
+        let v = f.required(flag, &format!("{flag} KEY:FROM:TO:N"))?;
+        Axis::parse(v).map_err(|m| invalid(flag, &format!("{flag} {m}")))
+    };
+    let (x, y) = (axis("--x")?, axis("--y")?);
+    let out = f
+        .value("--out", |v| {
+            MapOut::parse(v)
+                .ok_or_else(|| "must be theta_deg, limit_kV or field_over_breakdown".to_string())
+        })?
+        .unwrap_or(MapOut::ThetaDeg);
+    let (query, jobs) = (f.query.cloned(), jobs_flag(&f)?);
     if x.spec.key == y.spec.key {
         return Err(invalid(
             "--y",

@@ -12,54 +12,28 @@ use dea::model::optimize::{optimize, scene_for, OptimizeOptions};
 use dea::share::{encode, LinkState};
 use serde_json::{json, Map, Value};
 
-use super::{emit_invalid, invalid, read_query};
+use super::{emit_invalid, invalid, read_query, Flags};
 
 pub fn run(args: &[String]) -> ExitCode {
-    let (mut query, mut keys, mut cap) = (None, None, None);
-    let mut oo = OptimizeOptions::default();
-    let mut it = args.iter();
-    while let Some(a) = it.next() {
-        let mut value = |flag: &str| {
-            it.next()
-                .ok_or_else(|| invalid(flag, &format!("{flag} needs a value")))
-        };
-        let r = match a.as_str() {
-            "--vary" => value("--vary").map(|v| keys = Some(v.clone())),
-            "--cap" => value("--cap").and_then(|v| {
-                v.parse::<f64>()
-                    .ok()
-                    .filter(|c| c.is_finite() && *c > 0.0)
-                    .map(|c| cap = Some(c))
-                    .ok_or_else(|| {
-                        invalid("--cap", &format!("--cap = {v}: must be a voltage > 0 kV"))
-                    })
-            }),
-            "--max-iter" => value("--max-iter").and_then(|v| {
-                v.parse::<u32>()
-                    .ok()
-                    .filter(|n| (1..=100_000).contains(n))
-                    .map(|n| oo.max_iter = n)
-                    .ok_or_else(|| {
-                        invalid(
-                            "--max-iter",
-                            &format!("--max-iter = {v}: must be 1 to 100000"),
-                        )
-                    })
-            }),
-            _ if query.is_none() && !a.starts_with("--") => {
-                query = Some(a.clone());
-                Ok(())
-            }
-            _ => Err(invalid("args", &format!("unexpected argument `{a}`"))),
-        };
-        if let Err(v) = r {
-            return emit_invalid(v);
+    let parsed = Flags::parse(args, &["--vary", "--cap", "--max-iter"], &[]).and_then(|f| {
+        let mut oo = OptimizeOptions::default();
+        if let Some(n) = f.count("--max-iter", 1..=100_000)? {
+            oo.max_iter = n;
         }
-    }
-    let Some(keys) = keys else {
-        return emit_invalid(invalid("--vary", "--vary KEY,KEY,… is required"));
+        let cap = f.value("--cap", |v| {
+            v.parse::<f64>()
+                .ok()
+                .filter(|c| c.is_finite() && *c > 0.0)
+                .ok_or_else(|| "must be a voltage > 0 kV".to_string())
+        })?;
+        let keys = f.required("--vary", "--vary KEY,KEY,…")?;
+        Ok((f.query, keys, cap, oo))
+    });
+    let (query, keys, cap, oo) = match parsed {
+        Ok(p) => p,
+        Err(v) => return emit_invalid(v),
     };
-    let state = match read_query(query.as_ref()) {
+    let state = match read_query(query) {
         Ok(s) => s,
         Err(v) => return emit_invalid(v),
     };
