@@ -429,6 +429,12 @@ pub fn ThetaVChart() -> impl IntoView {
                     window=window
                     axes=d.axes
                 />
+                <super::tools::ThetaVToolsOverlay
+                    size=Signal::derive(move || surface.get().device())
+                    scale=Signal::derive(move || surface.get().scale())
+                    window=window
+                    axes=d.axes
+                />
                 <svg
                     class="overlay"
                     data-testid="chart-theta-v-marker"

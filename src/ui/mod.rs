@@ -19,6 +19,7 @@ pub mod readouts;
 pub mod scenes;
 pub mod state;
 pub mod teach;
+pub mod tools;
 
 use leptos::prelude::*;
 
@@ -36,6 +37,7 @@ use readouts::Readouts;
 use scenes::{LimitReadouts, ScenePicker, StabilityLesson};
 use state::{Derived, LinkSignals, Viewport};
 use teach::TeachingPanel;
+use tools::ToolsPanel;
 
 /// Mounts the app on `<body>`.
 pub fn mount() {
@@ -63,6 +65,7 @@ pub fn App() -> impl IntoView {
     let derived = Derived::new(state);
     provide_context(derived);
     ghost::provide(derived);
+    tools::provide(derived);
     let present = Presentation(RwSignal::new(false));
     provide_context(present);
     // Presentation mode is a flag on <body> (larger type, fewer panels,
@@ -140,6 +143,7 @@ pub fn App() -> impl IntoView {
                     <Show when=scenes::shows(state.effects.0, Chart::Energy)><EnergyChart /></Show>
                     <Show when=scenes::shows(state.effects.0, Chart::Shape)><ShapeChart /></Show>
                 </div>
+                <ToolsPanel />
                 <compare::ComparePanel />
                 <fit::FitPanel />
                 <TeachingPanel />
