@@ -360,109 +360,176 @@ impl Problem {
             },
         }
     }
+}
 
-    /// Follows the curve from z0 along ±t0 until it leaves `inside` (the
-    /// last point then on the edge, by `edge`), closes, or stalls.
-    /// Returns the points after z0, whether it closed, iterations, steps.
-    fn follow(
-        &self,
-        z0: Vector3<f64>,
-        t0: Vector3<f64>,
-        inside: &dyn Fn(&Vector3<f64>) -> Option<Extra>,
-    ) -> (Vec<(Vector3<f64>, Eval)>, bool, u32, u32) {
-        let mut out = Vec::new();
-        let (mut z, mut t) = (z0, t0);
-        let mut h = H_START;
-        let (mut iterations, mut steps) = (0u32, 0u32);
-        while out.len() < MAX_POINTS {
-            if h < H_MIN {
-                break;
+/// The box a trace must stay in: scaled coordinates `ks` in [0, 1].
+#[derive(Clone, Copy, Debug)]
+struct UnitBox(&'static [usize]);
+
+impl UnitBox {
+    /// The edge crossed by z, as the constraint that puts a point on it.
+    fn edge(&self, z: &Vector3<f64>) -> Option<Extra> {
+        self.0.iter().find_map(|&k| {
+            if z[k] < 0.0 {
+                Some(Extra::Fix { k, value: 0.0 })
+            } else if z[k] > 1.0 {
+                Some(Extra::Fix { k, value: 1.0 })
+            } else {
+                None
             }
-            let z_pred = z + t * h;
-            let r = self.correct(z_pred, Extra::Arc { t, z_pred });
-            let (zn, en, it) = match r {
-                Ok(v) => v,
-                Err(it) => {
-                    iterations += it;
-                    h *= 0.5;
-                    continue;
-                }
-            };
-            iterations += it;
-            let Some(mut tn) = self.tangent(&en) else {
-                h *= 0.5;
-                continue;
-            };
-            if tn.dot(&t) < 0.0 {
-                tn = -tn;
-            }
-            if tn.dot(&t) < 0.8 || (zn - z).norm() > 2.0 * h {
-                h *= 0.5;
-                continue;
-            }
-            if let Some(edge) = inside(&zn) {
-                // Out of the box: end on its edge, from the last point inside.
-                if let Ok((ze, ee, it)) = self.correct(z, edge) {
-                    iterations += it;
-                    out.push((ze, ee));
-                }
-                break;
-            }
-            steps += 1;
-            // Closed: back near the start, heading the same way.
-            if out.len() > 4 && (zn - z0).norm() < h && tn.dot(&t0) > 0.5 {
-                out.push((z0, self.eval(&self.x_of(&z0)).expect("z0 evaluated before")));
-                return (out, true, iterations, steps);
-            }
-            out.push((zn, en));
-            (z, t) = (zn, tn);
-            if it <= 3 {
-                h = (1.5 * h).min(H_MAX);
-            }
-        }
-        (out, false, iterations, steps)
+        })
     }
+}
 
-    /// The whole curve through the seed z0 (both directions).
-    fn trace(
-        &self,
+/// A curve being traced, one continuation step at a time
+/// ([`Trace::advance`]): forward from the seed along t0, then backward.
+#[derive(Clone, Debug)]
+struct Trace {
+    pr: Problem,
+    inside: UnitBox,
+    keys: [&'static str; 2],
+    z0: Vector3<f64>,
+    e0: Eval,
+    t0: Option<Vector3<f64>>,
+    fwd: Vec<(Vector3<f64>, Eval)>,
+    back: Vec<(Vector3<f64>, Eval)>,
+    /// 0: forward, 1: backward, 2: finished.
+    dir: u8,
+    z: Vector3<f64>,
+    t: Vector3<f64>,
+    h: f64,
+    closed: bool,
+    iterations: u32,
+    steps: u32,
+}
+
+impl Trace {
+    fn new(
+        pr: Problem,
         z0: Vector3<f64>,
-        e0: &Eval,
-        inside: &dyn Fn(&Vector3<f64>) -> Option<Extra>,
+        e0: Eval,
+        inside: UnitBox,
         keys: [&'static str; 2],
         seed_iterations: u32,
-    ) -> Curve {
-        let mut iterations = seed_iterations;
-        let mut steps = 0;
-        let Some(t0) = self.tangent(e0) else {
-            return Curve {
-                kind: self.kind,
-                keys,
-                points: vec![self.point(&z0, e0)],
-                closed: false,
-                iterations,
-                steps,
-            };
-        };
-        let (fwd, closed, it, st) = self.follow(z0, t0, inside);
-        iterations += it;
-        steps += st;
-        let mut pts: Vec<Point> = Vec::new();
-        if !closed {
-            let (back, _, it, st) = self.follow(z0, -t0, inside);
-            iterations += it;
-            steps += st;
-            pts.extend(back.iter().rev().map(|(z, e)| self.point(z, e)));
-        }
-        pts.push(self.point(&z0, e0));
-        pts.extend(fwd.iter().map(|(z, e)| self.point(z, e)));
-        Curve {
-            kind: self.kind,
+    ) -> Trace {
+        let t0 = pr.tangent(&e0);
+        Trace {
+            pr,
+            inside,
             keys,
-            points: pts,
-            closed,
-            iterations,
-            steps,
+            z0,
+            e0,
+            t0,
+            fwd: Vec::new(),
+            back: Vec::new(),
+            dir: if t0.is_some() { 0 } else { 2 },
+            z: z0,
+            t: t0.unwrap_or_else(Vector3::zeros),
+            h: H_START,
+            closed: false,
+            iterations: seed_iterations,
+            steps: 0,
+        }
+    }
+
+    /// Ends the current direction.
+    fn turn(&mut self) {
+        if self.dir == 0 && !self.closed {
+            self.dir = 1;
+            self.z = self.z0;
+            self.t = -self.t0.expect("a direction was followed");
+            self.h = H_START;
+        } else {
+            self.dir = 2;
+        }
+    }
+
+    /// One predictor–corrector attempt (accepted or not); false when the
+    /// curve is finished. Each direction ends where the curve leaves the
+    /// box (its last point then on the edge), closes, or stalls.
+    fn advance(&mut self) -> bool {
+        if self.dir == 2 {
+            return false;
+        }
+        let len = if self.dir == 0 {
+            self.fwd.len()
+        } else {
+            self.back.len()
+        };
+        if self.h < H_MIN || len >= MAX_POINTS {
+            self.turn();
+            return self.dir != 2;
+        }
+        let (z, t, h) = (self.z, self.t, self.h);
+        let z_pred = z + t * h;
+        let (zn, en, it) = match self.pr.correct(z_pred, Extra::Arc { t, z_pred }) {
+            Ok(v) => v,
+            Err(it) => {
+                self.iterations += it;
+                self.h *= 0.5;
+                return true;
+            }
+        };
+        self.iterations += it;
+        let Some(mut tn) = self.pr.tangent(&en) else {
+            self.h *= 0.5;
+            return true;
+        };
+        if tn.dot(&t) < 0.0 {
+            tn = -tn;
+        }
+        if tn.dot(&t) < 0.8 || (zn - z).norm() > 2.0 * h {
+            self.h *= 0.5;
+            return true;
+        }
+        let out = if self.dir == 0 {
+            &mut self.fwd
+        } else {
+            &mut self.back
+        };
+        if let Some(edge) = self.inside.edge(&zn) {
+            // Out of the box: end on its edge, from the last point inside.
+            if let Ok((ze, ee, it)) = self.pr.correct(z, edge) {
+                self.iterations += it;
+                out.push((ze, ee));
+            }
+            self.turn();
+            return self.dir != 2;
+        }
+        self.steps += 1;
+        // Closed: back near the start, heading the same way.
+        let t0 = self.t0.expect("a direction was followed");
+        if self.dir == 0 && out.len() > 4 && (zn - self.z0).norm() < h && tn.dot(&t0) > 0.5 {
+            out.push((self.z0, self.e0));
+            self.closed = true;
+            self.dir = 2;
+            return false;
+        }
+        out.push((zn, en));
+        (self.z, self.t) = (zn, tn);
+        if it <= 3 {
+            self.h = (1.5 * h).min(H_MAX);
+        }
+        true
+    }
+
+    fn curve(&self) -> Curve {
+        let pr = &self.pr;
+        let mut points: Vec<Point> = self
+            .back
+            .iter()
+            .rev()
+            .map(|(z, e)| pr.point(z, e))
+            .collect();
+        points.push(pr.point(&self.z0, &self.e0));
+        points.extend(self.fwd.iter().map(|(z, e)| pr.point(z, e)));
+        Curve {
+            kind: pr.kind,
+            keys: self.keys,
+            points,
+            closed: self.closed,
+            iterations: self.iterations,
+            steps: self.steps,
         }
     }
 }
@@ -525,21 +592,6 @@ fn span(axis: &Axis) -> f64 {
     }
 }
 
-/// The edge test of a unit box in the scaled coordinates `ks`.
-fn unit_box(ks: &'static [usize]) -> impl Fn(&Vector3<f64>) -> Option<Extra> {
-    move |z: &Vector3<f64>| {
-        ks.iter().find_map(|&k| {
-            if z[k] < 0.0 {
-                Some(Extra::Fix { k, value: 0.0 })
-            } else if z[k] > 1.0 {
-                Some(Extra::Fix { k, value: 1.0 })
-            } else {
-                None
-            }
-        })
-    }
-}
-
 /// Traces V_kind(p) for p over `axis` (from..to; N is ignored) from a
 /// seed at the design's value of p (or the first of 11 values along the
 /// axis with that limit). The points' `at` are (V kV, p).
@@ -550,6 +602,19 @@ pub fn trace_v(
     axis: &Axis,
     opts: &solver::Options,
 ) -> Result<Curve, BoundaryError> {
+    let mut t = seed_v(base, scene, kind, axis, opts)?;
+    while t.advance() {}
+    Ok(t.curve())
+}
+
+/// The seeded, not yet followed, trace of [`trace_v`].
+fn seed_v(
+    base: &Params,
+    scene: Scene,
+    kind: Kind,
+    axis: &Axis,
+    opts: &solver::Options,
+) -> Result<Trace, BoundaryError> {
     let (lo, hi) = (axis.from.min(axis.to), axis.from.max(axis.to));
     let here = axis.spec.value(base).clamp(lo, hi);
     let candidates =
@@ -566,7 +631,14 @@ pub fn trace_v(
         let Ok((z0, e0, it)) = pr.correct(z, Extra::Fix { k: 2, value: z[2] }) else {
             continue;
         };
-        return Ok(pr.trace(z0, &e0, &unit_box(&[2]), ["V", axis.spec.key], it));
+        return Ok(Trace::new(
+            pr,
+            z0,
+            e0,
+            UnitBox(&[2]),
+            ["V", axis.spec.key],
+            it,
+        ));
     }
     Err(BoundaryError {
         message: format!(
@@ -652,6 +724,8 @@ pub struct BoundaryTracer {
     ay: Axis,
     opts: solver::Options,
     tasks: VecDeque<Task>,
+    /// The curve being followed and the task it belongs to.
+    current: Option<(Trace, Task)>,
     pub out: MapBoundaries,
 }
 
@@ -689,6 +763,7 @@ impl BoundaryTracer {
             ay: *ay,
             opts: *opts,
             tasks,
+            current: None,
             out: MapBoundaries::default(),
         }
     }
@@ -730,8 +805,19 @@ impl BoundaryTracer {
         })
     }
 
-    /// Does one piece of work; false when nothing is left.
+    /// Does one piece of work (one continuation step, or a seed); false
+    /// when nothing is left.
     pub fn step(&mut self) -> bool {
+        if let Some((tr, task)) = &mut self.current {
+            if tr.advance() {
+                return true;
+            }
+            let c = tr.curve();
+            let task = *task;
+            self.current = None;
+            self.finish(task, c);
+            return true;
+        }
         let Some(task) = self.tasks.pop_front() else {
             return false;
         };
@@ -745,26 +831,8 @@ impl BoundaryTracer {
                 };
                 let mut line_base = self.base;
                 fixed.spec.put(&mut line_base, value);
-                let Ok(c) = trace_v(&line_base, self.scene, kind, &along, &self.opts) else {
-                    return true;
-                };
-                self.out.iterations += c.iterations;
-                let v = self.base.v_kv;
-                for w in c.points.windows(2) {
-                    let (a, b) = (&w[0], &w[1]);
-                    if (a.v_kv - v) * (b.v_kv - v) > 0.0 || a.v_kv == b.v_kv {
-                        continue;
-                    }
-                    let f = (v - a.v_kv) / (b.v_kv - a.v_kv);
-                    let th = a.theta_rad + f * (b.theta_rad - a.theta_rad);
-                    let pa = a.at[1] + f * (b.at[1] - a.at[1]);
-                    let seed = if other == 1 {
-                        [th, pa, value]
-                    } else {
-                        [th, value, pa]
-                    };
-                    let pin = if other == 1 { 2 } else { 1 };
-                    self.tasks.push_back(Task::Iso { kind, seed, pin });
+                if let Ok(t) = seed_v(&line_base, self.scene, kind, &along, &self.opts) {
+                    self.current = Some((t, task));
                 }
             }
             Task::Iso { kind, seed, pin } => {
@@ -784,32 +852,54 @@ impl BoundaryTracer {
                         return true;
                     }
                 };
-                self.out.iterations += it;
                 let x = pr.x_of(&z0);
                 if self.known(kind, x[1], x[2]) {
+                    self.out.iterations += it;
                     return true;
                 }
                 self.out.seeds += 1;
-                let c = pr.trace(
-                    z0,
-                    &e0,
-                    &unit_box(&[1, 2]),
-                    [self.ax.spec.key, self.ay.spec.key],
-                    it,
-                );
-                self.out.iterations += c.iterations - it;
-                match kind {
-                    Kind::PullIn => self.out.pull_in.push(c),
-                    Kind::Breakdown => self.out.breakdown.push(c),
-                }
+                let keys = [self.ax.spec.key, self.ay.spec.key];
+                let t = Trace::new(pr, z0, e0, UnitBox(&[1, 2]), keys, it);
+                self.current = Some((t, task));
             }
         }
         true
     }
 
+    /// A finished curve: a seed line queues its crossings of V, a
+    /// boundary is kept.
+    fn finish(&mut self, task: Task, c: Curve) {
+        self.out.iterations += c.iterations;
+        match task {
+            Task::Line { kind, other, value } => {
+                let v = self.base.v_kv;
+                for w in c.points.windows(2) {
+                    let (a, b) = (&w[0], &w[1]);
+                    if (a.v_kv - v) * (b.v_kv - v) > 0.0 || a.v_kv == b.v_kv {
+                        continue;
+                    }
+                    let f = (v - a.v_kv) / (b.v_kv - a.v_kv);
+                    let th = a.theta_rad + f * (b.theta_rad - a.theta_rad);
+                    let pa = a.at[1] + f * (b.at[1] - a.at[1]);
+                    let seed = if other == 1 {
+                        [th, pa, value]
+                    } else {
+                        [th, value, pa]
+                    };
+                    let pin = if other == 1 { 2 } else { 1 };
+                    self.tasks.push_back(Task::Iso { kind, seed, pin });
+                }
+            }
+            Task::Iso { kind, .. } => match kind {
+                Kind::PullIn => self.out.pull_in.push(c),
+                Kind::Breakdown => self.out.breakdown.push(c),
+            },
+        }
+    }
+
     /// Pieces of work left (grows as seeds are found).
     pub fn pending(&self) -> usize {
-        self.tasks.len()
+        self.tasks.len() + usize::from(self.current.is_some())
     }
 }
 

@@ -1,0 +1,531 @@
+//! The design map: one output over a grid of two parameters as a heatmap
+//! with contour lines and a colour legend, the current design marked, the
+//! boundary lines (pull-in = V, breakdown = V, traced by continuation in
+//! [`crate::model::boundary`]) and an optimiser's path drawn on top.
+//!
+//! The grid may be partly computed (the page fills it row by row): rows
+//! not yet computed are left blank. A cell without a value (no
+//! equilibrium, no limit) is grey. Colours are a viridis ramp (perceptually
+//! uniform, readable in grey and with colour-vision deficiencies),
+//! quantised to [`LEVELS`] steps so that runs of equal colour in a row are
+//! drawn as one rectangle (a 100 × 100 map is then ~2000 rectangles, not
+//! 10 000). Contours: marching squares on the cell centres at the legend's
+//! ticks.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::RGBColor;
+
+use super::{palette, tick, DrawResult, Scale, FONT, INK};
+
+/// Colour steps of the ramp.
+pub const LEVELS: usize = 48;
+
+/// What the map shows.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct MapChart {
+    /// Axis titles with units, and the output's.
+    pub x_label: String,
+    pub y_label: String,
+    pub out_label: String,
+    /// Grid values per axis: n values from `.0` to `.1`, both included.
+    pub x: (f64, f64),
+    pub y: (f64, f64),
+    pub nx: usize,
+    pub ny: usize,
+    /// Computed rows, row-major (y outer): `values.len()` is a multiple
+    /// of `nx`. None: no value (no equilibrium / no limit / invalid).
+    pub values: Vec<Option<f64>>,
+    /// The current design (x, y).
+    pub current: Option<(f64, f64)>,
+    /// Boundary lines, each a polyline in (x, y).
+    pub pull_in: Vec<Vec<(f64, f64)>>,
+    pub breakdown: Vec<Vec<(f64, f64)>>,
+    /// An optimiser's path (x, y), start first, and its end.
+    pub path: Vec<(f64, f64)>,
+}
+
+impl MapChart {
+    /// The value range of the computed cells (min, max), if any.
+    pub fn range(&self) -> Option<(f64, f64)> {
+        let mut it = self.values.iter().flatten().filter(|v| v.is_finite());
+        let first = *it.next()?;
+        let (lo, hi) = it.fold((first, first), |(a, b), &v| (a.min(v), b.max(v)));
+        Some(if hi > lo {
+            (lo, hi)
+        } else {
+            (lo - 0.5, hi + 0.5)
+        })
+    }
+
+    /// Grid value i of an axis.
+    fn at(r: (f64, f64), n: usize, i: usize) -> f64 {
+        if n <= 1 {
+            r.0
+        } else {
+            r.0 + (r.1 - r.0) * (i as f64 / (n - 1) as f64)
+        }
+    }
+
+    /// Half a cell, per axis.
+    fn half(r: (f64, f64), n: usize) -> f64 {
+        if n <= 1 {
+            (r.1 - r.0).abs().max(r.0.abs() * 0.1).max(1e-9) * 0.5
+        } else {
+            0.5 * (r.1 - r.0) / (n - 1) as f64
+        }
+    }
+
+    /// The plotted ranges: the grid plus half a cell each side.
+    pub fn extent(&self) -> ((f64, f64), (f64, f64)) {
+        let (hx, hy) = (Self::half(self.x, self.nx), Self::half(self.y, self.ny));
+        (
+            (self.x.0 - hx, self.x.1 + hx),
+            (self.y.0 - hy, self.y.1 + hy),
+        )
+    }
+}
+
+/// Viridis at nine stops (matplotlib's table, every 32nd entry).
+const VIRIDIS: [(u8, u8, u8); 9] = [
+    (68, 1, 84),
+    (71, 44, 122),
+    (59, 81, 139),
+    (44, 113, 142),
+    (33, 144, 141),
+    (39, 173, 129),
+    (92, 200, 99),
+    (170, 220, 50),
+    (253, 231, 37),
+];
+
+/// The ramp's colour at u in [0, 1].
+pub fn ramp(u: f64) -> RGBColor {
+    let u = if u.is_finite() {
+        u.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let f = u * (VIRIDIS.len() - 1) as f64;
+    let i = (f.floor() as usize).min(VIRIDIS.len() - 2);
+    let t = f - i as f64;
+    let (a, b) = (VIRIDIS[i], VIRIDIS[i + 1]);
+    let mix = |a: u8, b: u8| (f64::from(a) + t * (f64::from(b) - f64::from(a))).round() as u8;
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+/// The quantised colour step of v in `range`.
+fn level(v: f64, (lo, hi): (f64, f64)) -> usize {
+    let u = ((v - lo) / (hi - lo)).clamp(0.0, 1.0);
+    ((u * LEVELS as f64) as usize).min(LEVELS - 1)
+}
+
+/// Nice contour levels inside `range`: 4–8 round values.
+pub fn contour_levels((lo, hi): (f64, f64)) -> Vec<f64> {
+    let span = hi - lo;
+    if !(span > 0.0 && span.is_finite()) {
+        return Vec::new();
+    }
+    let raw = span / 6.0;
+    let p = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 2.5, 5.0, 10.0]
+        .into_iter()
+        .map(|m| m * p)
+        .find(|s| span / s <= 8.0)
+        .unwrap_or(10.0 * p);
+    let mut out = Vec::new();
+    let mut v = (lo / step).ceil() * step;
+    while v <= hi && out.len() < 12 {
+        if v > lo {
+            out.push(v);
+        }
+        v += step;
+    }
+    out
+}
+
+/// Marching squares: segments of the contour `c` over the computed rows.
+pub fn contour(m: &MapChart, c: f64) -> Vec<((f64, f64), (f64, f64))> {
+    let rows = m.values.len() / m.nx.max(1);
+    let mut out = Vec::new();
+    if m.nx < 2 || rows < 2 {
+        return out;
+    }
+    let val = |i: usize, j: usize| m.values[j * m.nx + i];
+    let xy = |i: f64, j: f64| {
+        let x = m.x.0 + (m.x.1 - m.x.0) * i / (m.nx - 1) as f64;
+        let y = m.y.0 + (m.y.1 - m.y.0) * j / (m.ny.max(2) - 1) as f64;
+        (x, y)
+    };
+    for j in 0..rows - 1 {
+        for i in 0..m.nx - 1 {
+            let corners = [(i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1)];
+            let v: Vec<f64> = corners.iter().filter_map(|&(a, b)| val(a, b)).collect();
+            if v.len() < 4 {
+                continue;
+            }
+            // Crossings on the four edges, in order.
+            let mut pts = Vec::new();
+            for k in 0..4 {
+                let (a, b) = (v[k], v[(k + 1) % 4]);
+                if (a < c) != (b < c) {
+                    let t = (c - a) / (b - a);
+                    let (p, q) = (corners[k], corners[(k + 1) % 4]);
+                    pts.push(xy(
+                        p.0 as f64 + t * (q.0 as f64 - p.0 as f64),
+                        p.1 as f64 + t * (q.1 as f64 - p.1 as f64),
+                    ));
+                }
+            }
+            match pts.len() {
+                2 => out.push((pts[0], pts[1])),
+                4 => {
+                    out.push((pts[0], pts[1]));
+                    out.push((pts[2], pts[3]));
+                }
+                _ => {}
+            }
+        }
+    }
+    out
+}
+
+/// Where the plotting area went (device px) and its value ranges, to map
+/// a click back to a cell.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct MapHits {
+    /// Left, top, right, bottom, device px.
+    pub plot: (i32, i32, i32, i32),
+}
+
+impl MapHits {
+    /// The grid cell (i, j) under device pixel `at`, if inside the plot.
+    pub fn cell(&self, m: &MapChart, at: (i32, i32)) -> Option<(usize, usize)> {
+        let (l, t, r, b) = self.plot;
+        if at.0 < l || at.0 > r || at.1 < t || at.1 > b || r <= l || b <= t {
+            return None;
+        }
+        let fx = f64::from(at.0 - l) / f64::from(r - l);
+        let fy = f64::from(b - at.1) / f64::from(b - t);
+        let pick = |f: f64, n: usize| ((f * n as f64) as usize).min(n.saturating_sub(1));
+        Some((pick(fx, m.nx), pick(fy, m.ny)))
+    }
+
+    /// The parameter values (x, y) of cell (i, j).
+    pub fn values(m: &MapChart, (i, j): (usize, usize)) -> (f64, f64) {
+        (MapChart::at(m.x, m.nx, i), MapChart::at(m.y, m.ny, j))
+    }
+}
+
+/// Pull-in line colour (with a white casing), breakdown (white, black
+/// casing), path (black).
+pub const PULL_IN: RGBColor = palette::VERMILLION;
+pub const BREAKDOWN: RGBColor = WHITE;
+
+/// Draws the map; returns where the plot went.
+pub fn draw<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    m: &MapChart,
+    sc: Scale,
+) -> Result<MapHits, DrawingAreaErrorKind<DB::ErrorType>> {
+    area.fill(&WHITE)?;
+    let font = (FONT, sc.font(12.0)).into_font().color(&INK);
+    let small = (FONT, sc.font(11.0)).into_font().color(&INK);
+    let ((x0, x1), (y0, y1)) = m.extent();
+    let (w, _) = area.dim_in_pixel();
+    let bar_w = sc.i(70);
+    let (main, side) = area.split_horizontally(w as i32 - bar_w);
+    let mut chart = ChartBuilder::on(&main)
+        .margin(sc.u(8))
+        .x_label_area_size(sc.u(36))
+        .y_label_area_size(sc.u(52))
+        .build_cartesian_2d(x0..x1, y0..y1)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .axis_style(INK)
+        .label_style(font.clone())
+        .axis_desc_style(font.clone())
+        .x_desc(m.x_label.clone())
+        .y_desc(m.y_label.clone())
+        .x_label_formatter(&|v| tick(*v))
+        .y_label_formatter(&|v| tick(*v))
+        .x_labels(6)
+        .y_labels(6)
+        .draw()?;
+    let range = m.range();
+    let (hx, hy) = (MapChart::half(m.x, m.nx), MapChart::half(m.y, m.ny));
+    let rows = m.values.len() / m.nx.max(1);
+    // Cells: runs of equal colour in a row as one rectangle.
+    for j in 0..rows {
+        let y = MapChart::at(m.y, m.ny, j);
+        let mut i = 0;
+        while i < m.nx {
+            let key = |v: Option<f64>| match (v, range) {
+                (Some(v), Some(r)) if v.is_finite() => Some(level(v, r)),
+                _ => None,
+            };
+            let k = key(m.values[j * m.nx + i]);
+            let mut e = i + 1;
+            while e < m.nx && key(m.values[j * m.nx + e]) == k {
+                e += 1;
+            }
+            let colour = match k {
+                Some(l) => ramp((l as f64 + 0.5) / LEVELS as f64),
+                None => RGBColor(0xc8, 0xc8, 0xcc),
+            };
+            let (xa, xb) = (
+                MapChart::at(m.x, m.nx, i) - hx,
+                MapChart::at(m.x, m.nx, e - 1) + hx,
+            );
+            chart.draw_series(std::iter::once(Rectangle::new(
+                [(xa, y - hy), (xb, y + hy)],
+                colour.filled(),
+            )))?;
+            i = e;
+        }
+    }
+    // Contours at the legend's levels.
+    let levels = range.map(contour_levels).unwrap_or_default();
+    for &c in &levels {
+        let segs = contour(m, c);
+        chart
+            .draw_series(segs.into_iter().map(|(a, b)| {
+                PathElement::new(vec![a, b], WHITE.mix(0.55).stroke_width(sc.u(1)))
+            }))?;
+    }
+    // Boundary lines, cased so they read on any colour.
+    let lines = |chart: &mut ChartContext<'_, DB, _>,
+                 polys: &[Vec<(f64, f64)>],
+                 fill: RGBColor,
+                 casing: RGBColor|
+     -> DrawResult<DB> {
+        for p in polys.iter().filter(|p| p.len() >= 2) {
+            chart.draw_series(std::iter::once(PathElement::new(
+                p.clone(),
+                casing.stroke_width(sc.u(5)),
+            )))?;
+            chart.draw_series(std::iter::once(PathElement::new(
+                p.clone(),
+                fill.stroke_width(sc.u(2)),
+            )))?;
+        }
+        Ok(())
+    };
+    lines(&mut chart, &m.pull_in, PULL_IN, WHITE)?;
+    lines(&mut chart, &m.breakdown, BREAKDOWN, palette::BLACK)?;
+    // The optimiser's path.
+    if m.path.len() >= 2 {
+        chart.draw_series(std::iter::once(PathElement::new(
+            m.path.clone(),
+            WHITE.stroke_width(sc.u(4)),
+        )))?;
+        chart.draw_series(std::iter::once(PathElement::new(
+            m.path.clone(),
+            palette::BLACK.stroke_width(sc.u(2)),
+        )))?;
+        chart.draw_series(
+            m.path
+                .iter()
+                .map(|&p| Circle::new(p, sc.u(2), palette::BLACK.filled())),
+        )?;
+    }
+    if let Some(&end) = m.path.last() {
+        chart.draw_series(std::iter::once(Circle::new(
+            end,
+            sc.u(6),
+            palette::YELLOW.filled(),
+        )))?;
+        chart.draw_series(std::iter::once(Circle::new(
+            end,
+            sc.u(6),
+            palette::BLACK.stroke_width(sc.u(2)),
+        )))?;
+    }
+    // The current design: a black ring in a white ring.
+    if let Some(c) = m.current {
+        chart.draw_series(std::iter::once(Circle::new(
+            c,
+            sc.u(7),
+            WHITE.stroke_width(sc.u(4)),
+        )))?;
+        chart.draw_series(std::iter::once(Circle::new(
+            c,
+            sc.u(7),
+            palette::BLACK.stroke_width(sc.u(2)),
+        )))?;
+    }
+    let (l, t) = chart.backend_coord(&(x0, y1));
+    let (r, b) = chart.backend_coord(&(x1, y0));
+    // Legend of the lines, top-left.
+    let mut rows_l = Vec::new();
+    if m.pull_in.iter().any(|p| p.len() >= 2) {
+        rows_l.push(("pull-in = V".to_string(), PULL_IN.stroke_width(sc.u(3))));
+    }
+    if m.breakdown.iter().any(|p| p.len() >= 2) {
+        rows_l.push((
+            "breakdown = V".to_string(),
+            palette::BLACK.stroke_width(sc.u(3)),
+        ));
+    }
+    if m.path.len() >= 2 {
+        rows_l.push(("optimiser path".to_string(), INK.stroke_width(sc.u(2))));
+    }
+    if !rows_l.is_empty() {
+        super::legend(area, (l + sc.i(6), t + sc.i(6)), &rows_l, sc)?;
+    }
+    // The colour bar, right.
+    let (_, sh) = side.dim_in_pixel();
+    let (bx0, bx1) = (sc.i(8), sc.i(24));
+    let (by0, by1) = (t.max(sc.i(20)), b.min(sh as i32 - sc.i(10)));
+    side.draw(&Text::new(
+        m.out_label.clone(),
+        (sc.i(2), (by0 - sc.i(16)).max(0)),
+        small.clone(),
+    ))?;
+    if let (Some((lo, hi)), true) = (range, by1 > by0) {
+        let steps = LEVELS as i32;
+        for k in 0..steps {
+            let ya = by1 - (by1 - by0) * (k + 1) / steps;
+            let yb = by1 - (by1 - by0) * k / steps;
+            side.draw(&Rectangle::new(
+                [(bx0, ya), (bx1, yb)],
+                ramp((f64::from(k) + 0.5) / f64::from(steps)).filled(),
+            ))?;
+        }
+        let ticks: Vec<f64> = std::iter::once(lo)
+            .chain(levels.iter().copied())
+            .chain(std::iter::once(hi))
+            .collect();
+        let mut last_y = i32::MAX;
+        for v in ticks {
+            let y = by1 - ((v - lo) / (hi - lo) * f64::from(by1 - by0)).round() as i32;
+            if (last_y - y).abs() < sc.i(14) {
+                continue;
+            }
+            last_y = y;
+            side.draw(&PathElement::new(
+                vec![(bx1, y), (bx1 + sc.i(4), y)],
+                INK.stroke_width(sc.u(1)),
+            ))?;
+            side.draw(&Text::new(
+                super::format::sig(v, 3),
+                (bx1 + sc.i(6), y - sc.i(6)),
+                small.clone(),
+            ))?;
+        }
+    }
+    Ok(MapHits { plot: (l, t, r, b) })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plot::test_util::svg;
+
+    fn chart(rows: usize) -> MapChart {
+        let (nx, ny) = (20, 10);
+        let mut values = Vec::new();
+        for j in 0..rows {
+            for i in 0..nx {
+                values.push(if i == 0 && j == 0 {
+                    None
+                } else {
+                    Some(i as f64 + 2.0 * j as f64)
+                });
+            }
+        }
+        MapChart {
+            x_label: "h_a0 (mm)".into(),
+            y_label: "h_p0 (mm)".into(),
+            out_label: "θ (°)".into(),
+            x: (0.1, 1.0),
+            y: (0.1, 2.0),
+            nx,
+            ny,
+            values,
+            current: Some((0.5, 0.5)),
+            pull_in: vec![vec![(0.2, 0.1), (0.3, 2.0)]],
+            breakdown: vec![vec![(0.4, 0.1), (0.45, 2.0)]],
+            path: vec![(0.5, 0.5), (0.6, 0.8), (0.7, 1.0)],
+        }
+    }
+
+    #[test]
+    fn draws_cells_contours_lines_and_legend() {
+        let c = chart(10);
+        let mut hits = MapHits::default();
+        let out = svg(600, 400, |a| hits = draw(a, &c, Scale::ONE).unwrap());
+        assert!(!out.contains("NaN") && !out.contains("inf"));
+        for s in [
+            "h_a0 (mm)",
+            "h_p0 (mm)",
+            "θ (°)",
+            "pull-in = V",
+            "breakdown = V",
+            "optimiser path",
+        ] {
+            assert!(out.contains(s), "{s}");
+        }
+        // Runs of equal colour merge: far fewer rectangles than 200 cells,
+        // at least one per row.
+        let rects = out.matches("<rect").count();
+        assert!(rects >= 10 && rects < 200 + LEVELS + 2, "{rects}");
+        // The no-value cell is grey.
+        assert!(out.contains("#C8C8CC") || out.contains("#c8c8cc"));
+        // A click in the plot maps to a cell and back to values.
+        let (l, t, r, b) = hits.plot;
+        assert!(l < r && t < b);
+        assert_eq!(hits.cell(&c, (l + 1, b - 1)), Some((0, 0)));
+        assert_eq!(hits.cell(&c, (r - 1, t + 1)), Some((19, 9)));
+        assert_eq!(MapHits::values(&c, (19, 9)), (1.0, 2.0));
+        assert_eq!(hits.cell(&c, (l - 5, t)), None);
+    }
+
+    #[test]
+    fn a_partial_map_draws_only_its_rows() {
+        let full = svg(600, 400, |a| {
+            draw(a, &chart(10), Scale::ONE).unwrap();
+        });
+        let part = svg(600, 400, |a| {
+            draw(a, &chart(3), Scale::ONE).unwrap();
+        });
+        assert!(part.matches("<rect").count() < full.matches("<rect").count());
+        let empty = svg(600, 400, |a| {
+            draw(
+                a,
+                &MapChart {
+                    nx: 5,
+                    ny: 5,
+                    x: (0.0, 1.0),
+                    y: (0.0, 1.0),
+                    ..Default::default()
+                },
+                Scale::ONE,
+            )
+            .unwrap();
+        });
+        assert!(!empty.contains("NaN"));
+    }
+
+    #[test]
+    fn contours_cross_where_the_values_do() {
+        let c = chart(10);
+        // v = i + 2j: the contour v = 10 passes through i = 10 at j = 0.
+        let segs = contour(&c, 10.0);
+        assert!(!segs.is_empty());
+        for (a, b) in &segs {
+            for p in [a, b] {
+                let i = (p.0 - 0.1) / 0.9 * 19.0;
+                let j = (p.1 - 0.1) / 1.9 * 9.0;
+                assert!((i + 2.0 * j - 10.0).abs() < 1e-9, "{p:?}");
+            }
+        }
+        assert_eq!(
+            contour_levels((0.0, 38.0)),
+            vec![5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0]
+        );
+        assert_eq!(ramp(0.0), RGBColor(68, 1, 84));
+        assert_eq!(ramp(1.0), RGBColor(253, 231, 37));
+    }
+}

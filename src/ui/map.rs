@@ -1,0 +1,713 @@
+//! The design map on the page (issue 10, items 4 and 5): one output
+//! (`theta_deg`, `limit_kV`, `field_over_breakdown`) over a grid of two
+//! parameters at the design's V, as a heatmap with contours
+//! ([`crate::plot::map`]), the boundary lines where pull-in and breakdown
+//! equal V ([`crate::model::boundary`], by continuation), the current
+//! design marked, and the optimiser's path. Clicking a cell sets both
+//! parameters to that cell's values.
+//!
+//! **Off the critical path: chunks, not a Web Worker.** The map runs
+//! only while its `<details>` is open, in slices of about [`CHUNK_MS`]
+//! scheduled with `setTimeout` (the accuracy panel's pattern), so input
+//! is handled between slices; a change of the design or V restarts it
+//! at the next slice. Chunks rather than a worker because a worker needs
+//! a second wasm entry point and message passing of the whole design and
+//! scene, which Trunk builds only as a separate worker target; the cells
+//! are independent and small (one solve each, tens of µs), so slicing
+//! them costs nothing in speed and keeps one code path. Each cell is
+//! [`crate::model::map::cell`], so it equals `dea map` bit for bit.
+//! The cells come first, row by row, then the boundaries (one seed line
+//! or one curve per slice). `data-testid="map-progress"` shows
+//! the share of cells done (`data-value`, %), the `<details>` its
+//! `data-state` (`running`, `done`, `paused`), `data-longest-chunk` (ms)
+//! and `data-cells-per-s`.
+//!
+//! **Optimise θ at the limit** runs [`optimize`] over the map's two
+//! parameters in one go after a click (a deliberate action, shown as
+//! "optimising…" first; its time is shown).
+
+use std::cell::{Cell, RefCell};
+use std::rc::Rc;
+use std::time::Duration;
+
+use leptos::html::{Canvas, Details};
+use leptos::prelude::*;
+
+use super::charts::keep_painted;
+use super::state::{now_ms, Accuracy, Derived, Design, Effects, Viewport};
+use crate::model::boundary::{BoundaryTracer, Curve, MapBoundaries};
+use crate::model::map::{cell, Axis, MapOut};
+use crate::model::optimize::{check_keys, optimize, OptimizeOptions};
+use crate::model::params::{spec, Group, ParamSpec, Params, SPECS};
+use crate::model::Scene;
+use crate::plot::format::sig;
+use crate::plot::map::{MapChart, MapHits};
+use crate::solver::Options;
+
+/// Work per slice before yielding, ms.
+const CHUNK_MS: f64 = 4.0;
+/// The chart is redrawn at most this often while computing, ms.
+const PUBLISH_MS: f64 = 200.0;
+/// Grid sizes offered (per axis).
+pub const SIZES: [usize; 5] = [25, 50, 100, 150, 200];
+/// Default grid size per axis.
+pub const DEFAULT_N: usize = 100;
+
+/// One axis as chosen: a key and its range.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct AxisSel {
+    key: &'static str,
+    from: f64,
+    to: f64,
+}
+
+/// Keys a map can have: positive geometry and material parameters in use.
+fn map_keys(p: &Params, scene: Scene) -> Vec<&'static ParamSpec> {
+    SPECS
+        .iter()
+        .filter(|s| matches!(s.group, Group::Geometry | Group::Material))
+        .filter(|s| s.min >= 0.0 && s.owner.is_none_or(|e| scene.has(e)) && p.uses(s))
+        .collect()
+}
+
+/// The default range of a key around the design's value: ÷3 to ×3, kept
+/// in the slider's range (and above 0).
+fn default_range(sp: &ParamSpec, p: &Params) -> (f64, f64) {
+    let v = sp.value(p);
+    let lo_ok = sp
+        .slider_min
+        .max(if sp.min_exclusive { sp.step } else { sp.min });
+    let (mut lo, mut hi) = ((v / 3.0).max(lo_ok), (v * 3.0).min(sp.slider_max));
+    if !(v > 0.0) || lo >= hi {
+        (lo, hi) = (lo_ok.max(sp.step), sp.slider_max);
+    }
+    let r = |x: f64| (x / sp.step).round() * sp.step;
+    let (a, b) = (r(lo).max(lo_ok), r(hi).min(sp.max));
+    if a < b {
+        (a, b)
+    } else {
+        (lo, hi)
+    }
+}
+
+fn axis_sel(key: &'static str, p: &Params) -> AxisSel {
+    let sp = spec(key).expect("a map key");
+    let (from, to) = default_range(sp, p);
+    AxisSel { key, from, to }
+}
+
+/// What a map is computed from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Inputs {
+    base: Params,
+    scene: Scene,
+    out: MapOut,
+    x: AxisSel,
+    y: AxisSel,
+    n: usize,
+    opts: Options,
+}
+
+impl Inputs {
+    fn axes(&self) -> (Axis, Axis) {
+        let ax = |a: &AxisSel| Axis {
+            spec: spec(a.key).expect("a map key"),
+            from: a.from,
+            to: a.to,
+            n: self.n,
+        };
+        (ax(&self.x), ax(&self.y))
+    }
+
+    /// What the cells depend on: not the design's own x and y (every
+    /// cell sets them), nor V for `limit_kV`.
+    fn cells_key(&self) -> Inputs {
+        let mut k = *self;
+        for a in [&self.x, &self.y] {
+            if let Some(sp) = spec(a.key) {
+                sp.put(&mut k.base, a.from);
+            }
+        }
+        if self.out == MapOut::LimitKv {
+            k.base.v_kv = 0.0;
+        }
+        k
+    }
+}
+
+/// The map being computed.
+#[derive(Default)]
+struct Engine {
+    inputs: Option<Inputs>,
+    values: Vec<Option<f64>>,
+    tracer: Option<BoundaryTracer>,
+    bounds: MapBoundaries,
+    /// Time spent on cells, ms, and cells computed in it.
+    cells_ms: f64,
+    cells_timed: usize,
+}
+
+impl Engine {
+    fn total(&self) -> usize {
+        self.inputs.map_or(0, |i| i.n * i.n)
+    }
+
+    fn set_inputs(&mut self, new: Inputs) {
+        if self.inputs.map(|o| o.cells_key()) != Some(new.cells_key()) {
+            self.values.clear();
+            self.cells_ms = 0.0;
+            self.cells_timed = 0;
+        }
+        if self.inputs != Some(new) || self.tracer.is_none() {
+            let (ax, ay) = new.axes();
+            self.tracer = Some(BoundaryTracer::new(
+                &new.base, new.scene, &ax, &ay, &new.opts,
+            ));
+            self.bounds = MapBoundaries::default();
+        }
+        self.inputs = Some(new);
+    }
+
+    /// One piece of work; false when all is done. Cells first (a change
+    /// of V alone keeps `limit_kV` cells and restarts only the lines),
+    /// then the boundary lines.
+    fn step(&mut self) -> bool {
+        let Some(inp) = self.inputs else {
+            return false;
+        };
+        let k = self.values.len();
+        if k < self.total() {
+            let (ax, ay) = inp.axes();
+            let (i, j) = (k % inp.n, k / inp.n);
+            let t0 = now_ms();
+            let c = cell(
+                &inp.base,
+                inp.out.scene(inp.scene),
+                inp.out,
+                (ax.spec.key, ax.value(i)),
+                (ay.spec.key, ay.value(j)),
+                &inp.opts,
+            );
+            self.cells_ms += now_ms() - t0;
+            self.cells_timed += 1;
+            self.values.push(c.value.filter(|v| v.is_finite()));
+            return true;
+        }
+        if let Some(t) = &mut self.tracer {
+            if t.step() {
+                return true;
+            }
+            self.bounds = t.out.clone();
+            self.tracer = None;
+        }
+        false
+    }
+
+    fn busy(&self) -> bool {
+        self.tracer.is_some() || self.values.len() < self.total()
+    }
+
+    fn chart(&self, path: &[(f64, f64)]) -> Option<MapChart> {
+        let inp = self.inputs?;
+        let sp = |k: &str| spec(k).expect("a map key");
+        let label = |k: &'static str| {
+            let s = sp(k);
+            if s.unit.is_empty() {
+                k.to_string()
+            } else {
+                format!("{k} ({})", s.unit)
+            }
+        };
+        let pieces = |cs: &[Curve]| {
+            let mut out = Vec::new();
+            for c in cs {
+                let mut cur: Vec<(f64, f64)> = Vec::new();
+                for p in &c.points {
+                    if p.on_branch {
+                        cur.push((p.at[0], p.at[1]));
+                    } else if !cur.is_empty() {
+                        out.push(std::mem::take(&mut cur));
+                    }
+                }
+                if cur.len() >= 2 {
+                    out.push(cur);
+                }
+            }
+            out
+        };
+        // Boundaries of the current trace only when it is finished.
+        let bounds = if self.tracer.is_some() {
+            MapBoundaries::default()
+        } else {
+            self.bounds.clone()
+        };
+        Some(MapChart {
+            x_label: label(inp.x.key),
+            y_label: label(inp.y.key),
+            out_label: match inp.out {
+                MapOut::ThetaDeg => "θ (°)".into(),
+                MapOut::LimitKv => "limit (kV)".into(),
+                MapOut::FieldOverBreakdown => "E / E_b".into(),
+            },
+            x: (inp.x.from, inp.x.to),
+            y: (inp.y.from, inp.y.to),
+            nx: inp.n,
+            ny: inp.n,
+            values: self.values[..self.values.len() / inp.n * inp.n].to_vec(),
+            current: Some((
+                sp(inp.x.key).value(&inp.base),
+                sp(inp.y.key).value(&inp.base),
+            )),
+            pull_in: pieces(&bounds.pull_in),
+            breakdown: pieces(&bounds.breakdown),
+            path: path.to_vec(),
+        })
+    }
+}
+
+/// An optimisation's result as shown.
+#[derive(Clone, Debug, PartialEq)]
+struct OptView {
+    keys: [&'static str; 2],
+    values: [f64; 2],
+    theta_deg: f64,
+    limit_kv: f64,
+    by: &'static str,
+    iterations: u32,
+    status: &'static str,
+    ms: f64,
+    path: Vec<(f64, f64)>,
+}
+
+#[derive(Clone)]
+struct Runner {
+    engine: Rc<RefCell<Engine>>,
+    scheduled: Rc<Cell<bool>>,
+    last_publish: Rc<Cell<f64>>,
+    longest: Rc<Cell<f64>>,
+    details: NodeRef<Details>,
+    chart: RwSignal<Option<MapChart>>,
+    progress: RwSignal<f64>,
+    state: RwSignal<&'static str>,
+    longest_ms: RwSignal<f64>,
+    rate: RwSignal<f64>,
+    path: RwSignal<Vec<(f64, f64)>>,
+}
+
+impl Runner {
+    fn is_open(&self) -> bool {
+        self.details.get_untracked().is_some_and(|d| d.open())
+    }
+
+    fn schedule(&self) {
+        if self.scheduled.replace(true) {
+            return;
+        }
+        let me = self.clone();
+        set_timeout(move || me.chunk(), Duration::ZERO);
+    }
+
+    fn publish(&self) {
+        self.last_publish.set(now_ms());
+        let e = self.engine.borrow();
+        let c = self.path.with_untracked(|p| e.chart(p));
+        if self.chart.with_untracked(|o| *o != c) {
+            self.chart.set(c);
+        }
+        let total = e.total().max(1);
+        let pct = if e.busy() {
+            (100.0 * e.values.len() as f64 / total as f64)
+                .floor()
+                .min(99.0)
+        } else {
+            100.0
+        };
+        if self.progress.get_untracked() != pct {
+            self.progress.set(pct);
+        }
+        if e.cells_ms > 0.0 {
+            let r = (e.cells_timed as f64 / e.cells_ms * 1e3).round();
+            if self.rate.get_untracked() != r {
+                self.rate.set(r);
+            }
+        }
+    }
+
+    fn chunk(&self) {
+        self.scheduled.set(false);
+        if !self.is_open() {
+            self.state.set("paused");
+            return;
+        }
+        let t0 = now_ms();
+        let mut more = true;
+        {
+            let mut e = self.engine.borrow_mut();
+            while more && now_ms() - t0 < CHUNK_MS {
+                more = e.step();
+            }
+        }
+        let dt = now_ms() - t0;
+        if dt > self.longest.get() {
+            self.longest.set(dt);
+            self.longest_ms.set((dt * 10.0).round() / 10.0);
+        }
+        if !more || now_ms() - self.last_publish.get() > PUBLISH_MS {
+            // Drawing in a task of its own, so no task holds a slice and a
+            // redraw.
+            self.last_publish.set(now_ms());
+            let me = self.clone();
+            set_timeout(move || me.publish(), Duration::ZERO);
+        }
+        if more {
+            if self.state.get_untracked() != "running" {
+                self.state.set("running");
+            }
+            self.schedule();
+        } else if self.state.get_untracked() != "done" {
+            self.state.set("done");
+        }
+    }
+}
+
+/// The design map panel (a `<details>`, closed by default).
+#[component]
+pub fn MapPanel() -> impl IntoView {
+    let Design(design) = expect_context::<Design>();
+    let Effects(effects) = expect_context::<Effects>();
+    let Accuracy(opts) = expect_context::<Accuracy>();
+    let Viewport(viewport) = expect_context::<Viewport>();
+    let derived = expect_context::<Derived>();
+    let start = design.get_untracked();
+    let x = RwSignal::new(axis_sel("h_a0", &start));
+    let y = RwSignal::new(axis_sel("h_p0", &start));
+    let out = RwSignal::new(MapOut::ThetaDeg);
+    let n = RwSignal::new(DEFAULT_N);
+    let details = NodeRef::<Details>::new();
+    let canvas = NodeRef::<Canvas>::new();
+    let open = RwSignal::new(false);
+    let chart = RwSignal::new(None::<MapChart>);
+    let progress = RwSignal::new(0.0f64);
+    let state = RwSignal::new("paused");
+    let longest_ms = RwSignal::new(0.0f64);
+    let rate = RwSignal::new(0.0f64);
+    let path = RwSignal::new(Vec::<(f64, f64)>::new());
+    let optimum = RwSignal::new(None::<Result<OptView, String>>);
+    let runner = Runner {
+        engine: Rc::new(RefCell::new(Engine::default())),
+        scheduled: Rc::new(Cell::new(false)),
+        last_publish: Rc::new(Cell::new(0.0)),
+        longest: Rc::new(Cell::new(0.0)),
+        details,
+        chart,
+        progress,
+        state,
+        longest_ms,
+        rate,
+        path,
+    };
+    // New inputs restart what they change (cheap: nothing is computed here).
+    {
+        let runner = runner.clone();
+        Effect::new(move |_| {
+            if derived.model.with(|m| m.is_err()) {
+                return;
+            }
+            let inputs = Inputs {
+                base: design.get(),
+                scene: effects.get(),
+                out: out.get(),
+                x: x.get(),
+                y: y.get(),
+                n: n.get(),
+                opts: opts.get(),
+            };
+            runner.engine.borrow_mut().set_inputs(inputs);
+            if open.get_untracked() {
+                // Not drawn here (this runs in the input's own task): the
+                // next slice publishes, in a task of its own.
+                runner.last_publish.set(f64::NEG_INFINITY);
+                runner.schedule();
+            }
+        });
+    }
+    {
+        let runner = runner.clone();
+        Effect::new(move |_| {
+            path.track();
+            if open.get_untracked() {
+                runner.publish();
+            }
+        });
+    }
+    let on_toggle = {
+        let runner = runner.clone();
+        move |_| {
+            let is_open = runner.is_open();
+            open.set(is_open);
+            if is_open {
+                // The canvas had no size while closed: re-measure.
+                viewport.update(|v| *v += 1);
+                runner.publish();
+                runner.schedule();
+            } else {
+                state.set("paused");
+            }
+        }
+    };
+    // The chart, painted through the shared helper.
+    let hits = StoredValue::new(MapHits::default());
+    let data = Memo::new(move |_| if open.get() { chart.get() } else { None });
+    keep_painted(canvas, data, move |area, m, sc| {
+        if let Ok(h) = crate::plot::map::draw(area, m, sc) {
+            hits.set_value(h);
+            // For the browser tests: the plot (CSS px), the axes, the path.
+            if let Some(c) = canvas.get_untracked() {
+                let r = f64::from(c.width()) / f64::from(c.client_width().max(1));
+                let (l, t, rr, b) = h.plot;
+                let css = |v: i32| (f64::from(v) / r * 10.0).round() / 10.0;
+                let _ = c.set_attribute(
+                    "data-plot",
+                    &format!("{},{},{},{}", css(l), css(t), css(rr), css(b)),
+                );
+                let axes = serde_json::json!({"x": [m.x.0, m.x.1], "y": [m.y.0, m.y.1], "n": m.nx});
+                let _ = c.set_attribute("data-axes", &axes.to_string());
+                let _ = c.set_attribute("data-path", &m.path.len().to_string());
+                let lines = m.pull_in.len() + m.breakdown.len();
+                let _ = c.set_attribute("data-lines", &lines.to_string());
+            }
+        }
+        None
+    });
+    let on_click = move |ev: leptos::ev::MouseEvent| {
+        let Some(c) = canvas.get_untracked() else {
+            return;
+        };
+        let r = f64::from(c.width()) / f64::from(c.client_width().max(1));
+        let at = (
+            (f64::from(ev.offset_x()) * r) as i32,
+            (f64::from(ev.offset_y()) * r) as i32,
+        );
+        let Some(m) = chart.get_untracked() else {
+            return;
+        };
+        let Some(ij) = hits.with_value(|h| h.cell(&m, at)) else {
+            return;
+        };
+        let (vx, vy) = MapHits::values(&m, ij);
+        let (kx, ky) = (x.get_untracked().key, y.get_untracked().key);
+        let mut p = design.get_untracked();
+        if p.set(kx, vx).and_then(|_| p.set(ky, vy)).is_ok() {
+            design.set(p);
+        }
+    };
+    let keys = move || map_keys(&design.get(), effects.get());
+    let key_select = move |which: RwSignal<AxisSel>, id: &'static str, label: &'static str| {
+        let on_change = move |ev: leptos::ev::Event| {
+            let v = event_target_value(&ev);
+            if let Some(sp) = spec(&v) {
+                which.set(axis_sel(sp.key, &design.get_untracked()));
+                path.set(Vec::new());
+                optimum.set(None);
+            }
+        };
+        view! {
+            <label class="map-field">
+                {label}
+                <select data-testid=id prop:value=move || which.get().key on:change=on_change>
+                    {move || {
+                        keys()
+                            .into_iter()
+                            .map(|s| view! { <option value=s.key>{s.key}</option> })
+                            .collect_view()
+                    }}
+                </select>
+            </label>
+        }
+    };
+    let range_text = move || {
+        let (a, b) = (x.get(), y.get());
+        format!(
+            "{} {}…{}, {} {}…{}",
+            a.key,
+            sig(a.from, 3),
+            sig(a.to, 3),
+            b.key,
+            sig(b.from, 3),
+            sig(b.to, 3)
+        )
+    };
+    // The optimiser over the map's two parameters.
+    let can_optimise = move || {
+        let (a, b) = (x.get().key, y.get().key);
+        check_keys(&design.get(), &[a, b]).is_ok()
+    };
+    let busy = RwSignal::new(false);
+    let on_optimise = move |_| {
+        busy.set(true);
+        optimum.set(None);
+        set_timeout(
+            move || {
+                let (a, b) = (x.get_untracked().key, y.get_untracked().key);
+                let p = design.get_untracked();
+                let t0 = now_ms();
+                let r = optimize(
+                    &p,
+                    effects.get_untracked(),
+                    &[a, b],
+                    None,
+                    &opts.get_untracked(),
+                    &OptimizeOptions::default(),
+                );
+                let ms = now_ms() - t0;
+                let v = r.map(|o| OptView {
+                    keys: [a, b],
+                    values: [o.values[0], o.values[1]],
+                    theta_deg: o.objective.theta_rad.to_degrees(),
+                    limit_kv: o.objective.limit_kv,
+                    by: o.objective.by.key(),
+                    iterations: o.iterations,
+                    status: o.status.key(),
+                    ms,
+                    path: o.path.iter().map(|(v, _)| (v[0], v[1])).collect(),
+                });
+                path.set(v.as_ref().map(|v| v.path.clone()).unwrap_or_default());
+                optimum.set(Some(v.map_err(|e| e.to_string())));
+                busy.set(false);
+            },
+            Duration::from_millis(20),
+        );
+    };
+    let apply = move |_| {
+        if let Some(Ok(v)) = optimum.get_untracked() {
+            let mut p = design.get_untracked();
+            for (k, val) in v.keys.iter().zip(v.values) {
+                let _ = p.set(k, val);
+            }
+            design.set(p);
+        }
+    };
+    let optimum_text = move || match optimum.get() {
+        None if busy.get() => "optimising…".to_string(),
+        None => String::new(),
+        Some(Err(e)) => e,
+        Some(Ok(v)) => format!(
+            "{} = {}, {} = {}: θ = {}° at {} kV (limited by {}); {} iterations ({}), {} ms",
+            v.keys[0],
+            sig(v.values[0], 5),
+            v.keys[1],
+            sig(v.values[1], 5),
+            sig(v.theta_deg, 5),
+            sig(v.limit_kv, 4),
+            v.by,
+            v.iterations,
+            v.status,
+            sig(v.ms, 3)
+        ),
+    };
+    let optimum_value = move || match optimum.get() {
+        Some(Ok(v)) => Some(format!("{}", v.theta_deg)),
+        _ => None,
+    };
+
+    view! {
+        <details
+            class="map-details"
+            node_ref=details
+            data-testid="map-details"
+            data-state=move || state.get()
+            data-longest-chunk=move || format!("{:.1}", longest_ms.get())
+            data-cells-per-s=move || rate.get().to_string()
+            on:toggle=on_toggle
+        >
+            <summary>"Design map"</summary>
+            <div class="map-controls">
+                {key_select(x, "map-x", "x ")}
+                {key_select(y, "map-y", "y ")}
+                <label class="map-field">
+                    "output "
+                    <select
+                        data-testid="map-out"
+                        prop:value=move || out.get().key()
+                        on:change=move |ev| {
+                            if let Some(o) = MapOut::parse(&event_target_value(&ev)) {
+                                out.set(o);
+                            }
+                        }
+                    >
+                        {MapOut::ALL
+                            .into_iter()
+                            .map(|o| view! { <option value=o.key()>{o.key()}</option> })
+                            .collect_view()}
+                    </select>
+                </label>
+                <label class="map-field">
+                    "grid "
+                    <select
+                        data-testid="map-n"
+                        prop:value=move || n.get().to_string()
+                        on:change=move |ev| {
+                            if let Ok(v) = event_target_value(&ev).parse::<usize>() {
+                                if SIZES.contains(&v) {
+                                    n.set(v);
+                                }
+                            }
+                        }
+                    >
+                        {SIZES
+                            .into_iter()
+                            .map(|s| view! { <option value=s.to_string()>{format!("{s} × {s}")}</option> })
+                            .collect_view()}
+                    </select>
+                </label>
+                <span
+                    class="map-progress"
+                    data-testid="map-progress"
+                    data-value=move || progress.get().to_string()
+                    role="progressbar"
+                    aria-valuemin="0"
+                    aria-valuemax="100"
+                    aria-valuenow=move || progress.get().to_string()
+                >
+                    {move || format!("{} %", progress.get())}
+                </span>
+            </div>
+            <p class="note" data-testid="map-range">{range_text}</p>
+            <canvas
+                node_ref=canvas
+                class="chart-map"
+                data-testid="chart-map"
+                role="img"
+                aria-label="Design map: the chosen output over two parameters at the design's voltage; click a cell to move the design there"
+                on:click=on_click
+            ></canvas>
+            <p class="note">
+                "Vermilion: pull-in = V; white: breakdown = V (both traced by continuation of the fold "
+                "and of the breakdown point, not contoured). Grey: no value (past pull-in, or no limit). "
+                "Ring: this design. Click a cell to move the design there. "
+                {move || {
+                    let r = rate.get();
+                    if r > 0.0 { format!("{r} cells/s on this page.") } else { String::new() }
+                }}
+            </p>
+            <div class="map-opt">
+                <button
+                    type="button"
+                    data-testid="map-optimize"
+                    prop:disabled=move || !can_optimise() || busy.get()
+                    on:click=on_optimise
+                >
+                    "Optimise θ at the limit"
+                </button>
+                <span class="note" data-testid="map-optimum" data-value=optimum_value>
+                    {optimum_text}
+                </span>
+                <Show when=move || matches!(optimum.get(), Some(Ok(_)))>
+                    <button type="button" data-testid="map-apply" on:click=apply>
+                        "Use the optimum"
+                    </button>
+                </Show>
+            </div>
+        </details>
+    }
+}
