@@ -36,7 +36,9 @@ pub mod meta;
 pub mod residuals;
 pub mod record;
 pub mod shape;
+pub mod table1;
 pub mod theta_v;
+pub mod tornado;
 
 use plotters::prelude::*;
 use plotters::style::RGBColor;
