@@ -266,6 +266,28 @@ fn draw(ctx: &CanvasRenderingContext2d, pic: &Picture) {
             i = j;
             continue;
         }
+        if matches!(ops[i], Op::Text { .. }) {
+            // A run of texts (axis labels, legends) is drawn grouped by
+            // font: setting the font is the dearest style change (the
+            // browser parses it), and texts of one run do not overlap.
+            let mut j = i;
+            while j < ops.len() && matches!(ops[j], Op::Text { .. }) {
+                j += 1;
+            }
+            let mut run: Vec<&Op> = ops[i..j].iter().collect();
+            run.sort_by(|a, b| {
+                let (fa, fb) = (font_key(a), font_key(b));
+                fa.0.total_cmp(&fb.0)
+                    .then(fa.1.cmp(&fb.1))
+                    .then(fa.2.cmp(fb.2))
+                    .then(fa.3.cmp(fb.3))
+            });
+            for op in run {
+                text(ctx, &mut st, op);
+            }
+            i = j;
+            continue;
+        }
         match &ops[i] {
             Op::Pixel { at, color } => {
                 st.fill(ctx, *color);
@@ -331,49 +353,64 @@ fn draw(ctx: &CanvasRenderingContext2d, pic: &Picture) {
                     ctx.stroke();
                 }
             }
-            Op::Text {
-                text,
-                at,
-                font,
-                color,
-                align,
-                baseline,
-            } => {
-                if st.font.as_ref() != Some(font) {
-                    ctx.set_font(&format!("{} {}px {}", font.style, font.size, font.family));
-                    st.font = Some(font.clone());
-                }
-                if st.align != Some(*align) {
-                    ctx.set_text_align(match align {
-                        Align::Left => "start",
-                        Align::Center => "center",
-                        Align::Right => "end",
-                    });
-                    st.align = Some(*align);
-                }
-                if st.baseline != Some(*baseline) {
-                    ctx.set_text_baseline(match baseline {
-                        Baseline::Top => "top",
-                        Baseline::Middle => "middle",
-                        Baseline::Bottom => "bottom",
-                    });
-                    st.baseline = Some(*baseline);
-                }
-                st.fill(ctx, *color);
-                let (x, y) = (f64::from(at.0), f64::from(at.1));
-                if font.rotate == 0 {
-                    let _ = ctx.fill_text(text, x, y);
-                } else {
-                    // save/restore keeps the style set above.
-                    ctx.save();
-                    let _ = ctx.translate(x, y);
-                    let _ = ctx.rotate(f64::from(font.rotate).to_radians());
-                    let _ = ctx.fill_text(text, 0.0, 0.0);
-                    ctx.restore();
-                }
-            }
-            Op::Line { .. } | Op::Path { .. } => {}
+            Op::Text { .. } | Op::Line { .. } | Op::Path { .. } => {}
         }
         i += 1;
+    }
+}
+
+/// Draws one text op (style set only where it changes).
+fn text(ctx: &CanvasRenderingContext2d, st: &mut State, op: &Op) {
+    let Op::Text {
+        text,
+        at,
+        font,
+        color,
+        align,
+        baseline,
+    } = op
+    else {
+        return;
+    };
+
+    if st.font.as_ref() != Some(font) {
+        ctx.set_font(&format!("{} {}px {}", font.style, font.size, font.family));
+        st.font = Some(font.clone());
+    }
+    if st.align != Some(*align) {
+        ctx.set_text_align(match align {
+            Align::Left => "start",
+            Align::Center => "center",
+            Align::Right => "end",
+        });
+        st.align = Some(*align);
+    }
+    if st.baseline != Some(*baseline) {
+        ctx.set_text_baseline(match baseline {
+            Baseline::Top => "top",
+            Baseline::Middle => "middle",
+            Baseline::Bottom => "bottom",
+        });
+        st.baseline = Some(*baseline);
+    }
+    st.fill(ctx, *color);
+    let (x, y) = (f64::from(at.0), f64::from(at.1));
+    if font.rotate == 0 {
+        let _ = ctx.fill_text(text, x, y);
+    } else {
+        // save/restore keeps the style set above.
+        ctx.save();
+        let _ = ctx.translate(x, y);
+        let _ = ctx.rotate(f64::from(font.rotate).to_radians());
+        let _ = ctx.fill_text(text, 0.0, 0.0);
+        ctx.restore();
+    }
+}
+
+/// What a text run is grouped by: size, rotation, style, family.
+fn font_key(o: &Op) -> (f64, u16, &'static str, &str) {
+    match o {
+        Op::Text { font, .. } => (font.size, font.rotate, font.style, font.family.as_str()),
+        _ => (0.0, 0, "", ""),
     }
 }

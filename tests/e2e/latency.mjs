@@ -37,6 +37,30 @@ const CONTROLS = (process.env.CONTROLS ?? 'V,h_a0,c1').split(',');
 const DISTS = (process.env.DISTS ?? DIST).split(',').map((d) => resolve(d));
 const ROUNDS = Number(process.env.ROUNDS ?? 1);
 const QUERY = process.env.QUERY ?? '';
+// COUNT_CALLS=1: also count calls into the canvas 2D API per move (its
+// methods and style setters, wrapped before the page loads; the wrapping
+// itself costs time, so use it in a run of its own).
+const COUNT_CALLS = process.env.COUNT_CALLS === '1';
+const CANVAS_COUNTER = () => {
+  window.__canvasCalls = 0;
+  const P = CanvasRenderingContext2D.prototype;
+  for (const k of Object.getOwnPropertyNames(P)) {
+    const d = Object.getOwnPropertyDescriptor(P, k);
+    if (typeof d.value === 'function' && k !== 'constructor') {
+      const f = d.value;
+      P[k] = function (...a) { window.__canvasCalls++; return f.apply(this, a); };
+    } else if (d.set) {
+      const set = d.set;
+      Object.defineProperty(P, k, { ...d, set(v) { window.__canvasCalls++; set.call(this, v); } });
+    }
+  }
+  const W = HTMLCanvasElement.prototype;
+  for (const k of ['width', 'height']) {
+    const d = Object.getOwnPropertyDescriptor(W, k);
+    Object.defineProperty(W, k, { ...d, get() { window.__canvasCalls++; return d.get.call(this); }, set(v) { window.__canvasCalls++; d.set.call(this, v); } });
+  }
+  window.Path2D = new Proxy(window.Path2D, { construct(t, a) { window.__canvasCalls++; return new t(...a); } });
+};
 // Work p95 target per control family (ms); frame target is V's only
 // (a geometry or material move reruns the sweep). Issue 11 sets no work
 // target for material sliders; no long task anywhere.
@@ -108,6 +132,7 @@ try {
     try {
       const page = await browser.context.newPage();
       await page.addInitScript(LONGTASKS);
+      if (COUNT_CALLS) await page.addInitScript(CANVAS_COUNTER);
       const app = new Designer(page);
       await app.open(server.url + QUERY);
       const info = await page.evaluate(() => ({
@@ -142,6 +167,7 @@ try {
           await frame();
           await macrotask();
           performance.mark(`lat-s${i}`);
+          const c0 = window.__canvasCalls ?? 0;
           const t0 = performance.now();
           el.value = String(pos);
           el.dispatchEvent(new Event('input', { bubbles: true }));
@@ -151,7 +177,7 @@ try {
           await macrotask();
           const t2 = performance.now();
           performance.mark(`lat-f${i}`);
-          if (i >= 0) out.push({ work: t1 - t0, frame: t2 - t0 });
+          if (i >= 0) out.push({ work: t1 - t0, frame: t2 - t0, calls: (window.__canvasCalls ?? 0) - c0 });
         }
         el.value = String(start);
         el.dispatchEvent(new Event('input', { bubbles: true }));
@@ -198,6 +224,10 @@ for (const r of rows) {
   if (miss.length) {
     console.log(`  ${r.key}: target missed (${miss.join(', ')})`);
     if (r.first) failed = true;
+  }
+  if (COUNT_CALLS) {
+    const c = stats(r.out.map((m) => m.calls));
+    console.log(`  canvas API calls per move: median ${c.median}, p95 ${c.p95}, max ${c.max}`);
   }
   if (r.cpu) console.log(`  main-thread cpu (${r.cpu.n} moves): work median ${f(r.cpu.work.median)}, p95 ${f(r.cpu.work.p95)}, max ${f(r.cpu.work.max)}; frame median ${f(r.cpu.frame.median)}, p95 ${f(r.cpu.frame.p95)}, max ${f(r.cpu.frame.max)} ms`);
   if (r.loadLong.length) console.log(`  (during page load: long tasks ${r.loadLong.join(', ')} ms)`);
