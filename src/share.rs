@@ -411,8 +411,11 @@ fn apply(state: &mut LinkState, key: &str, value: &str) -> Result<(), Notice> {
         kept,
     };
     if let Some(sp) = spec(key) {
-        let kept = fmt_num(sp.value(&state.params));
-        let v = sp.parse(value).map_err(|e| invalid(e.message, kept))?;
+        // The kept value is formatted only for a notice (formatting it for
+        // every key was ~5 % of `dea batch`).
+        let v = sp
+            .parse(value)
+            .map_err(|e| invalid(e.message, fmt_num(sp.value(&state.params))))?;
         sp.put(&mut state.params, v);
         return Ok(());
     }
