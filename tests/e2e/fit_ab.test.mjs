@@ -1,0 +1,226 @@
+// Browser tests of issue 10, items 3 (fitting on the page) and 6 (A/B
+// comparison). Synthetic data come from `dea sweep` of a known design
+// (c1 = 0.016, Y = 0.3 instead of Table 2's 0.01407 and 0.26); the page's
+// fit must report what `dea fit` reports on the same data and recover the
+// constants; Apply moves the design (and the link); a bad line is named;
+// the residual chart draws. A/B: Pin as A, change the design, A appears
+// on every chart and the difference table lists the changed keys with
+// outputs equal to `dea solve`; a link with both designs round-trips and
+// Unpin removes the prefixed keys. Any page or console error, or NaN/inf
+// on the page, fails a test.
+import { test, before, after, afterEach } from 'node:test';
+import assert from 'node:assert/strict';
+import { execFileSync } from 'node:child_process';
+import { mkdtempSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { pageSuite } from './harness.mjs';
+
+const ROOT = fileURLToPath(new URL('../..', import.meta.url));
+const DEA = process.env.DEA_BIN ?? join(ROOT, 'target', 'release', 'dea');
+const dea = (args, input) => execFileSync(DEA, args, { encoding: 'utf8', input });
+
+const open = pageSuite({ before, after, afterEach, assert });
+
+async function value(app, id) {
+  const v = await app.byId(id).getAttribute('data-value');
+  assert.ok(v !== null, `${id} has a data-value`);
+  const x = Number(v);
+  assert.ok(Number.isFinite(x), `${id} data-value ${v} is a number`);
+  return x;
+}
+
+const rel = (a, b) => Math.abs(a - b) / Math.abs(b);
+
+/** Waits until the address bar's query is `q` (the link is written after
+ *  a 250 ms debounce) and returns it. */
+async function queryIs(app, q) {
+  await app.page.waitForFunction((want) => location.search === want, q, { timeout: 4000 });
+  return app.page.evaluate(() => location.search);
+}
+
+/** Fills the CSV box, ticks exactly `keys`, clicks Fit and waits for the
+ *  result or the error. */
+async function runFit(app, csv, keys) {
+  await app.byId('fit-data').fill(csv);
+  const boxes = await app.page.locator('[data-testid^="fit-key-"]').all();
+  for (const b of boxes) {
+    const key = (await b.getAttribute('data-testid')).slice('fit-key-'.length);
+    await b.setChecked(keys.includes(key));
+  }
+  await app.byId('fit-run').click();
+  await app.page.waitForFunction(
+    () =>
+      document.querySelector('[data-testid="fit-results"]') ||
+      !document.querySelector('[data-testid="fit-error"]')?.hidden,
+    null,
+    { timeout: 10000 },
+  );
+  await app.settle();
+}
+
+test('a pasted CSV fits like `dea fit`, Apply moves the design, the residuals draw', async () => {
+  // 8 exact points at 1–8 kV of a design with c1 = 0.016, Y = 0.3.
+  const csv = dea(['sweep', 'c1=0.016&Y=0.3', '--from', '1', '--to', '8', '--steps', '8']);
+  const file = join(mkdtempSync(join(tmpdir(), 'fit-ab-')), 'm.csv');
+  writeFileSync(file, csv);
+  const cli = JSON.parse(dea(['fit', 'ver=1', '--data', file, '--fit', 'c1,Y']));
+  assert.equal(cli.status, 'ok');
+  const app = await open('?ver=1');
+  await runFit(app, csv, ['c1', 'Y']);
+  assert.equal(await app.byId('fit-error').isHidden(), true, await app.text('fit-error'));
+  for (const [k, truth] of [['c1', 0.016], ['Y', 0.3]]) {
+    const v = await value(app, `fit-value-${k}`);
+    // The same function on the same data: only wasm's libm against the
+    // native one differs (ulps per solve), and the fit converges to the
+    // exact constants (3e-14 in tests/fit.rs): 1e-9 relative is generous.
+    assert.ok(rel(v, cli.fitted[k]) < 1e-9, `${k}: page ${v} vs dea fit ${cli.fitted[k]}`);
+    assert.ok(rel(v, truth) < 1e-9, `${k}: ${v} recovers ${truth}`);
+    const se = await app.byId(`fit-se-${k}`).getAttribute('data-value');
+    assert.ok(se !== null && Number(se) >= 0 && Number(se) < 1e-6 * truth, `${k} std error ${se}`);
+  }
+  assert.equal(await value(app, 'fit-iterations'), cli.iterations);
+  assert.ok((await value(app, 'fit-rms')) < 1e-9, 'exact data: residual RMS at rounding level');
+  assert.equal(await app.text('fit-status'), 'ok');
+  const ms = await value(app, 'fit-ms');
+  console.log(`fit of 8 points, 2 keys: ${ms.toFixed(1)} ms, ${cli.solves} solves (CLI)`);
+  // The page's freeze budget (50 ms for a long task) for this size.
+  assert.ok(ms < 50, `fit took ${ms} ms`);
+  // The residual chart draws: one point per line, not a blank canvas.
+  const chart = app.byId('chart-residuals');
+  await app.page.waitForFunction(() => document.querySelector('[data-testid="chart-residuals"]').width > 0);
+  assert.equal(await chart.getAttribute('data-points'), '8');
+  const blank = await chart.evaluate((c) => {
+    const d = document.createElement('canvas');
+    d.width = c.width;
+    d.height = c.height;
+    return d.toDataURL() === c.toDataURL();
+  });
+  assert.equal(blank, false, 'residual chart painted');
+  // Apply: the fitted design is the current one, and the link says so.
+  await app.byId('fit-apply').click();
+  await app.settle();
+  assert.ok(rel(Number(await app.byId('param-c1').inputValue()), 0.016) < 1e-6);
+  await app.page.waitForFunction(() => /[?&]c1=0\.01[56]/.test(location.search) && /[?&]Y=0\.(29|3)/.test(location.search), null, { timeout: 4000 });
+  const theta = await app.theta();
+  const solved = JSON.parse(dea(['solve', (await app.page.evaluate(() => location.search)).slice(1)]));
+  assert.ok(Math.abs(theta - solved.theta_deg) < 0.01, `θ ${theta} vs dea solve ${solved.theta_deg}`);
+});
+
+test('a larger fit (a 301-point sweep export, three keys) is timed', async () => {
+  const csv = dea(['sweep', 'c1=0.016&Y=0.3&eps_r=3', '--from', '0.1', '--to', '15', '--steps', '301']);
+  const app = await open('?ver=1');
+  await runFit(app, csv, ['c1', 'c2', 'Y']);
+  assert.equal(await app.byId('fit-error').isHidden(), true, await app.text('fit-error'));
+  const ms = await value(app, 'fit-ms');
+  console.log(`fit of 301 points, 3 keys: ${ms.toFixed(1)} ms, ${await app.text('fit-results')}`);
+  // Not the freeze budget: the README reports this size; bounded so a
+  // regression (a fit in seconds) fails.
+  assert.ok(ms < 2000, `fit took ${ms} ms`);
+});
+
+test('bad data and bad keys are named', async () => {
+  const app = await open('?ver=1');
+  await runFit(app, 'V_kV,theta_deg\n1,0.5\n2,x\n3,4.5\n', ['c1']);
+  assert.match(await app.text('fit-error'), /^line 3: /);
+  assert.equal(await app.byId('fit-results').count(), 0);
+  await runFit(app, 'V_kV,theta_deg\n1,0.5\n-2,2\n', ['c1']);
+  assert.match(await app.text('fit-error'), /line 3/);
+  await runFit(app, 'V_kV,theta_deg\n1,0.5\n', ['c1', 'Y']);
+  assert.match(await app.text('fit-error'), /1 points for 2 parameters/);
+  // E_b without the breakdown effect: θ does not depend on it.
+  await runFit(app, 'V_kV,theta_deg\n1,0.5\n2,2\n3,4.4\n', ['E_b']);
+  assert.equal(await app.byId('fit-error').getAttribute('data-key'), 'E_b');
+  assert.match(await app.text('fit-error'), /E_b/);
+  // Apply stays off without a fit.
+  assert.equal(await app.byId('fit-apply').isDisabled(), true);
+});
+
+test('Pin as A: A on every chart, the difference table, the link round-trips, Unpin', async () => {
+  const app = await open('?ver=1');
+  const before = await app.allPixels();
+  await app.byId('pin-a').click();
+  await app.settle();
+  await queryIs(app, '?ver=1&ab=1');
+  assert.equal(await app.byId('ab-table').getAttribute('data-diffs'), '0');
+  await app.type('h_a0', '0.4');
+  await app.type('Y', '0.3');
+  const q = await queryIs(app, '?ver=1&h_a0=0.4&Y=0.3&ab=1');
+  // The table lists exactly the changed keys, A vs B.
+  assert.equal(await app.byId('ab-table').getAttribute('data-diffs'), '2');
+  assert.equal(await value(app, 'ab-row-a-h_a0'), 0.5);
+  assert.equal(await value(app, 'ab-row-b-h_a0'), 0.4);
+  assert.ok(Math.abs((await value(app, 'ab-row-d-h_a0')) + 0.1) < 1e-12);
+  assert.ok(Math.abs((await value(app, 'ab-row-p-h_a0')) + 20) < 1e-9);
+  assert.equal(await value(app, 'ab-row-b-Y'), 0.3);
+  // Outputs equal the CLI's for each design.
+  // θ in each design's own scene (si); the limits as the `limits` scene.
+  const a = JSON.parse(dea(['solve', 'ver=1&scene=limits']));
+  const b = JSON.parse(dea(['solve', 'ver=1&h_a0=0.4&Y=0.3&scene=limits']));
+  const a0 = JSON.parse(dea(['solve', 'ver=1']));
+  const b0 = JSON.parse(dea(['solve', 'ver=1&h_a0=0.4&Y=0.3']));
+  // wasm's libm against the native one: a few ulps, 1e-12.
+  assert.ok(rel(await value(app, 'ab-out-a-theta_deg'), a0.theta_deg) < 1e-12);
+  assert.ok(rel(await value(app, 'ab-out-b-theta_deg'), b0.theta_deg) < 1e-12);
+  for (const [id, k] of [['V_breakdown_kV', 'V_breakdown_kV'], ['limit_kV', 'limit_kV']]) {
+    // The table adds breakdown to the si scene (a check, not an energy);
+    // the CLI's `limits` scene has it too: the same search, 1e-9.
+    assert.ok(rel(await value(app, `ab-out-a-${id}`), a[k]) < 1e-9, `A ${id}`);
+    assert.ok(rel(await value(app, `ab-out-b-${id}`), b[k]) < 1e-9, `B ${id}`);
+  }
+  // A is drawn on every chart of the scene.
+  for (const sel of ['.chart-theta-v', '.chart-energy', '.chart-shape']) {
+    assert.equal(await app.page.locator(sel).getAttribute('data-pinned'), '1', sel);
+  }
+  // Reload: the same link, the same table.
+  await app.page.reload();
+  await app.byId('ab-table').waitFor();
+  await app.settle();
+  assert.equal(await queryIs(app, q), q);
+  assert.equal(await app.byId('ab-table').getAttribute('data-diffs'), '2');
+  // Unpin: the prefixed keys leave the link, A leaves the charts.
+  await app.byId('unpin-a').click();
+  await app.settle();
+  await queryIs(app, '?ver=1&h_a0=0.4&Y=0.3');
+  assert.equal(await app.byId('ab-table').count(), 0);
+  assert.equal(await app.page.locator('.chart-theta-v').getAttribute('data-pinned'), null);
+  // And back to A's design: the pictures are the unpinned ones again.
+  await app.type('h_a0', '0.5');
+  await app.type('Y', '0.26');
+  const again = await app.allPixels();
+  assert.equal(again.thetaV, before.thetaV);
+  assert.equal(again.energy, before.energy);
+  assert.equal(again.shape, before.shape);
+});
+
+test('a link with both designs: A drawn, the table lists the keys, round-trips; bad a. keys named', async () => {
+  const q = '?ver=1&h_a0=0.4&scene=limits&ab=1&a.material=vhb4910&a.eps_r=4.2';
+  const app = await open(q);
+  await app.byId('ab-table').waitFor();
+  assert.equal(await queryIs(app, q), q);
+  const unpinned = await open('?ver=1&h_a0=0.4&scene=limits');
+  assert.notEqual(await app.pixels('chart-theta-v'), await unpinned.pixels('chart-theta-v'), 'A drawn on θ–V');
+  assert.notEqual(await app.pixels('chart-energy'), await unpinned.pixels('chart-energy'), 'A drawn on energy');
+  assert.notEqual(await app.pixels('chart-shape'), await unpinned.pixels('chart-shape'), 'A drawn on shape');
+  for (const k of ['material', 'model', 'mu', 'Jm', 'eps_r', 'h_a0', 'scene']) {
+    assert.equal(await app.byId(`ab-row-${k}`).count(), 1, `row ${k}`);
+  }
+  assert.equal(await app.byId('ab-row-a-material').getAttribute('data-value'), 'vhb4910');
+  assert.equal(await app.byId('ab-row-b-material').getAttribute('data-value'), 'vhb4905');
+  assert.equal(await value(app, 'ab-row-a-eps_r'), 4.2);
+  const a = JSON.parse(dea(['solve', 'ver=1&material=vhb4910&eps_r=4.2']));
+  assert.ok(rel(await value(app, 'ab-out-a-theta_deg'), a.theta_deg) < 1e-12);
+  // The materials scene: A on the overlay too.
+  const m = await open('?ver=1&scene=materials&ab=1&a.h_a0=0.4');
+  assert.equal(await m.page.locator('.chart-materials').getAttribute('data-pinned'), '1');
+  // Bad or unknown prefixed keys: the plain keys' notices, prefixed.
+  const bad = await open('?ver=1&a.h_a0=-3&a.zzz=1&a.vmax=3');
+  const notices = await bad.page.getByTestId('link-notice').allTextContents();
+  assert.deepEqual(notices, [
+    'a.h_a0 = -3: must be ≥ 0.001 and ≤ 5 mm; kept 0.5',
+    'unknown key `a.zzz` ignored',
+    'unknown key `a.vmax` ignored',
+  ]);
+  await queryIs(bad, '?ver=1&ab=1');
+});
