@@ -156,3 +156,27 @@ pub fn theta_of(model: &Model, p: &Params, v_kv: f64, opts: &solver::Options) ->
         _ => None,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::Scene;
+
+    #[test]
+    fn the_band_does_not_depend_on_the_designs_voltage() {
+        let p = Params::default();
+        let m = p.model(Scene::SI).unwrap();
+        let opts = solver::Options::default();
+        let a = m.uncertainty_band(&Params { v_kv: 2.0, ..p }, 10.0, 11, &opts);
+        let b = m.uncertainty_band(&Params { v_kv: 9.0, ..p }, 10.0, 11, &opts);
+        assert_eq!(a.len(), 11);
+        assert_eq!(a, b, "the design's own V does not enter the band");
+        // Each point's σ is the one at that voltage's own state, V's 1 %
+        // taken of that V. (θ comes back through degrees: a few ulps,
+        // which move σ by as little; 1e-9 allows that.)
+        let (v, t, s) = a[5];
+        let sens = m.sensitivities(&Params { v_kv: v, ..p }, v, t.to_radians());
+        let direct = Model::theta_sigma(&sens, default_uncertainty).to_degrees();
+        assert!((s - direct).abs() <= 1e-9 * direct, "{s} vs {direct}");
+    }
+}

@@ -290,7 +290,17 @@ pub fn ToolsPanel() -> impl IntoView {
             ms: now_ms() - t0,
         })
     });
-    let tornado = Memo::new(move |_| sens.with(|s| s.as_ref().map(|s| s.value.0.clone())));
+    // Open without an equilibrium: no bars (the chart says so), never the
+    // last state's bars left standing.
+    let tornado = Memo::new(move |_| {
+        if !sens_open.get() {
+            return None;
+        }
+        Some(sens.with(|s| {
+            s.as_ref()
+                .map_or(Tornado { bars: Vec::new() }, |s| s.value.0.clone())
+        }))
+    });
     let tornado_node = NodeRef::<Canvas>::new();
     keep_painted(tornado_node, tornado, |a, t, scale| {
         let _ = plot::tornado::draw(a, t, scale);

@@ -56,6 +56,7 @@ test('the tornado and Table 1 charts draw, with the CLI\'s numbers', async () =>
     const share = await inked(app, id);
     assert.ok(share > 0.02, `${id} is drawn (${(share * 100).toFixed(1)} % inked)`);
   }
+  const share0 = await inked(app, 'chart-tornado');
   const q = linkQuery(app);
   // Tornado: every bar is `dea sensitivity`'s relative value, from the same
   // function with the same inputs (so equal to the last bit), sorted by size.
@@ -73,6 +74,12 @@ test('the tornado and Table 1 charts draw, with the CLI\'s numbers', async () =>
   const mine = Number(await app.byId('chart-table1').getAttribute('data-this'));
   assert.equal(rows.length, 10);
   assert.equal(mine, rows[9].bending_angle_deg, 'θ at the limit voltage = dea table1');
+  // Past pull-in (20.05 kV) there is no state: no bars, said in words,
+  // not the last state's bars left standing.
+  await app.slide('V', 25);
+  assert.equal(await app.byId('chart-tornado').getAttribute('data-bars'), '[]');
+  assert.match(await app.text('theta-sigma'), /^No equilibrium at this voltage/);
+  assert.ok((await inked(app, 'chart-tornado')) < share0 / 5, 'the bars are gone');
 });
 
 test('a target θ shows dea inverse\'s voltage and marks it on the θ–V chart', async () => {
