@@ -1,6 +1,6 @@
 // Saves docs/screenshot-ab.png (A/B comparison: Table 2 pinned as A, the
 // live design B with a thinner active layer and a stiffer film; A dashed
-// on every chart, the difference table) and docs/screenshot-fit.png (the
+// on every chart; docs/screenshot-ab-table.png, the difference table) and docs/screenshot-fit.png (the
 // fit panel after fitting c1 and Y to 12 noisy points of a `dea sweep` of
 // c1 = 0.016, Y = 0.3, with the residual plot). Run after a build and
 // `cargo build --release --bin dea`:
@@ -41,6 +41,7 @@ try {
   await ab.byId('ab-table').waitFor();
   await ab.settle();
   await ab.page.screenshot({ path: join(DOCS, 'screenshot-ab.png') });
+  await ab.byId('compare-panel').screenshot({ path: join(DOCS, 'screenshot-ab-table.png') });
   const fit = new Designer(await browser.context.newPage());
   await fit.open(server.url + '?ver=1', { anyState: true });
   await fit.byId('fit-data').fill(csv);
