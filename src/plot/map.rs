@@ -453,7 +453,13 @@ mod tests {
 
     #[test]
     fn draws_cells_contours_lines_and_legend() {
-        let c = chart(10);
+        let mut c = chart(10);
+        // Plateaus of 5 equal cells per row: 4 runs a row.
+        for (k, v) in c.values.iter_mut().enumerate() {
+            if v.is_some() {
+                *v = Some(((k % 20) / 5) as f64 + 2.0 * (k / 20) as f64);
+            }
+        }
         let mut hits = MapHits::default();
         let out = svg(600, 400, |a| hits = draw(a, &c, Scale::ONE).unwrap());
         assert!(!out.contains("NaN") && !out.contains("inf"));
@@ -467,10 +473,10 @@ mod tests {
         ] {
             assert!(out.contains(s), "{s}");
         }
-        // Runs of equal colour merge: far fewer rectangles than 200 cells,
-        // at least one per row.
+        // Runs of equal colour merge: 10 rows × 4 runs (+1 for the grey
+        // cell), the legend's LEVELS steps and a few boxes, not 200 cells.
         let rects = out.matches("<rect").count();
-        assert!(rects >= 10 && rects < 200 + LEVELS + 2, "{rects}");
+        assert!(rects >= 41 + LEVELS && rects < 41 + LEVELS + 10, "{rects}");
         // The no-value cell is grey.
         assert!(out.contains("#C8C8CC") || out.contains("#c8c8cc"));
         // A click in the plot maps to a cell and back to values.

@@ -31,6 +31,7 @@ pub mod force;
 pub mod format;
 pub mod layout;
 pub mod limits;
+pub mod map;
 pub mod materials;
 pub mod meta;
 pub mod residuals;

@@ -290,6 +290,8 @@ struct Runner {
     progress: RwSignal<f64>,
     state: RwSignal<&'static str>,
     longest_ms: RwSignal<f64>,
+    /// Longest redraw (publish), ms.
+    longest_publish: RwSignal<f64>,
     rate: RwSignal<f64>,
     path: RwSignal<Vec<(f64, f64)>>,
 }
@@ -308,7 +310,8 @@ impl Runner {
     }
 
     fn publish(&self) {
-        self.last_publish.set(now_ms());
+        let t0 = now_ms();
+        self.last_publish.set(t0);
         let e = self.engine.borrow();
         let c = self.path.with_untracked(|p| e.chart(p));
         if self.chart.with_untracked(|o| *o != c) {
@@ -330,6 +333,11 @@ impl Runner {
             if self.rate.get_untracked() != r {
                 self.rate.set(r);
             }
+        }
+        drop(e);
+        let dt = now_ms() - t0;
+        if dt > self.longest_publish.get_untracked() {
+            self.longest_publish.set((dt * 10.0).round() / 10.0);
         }
     }
 
@@ -390,6 +398,7 @@ pub fn MapPanel() -> impl IntoView {
     let progress = RwSignal::new(0.0f64);
     let state = RwSignal::new("paused");
     let longest_ms = RwSignal::new(0.0f64);
+    let longest_publish = RwSignal::new(0.0f64);
     let rate = RwSignal::new(0.0f64);
     let path = RwSignal::new(Vec::<(f64, f64)>::new());
     let optimum = RwSignal::new(None::<Result<OptView, String>>);
@@ -403,6 +412,7 @@ pub fn MapPanel() -> impl IntoView {
         progress,
         state,
         longest_ms,
+        longest_publish,
         rate,
         path,
     };
@@ -424,9 +434,9 @@ pub fn MapPanel() -> impl IntoView {
             };
             runner.engine.borrow_mut().set_inputs(inputs);
             if open.get_untracked() {
-                // Not drawn here (this runs in the input's own task): the
-                // next slice publishes, in a task of its own.
-                runner.last_publish.set(f64::NEG_INFINITY);
+                // Not drawn here (this runs in the input's own task), nor
+                // forced: a drag would redraw the whole map per input. The
+                // slices redraw at most every PUBLISH_MS, in tasks of their own.
                 runner.schedule();
             }
         });
@@ -618,6 +628,7 @@ pub fn MapPanel() -> impl IntoView {
             data-state=move || state.get()
             data-longest-chunk=move || format!("{:.1}", longest_ms.get())
             data-cells-per-s=move || rate.get().to_string()
+            data-longest-publish=move || format!("{:.1}", longest_publish.get())
             on:toggle=on_toggle
         >
             <summary>"Design map"</summary>
