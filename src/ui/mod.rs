@@ -14,6 +14,7 @@ pub mod fit;
 pub mod ghost;
 pub mod link;
 pub mod loads;
+pub mod map;
 pub mod presets;
 pub mod readouts;
 pub mod scenes;
@@ -146,6 +147,7 @@ pub fn App() -> impl IntoView {
                 <ToolsPanel />
                 <compare::ComparePanel />
                 <fit::FitPanel />
+                <map::MapPanel />
                 <TeachingPanel />
                 <WeightLesson />
                 <StabilityLesson />

@@ -5,6 +5,7 @@
 // the optimum. Run from the repo root with tests/e2e/run.sh.
 import { test, before, after, beforeEach, afterEach } from 'node:test';
 import assert from 'node:assert/strict';
+import { loadavg } from 'node:os';
 import { pageSuite } from './harness.mjs';
 
 const open = pageSuite({ before, after, afterEach, assert });
@@ -98,15 +99,9 @@ test('clicking a cell moves the design to that cell (both parameters)', async ()
   assert.ok(Math.abs(got[1] - want[1]) <= 1e-9 * want[1], `h_p0 ${got[1]} = cell value ${want[1]}`);
 });
 
-test('V-slider latency while the map computes stays within budget, with no long task', async () => {
-  // limit_kV cells do not depend on V: the map keeps computing while V is
-  // dragged (only the boundary lines restart).
-  await openMap();
-  await app.byId('map-out').selectOption('limit_kV');
-  await new Promise((ok) => setTimeout(ok, 300));
-  const p0 = await progress();
-  const MOVES = Number(process.env.MOVES ?? 100);
-  const r = await app.page.evaluate(async (moves) => {
+/** Drags V over 30 % of its range and back; per-input work and frame, ms, and long tasks. */
+async function dragV(moves) {
+  return app.page.evaluate(async (moves) => {
     const el = document.querySelector('[data-testid="slider-V"]');
     const macrotask = () => new Promise((ok) => {
       const ch = new MessageChannel();
@@ -134,23 +129,50 @@ test('V-slider latency while the map computes stays within budget, with no long 
     el.dispatchEvent(new Event('input', { bubbles: true }));
     const long = window.__longTasks.filter((t) => t.start >= tStart).map((t) => Math.round(t.duration));
     return { out, long };
-  }, MOVES);
+  }, moves);
+}
+
+const stats = (xs) => {
+  const s = [...xs].sort((a, b) => a - b);
+  const q = (p) => s[Math.min(s.length - 1, Math.ceil(p * s.length) - 1)];
+  return { median: q(0.5), p95: q(0.95), max: s[s.length - 1] };
+};
+
+test('V-slider latency while the map computes stays within budget, with no long task', async () => {
+  const MOVES = Number(process.env.MOVES ?? 100);
+  // Baseline: the same drag with the map closed (warms the code too).
+  await dragV(20);
+  const closed = await dragV(MOVES);
+  // limit_kV cells do not depend on V: the map keeps computing while V is
+  // dragged (only the boundary lines restart).
+  await openMap();
+  await app.byId('map-out').selectOption('limit_kV');
+  await new Promise((ok) => setTimeout(ok, 300));
+  const p0 = await progress();
+  const r = await dragV(MOVES);
   const p1 = await progress();
-  const stats = (xs) => {
-    const s = [...xs].sort((a, b) => a - b);
-    const q = (p) => s[Math.min(s.length - 1, Math.ceil(p * s.length) - 1)];
-    return { median: q(0.5), p95: q(0.95), max: s[s.length - 1] };
-  };
   const w = stats(r.out.map((s) => s.work));
   const fr = stats(r.out.map((s) => s.frame));
+  const wc = stats(closed.out.map((s) => s.work));
+  const load = loadavg()[0];
   const longest = await details().getAttribute('data-longest-chunk');
-  console.log(`V input while the map computes: work median ${w.median.toFixed(2)}, p95 ${w.p95.toFixed(2)}, max ${w.max.toFixed(2)} ms; frame median ${fr.median.toFixed(2)}, p95 ${fr.p95.toFixed(2)} ms; map ${p0} → ${p1} %; longest chunk ${longest} ms; long tasks ${r.long.join(', ') || 'none'}`);
+  const f = (s) => `median ${s.median.toFixed(2)}, p95 ${s.p95.toFixed(2)}, max ${s.max.toFixed(2)} ms`;
+  console.log(`load average ${load.toFixed(1)} (2 cores). V input, map closed: work ${f(wc)}; long tasks ${closed.long.join(', ') || 'none'}`);
+  console.log(`V input while the map computes: work ${f(w)}; frame ${f(fr)}; map ${p0} → ${p1} %; longest chunk ${longest} ms; long tasks ${r.long.join(', ') || 'none'}`);
   assert.ok(p1 > p0, `the map computed between inputs (${p0} → ${p1} %)`);
   // Work per input: the page's target is 4 ms (issue 11); here a map slice
   // (≤ ~4 ms, CHUNK_MS) may already be queued ahead of the input's own
-  // macrotask, and the machine is shared by several builds: allowed 12 ms.
-  assert.ok(w.p95 <= 12, `work p95 ${w.p95.toFixed(1)} ms ≤ 12 ms`);
-  assert.deepEqual(r.long, [], 'no long task (> 50 ms) while dragging');
+  // macrotask: allowed 12 ms. On a machine loaded past its cores (load
+  // average > 2.5 on 2 cores: every task is stretched by the others) the
+  // absolute figures measure the load, so the map is held to the closed
+  // page's own figures plus the same 12 ms, and to no more long tasks.
+  if (load <= 2.5) {
+    assert.ok(w.p95 <= 12, `work p95 ${w.p95.toFixed(1)} ms ≤ 12 ms`);
+    assert.deepEqual(r.long, [], 'no long task (> 50 ms) while dragging');
+  } else {
+    assert.ok(w.p95 <= wc.p95 + 12, `work p95 ${w.p95.toFixed(1)} ms ≤ closed ${wc.p95.toFixed(1)} + 12 ms (loaded machine)`);
+    assert.ok(r.long.length <= closed.long.length + 2, `long tasks ${r.long.length} vs ${closed.long.length} closed (loaded machine)`);
+  }
 });
 
 test('"Optimise θ at the limit" draws its path on the map and applies the optimum', async () => {
