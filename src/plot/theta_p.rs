@@ -24,8 +24,11 @@ pub struct ThetaP {
     pub current_theta_deg: Option<f64>,
 }
 
-/// Shade of a gap band.
+/// Shade of a gap band: grey where there is no equilibrium (or the value
+/// is invalid), a light vermillion where a state exists past a limit
+/// (breakdown).
 const GAP_FILL: RGBColor = RGBColor(0xee, 0xee, 0xee);
+const LIMIT_FILL: RGBColor = RGBColor(0xfb, 0xe3, 0xd0);
 
 impl ThetaP {
     /// Axis coordinate of a parameter value (log10 on a log axis).
@@ -119,10 +122,16 @@ impl ThetaP {
             .collect()
     }
 
-    /// A tick label of axis coordinate `x`.
+    /// A tick label of axis coordinate `x` (on a log axis the value at
+    /// it, to 2 figures without trailing zeros: "0.001", "0.32").
     fn x_tick(&self, x: f64) -> String {
         if self.sweep.log {
-            sig(10f64.powf(x), 2)
+            let s = sig(10f64.powf(x), 2);
+            if s.contains('.') && !s.contains('×') {
+                s.trim_end_matches('0').trim_end_matches('.').to_string()
+            } else {
+                s
+            }
         } else {
             tick(x)
         }
@@ -151,10 +160,12 @@ pub fn draw_with<DB: DrawingBackend>(
     } else {
         format!(" ({})", c.sweep.unit)
     };
+    // Which V goes with the axis title, clear of the data.
     let x_desc = format!(
-        "{}{unit}{}",
+        "{}{unit}{} at V = {} kV",
         c.sweep.key,
-        if c.sweep.log { ", log scale" } else { "" }
+        if c.sweep.log { ", log scale," } else { "" },
+        sig(c.sweep.v_kv, 4)
     );
     let x_fmt = |v: &f64| c.x_tick(*v);
     chart
@@ -166,14 +177,20 @@ pub fn draw_with<DB: DrawingBackend>(
         .axis_desc_style(font.clone())
         .x_desc(x_desc)
         .y_desc("θ (°)")
-        .x_labels(8)
+        // A log axis gets about one label per decade (0.001 … 1).
+        .x_labels(if c.sweep.log { 5 } else { 8 })
         .x_label_formatter(&x_fmt)
         .y_label_formatter(&|v| tick(*v))
         .draw()?;
     let plot = chart.plotting_area();
     // Gaps: shaded bands, named where the name fits.
     for (a, b, why) in c.gap_bands() {
-        plot.draw(&Rectangle::new([(a, t0), (b, t1)], GAP_FILL.filled()))?;
+        let fill = if why == "breakdown" || why == "limit" {
+            LIMIT_FILL
+        } else {
+            GAP_FILL
+        };
+        plot.draw(&Rectangle::new([(a, t0), (b, t1)], fill.filled()))?;
         let (pa, pb) = (plot.map_coordinate(&(a, t1)), plot.map_coordinate(&(b, t1)));
         let w = text_width(why, font_px);
         if pb.0 - pa.0 >= w + sc.i(4) {
@@ -205,15 +222,6 @@ pub fn draw_with<DB: DrawingBackend>(
             ))?;
         }
     }
-    // Which V, top right inside the plot.
-    let note = format!("at V = {} kV", sig(c.sweep.v_kv, 4));
-    let (px, py) = plot.get_pixel_range();
-    let w = text_width(&note, font_px);
-    area.draw(&Text::new(
-        note,
-        (px.end - w - sc.i(6), py.start + sc.i(22)),
-        font,
-    ))?;
     Ok(())
 }
 
@@ -248,6 +256,14 @@ mod tests {
         s
     }
 
+    fn texts(s: &str) -> String {
+        s.split("<text")
+            .skip(1)
+            .map(|t| t.split("</text>").next().unwrap_or(""))
+            .collect::<Vec<_>>()
+            .join(" | ")
+    }
+
     /// At 20 kV thin active layers are past pull-in: one gap from the
     /// thinnest layer up, named, shaded; the curve and the ring drawn.
     #[test]
@@ -258,10 +274,10 @@ mod tests {
         assert_eq!(bands[0].2, "pull-in");
         assert_eq!(bands[0].0, c.x_of(0.001));
         let s = svg(&c);
-        assert!(s.contains(">pull-in<"), "gap named");
+        assert!(s.contains("\npull-in\n"), "gap named: {}", texts(&s));
         assert!(s.contains("#EEEEEE") || s.contains("#eeeeee"), "gap shaded");
-        assert!(s.contains("h_a0 (mm), log scale"));
-        assert!(s.contains("at V = 20 kV"));
+        assert!(s.contains("h_a0 (mm), log scale, at V = 20.00 kV"));
+        assert!(s.contains("\n0.001\n") && s.contains("\n1\n"), "decade ticks: {}", texts(&s));
         assert!(!s.contains("NaN") && !s.contains("inf"));
         // The curve is drawn in pieces between gaps only.
         let pieces = c.pieces();
@@ -269,17 +285,18 @@ mod tests {
         assert_eq!(solved, c.sweep.solved());
     }
 
-    /// At 5 kV every layer has an equilibrium: no gap, one piece, and θ
-    /// falls as the active layer thickens (the capacitance ∝ 1/h_a0).
+    /// At 5 kV only the thinnest layers (below ~0.08 mm) are past
+    /// pull-in: one gap at the thin end, then one piece in which θ falls
+    /// as the active layer thickens (the capacitance ∝ 1/h_a0).
     #[test]
-    fn no_gap_at_5_kv_and_theta_falls_with_thickness() {
+    fn one_gap_at_5_kv_and_theta_falls_with_thickness() {
         let c = chart(5.0);
-        assert!(c.gap_bands().is_empty());
+        let bands = c.gap_bands();
+        assert_eq!(bands.len(), 1);
+        assert_eq!((bands[0].0, bands[0].2), (c.x_of(0.001), "pull-in"));
         let pieces = c.pieces();
         assert_eq!(pieces.len(), 1);
-        // From 0.01 mm up (below, θ runs to thousands of degrees).
-        let tail: Vec<_> = pieces[0].iter().filter(|p| p.0 >= -2.0).collect();
-        assert!(tail.windows(2).all(|w| w[1].1 < w[0].1), "{tail:?}");
+        assert!(pieces[0].windows(2).all(|w| w[1].1 < w[0].1));
         // The ring sits at the current design: θ at h_a0 = 0.5 is 41.33°.
         assert!((c.current_theta_deg.unwrap() - 41.33).abs() < 0.01);
         let (lo, hi) = c.theta_range();

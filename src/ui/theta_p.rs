@@ -21,7 +21,6 @@ use super::state::{now_ms, Accuracy, Derived, Design, Effects, Timed};
 use crate::model::param_sweep::theta_over;
 use crate::model::params::{spec, Group, SPECS};
 use crate::plot;
-use crate::plot::format::sig;
 use crate::plot::theta_p::ThetaP;
 
 /// Parameter values per sweep: enough for a smooth curve on a chart
@@ -129,10 +128,11 @@ pub fn ThetaPChart() -> impl IntoView {
                 .gaps()
                 .into_iter()
                 .map(|(a, b, g)| {
+                    // The values as swept (4 figures or exact decimals).
                     let range = if a == b {
-                        sig(pts[a].value, 3)
+                        pts[a].value.to_string()
                     } else {
-                        format!("{}–{}", sig(pts[a].value, 3), sig(pts[b].value, 3))
+                        format!("{}–{}", pts[a].value, pts[b].value)
                     };
                     view! {
                         <li data-from=pts[a].value.to_string() data-to=pts[b].value.to_string() data-reason=g.short()>
