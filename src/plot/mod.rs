@@ -12,7 +12,9 @@
 //! * [`force`]: the gripper's tip force against θ at one voltage (the
 //!   work curve), with the blocked force and the current load;
 //! * [`materials`]: the θ–V curves of every material preset overlaid;
-//! * [`residuals`]: a fit's residuals against the measured voltage.
+//! * [`residuals`]: a fit's residuals against the measured voltage;
+//! * [`tornado`]: ∂ln θ/∂ln p per parameter, sorted by magnitude;
+//! * [`table1`]: the SI's Table 1 bending angles beside this design's.
 //!
 //! Nothing here knows the DOM. Every chart draws on one backend,
 //! [`record::Recorder`], into a display list ([`record::Picture`]) that the
@@ -34,10 +36,11 @@ pub mod limits;
 pub mod map;
 pub mod materials;
 pub mod meta;
-pub mod residuals;
 pub mod record;
+pub mod residuals;
 pub mod shape;
 pub mod table1;
+pub mod theta_p;
 pub mod theta_v;
 pub mod tornado;
 

@@ -225,12 +225,10 @@ pub fn ExportPanel() -> impl IntoView {
         };
         // The θ–V chart's sweep.
         let steps = s.view.npts.max(2);
-        let mut sweep = m.sweep(0.0, s.view.vmax, steps, &s.solver_options());
-        // Grid voltages as the decimals asked for (0.7, not 0.7000000000000001).
-        let decimals = meta::grid_decimals(0.0, s.view.vmax, steps);
-        for p in &mut sweep.points {
-            p.0 = meta::grid_value(p.0, decimals);
-        }
+        // Its grid voltages are the doubles nearest the decimals asked for
+        // (0.7, not 0.7000000000000001: `Grid::voltage`), and each row is
+        // solved at the V it prints.
+        let sweep = m.sweep(0.0, s.view.vmax, steps, &s.solver_options());
         let text = meta::csv_link_comment(&design_link(&link)) + &export::sweep_csv(&sweep);
         done(
             "dea-sweep.csv",

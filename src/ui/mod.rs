@@ -20,6 +20,7 @@ pub mod readouts;
 pub mod scenes;
 pub mod state;
 pub mod teach;
+pub mod theta_p;
 pub mod tools;
 
 use leptos::prelude::*;
@@ -139,6 +140,7 @@ pub fn App() -> impl IntoView {
                 <LoadReadouts />
                 <div class="charts" role="region" aria-label="Charts">
                     <Show when=scenes::shows(state.effects.0, Chart::ThetaV)><ThetaVChart /></Show>
+                    <Show when=scenes::shows(state.effects.0, Chart::ThetaV)><theta_p::ThetaPChart /></Show>
                     <Show when=scenes::shows(state.effects.0, Chart::Force)><ForceChart /></Show>
                     <Show when=scenes::shows(state.effects.0, Chart::MaterialsOverlay)><MaterialsChart /></Show>
                     <Show when=scenes::shows(state.effects.0, Chart::Energy)><EnergyChart /></Show>
