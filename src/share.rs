@@ -569,10 +569,9 @@ fn encode_design(out: &mut Vec<String>, params: &Params, scene: Scene, prefix: &
     }
     if scene != d.scene {
         match scene.kind() {
-            SceneKind::Custom => out.push(format!(
-                "{prefix}effects={}",
-                percent_encode(&scene.keys())
-            )),
+            SceneKind::Custom => {
+                out.push(format!("{prefix}effects={}", percent_encode(&scene.keys())))
+            }
             _ => out.push(format!("{prefix}scene={}", scene.def().key)),
         }
     }

@@ -507,7 +507,10 @@ mod tests {
             ..Params::default()
         };
         let ma = pa.model(Scene::default()).unwrap();
-        let ta = ma.solve(6.0, &Options::default()).state().map(|s| s.theta_rad);
+        let ta = ma
+            .solve(6.0, &Options::default())
+            .state()
+            .map(|s| s.theta_rad);
         let a = EnergyCurves::compute(&ma, 6.0, hi, 201, ta);
         let with = svg(560, 320, |ar| {
             draw_compare(ar, &c, None, Some(&a), false, Scale::ONE).unwrap();

@@ -540,29 +540,45 @@ mod tests {
     fn svg_matches_plotters_svg_backend() {
         fn scene<DB: DrawingBackend>(a: &DrawingArea<DB, Shift>) {
             a.fill(&WHITE).unwrap();
-            a.draw(&PathElement::new(vec![(1, 2), (30, 40), (50, 10)], RED.stroke_width(3)))
-                .unwrap();
+            a.draw(&PathElement::new(
+                vec![(1, 2), (30, 40), (50, 10)],
+                RED.stroke_width(3),
+            ))
+            .unwrap();
             a.draw(&Rectangle::new([(5, 5), (20, 30)], BLUE.mix(0.5).filled()))
                 .unwrap();
             a.draw(&Rectangle::new([(6, 6), (21, 31)], BLACK)).unwrap();
             a.draw(&Circle::new((40, 40), 6, GREEN.filled())).unwrap();
-            a.draw(&Circle::new((40, 40), 9, BLACK.stroke_width(2))).unwrap();
+            a.draw(&Circle::new((40, 40), 9, BLACK.stroke_width(2)))
+                .unwrap();
             a.draw(&Polygon::new(vec![(0, 0), (10, 0), (5, 8)], CYAN.filled()))
                 .unwrap();
             a.draw(&Pixel::new((3, 4), MAGENTA)).unwrap();
-            a.draw(&Text::new("a < b & \"c\"", (10, 20), ("sans-serif", 13.0).into_font()))
-                .unwrap();
+            a.draw(&Text::new(
+                "a < b & \"c\"",
+                (10, 20),
+                ("sans-serif", 13.0).into_font(),
+            ))
+            .unwrap();
             let rot = ("serif", 20.0)
                 .into_font()
                 .style(FontStyle::Bold)
                 .transform(FontTransform::Rotate270)
                 .color(&RED)
-                .pos(text_anchor::Pos::new(text_anchor::HPos::Right, text_anchor::VPos::Bottom));
+                .pos(text_anchor::Pos::new(
+                    text_anchor::HPos::Right,
+                    text_anchor::VPos::Bottom,
+                ));
             a.draw(&Text::new("θ (deg)", (60, 70), rot)).unwrap();
-            a.draw(&Text::new("it", (5, 5), ("sans-serif", 9.0).into_font().style(FontStyle::Italic)))
-                .unwrap();
+            a.draw(&Text::new(
+                "it",
+                (5, 5),
+                ("sans-serif", 9.0).into_font().style(FontStyle::Italic),
+            ))
+            .unwrap();
             // Invisible: left out by both.
-            a.draw(&PathElement::new(vec![(0, 0), (9, 9)], TRANSPARENT)).unwrap();
+            a.draw(&PathElement::new(vec![(0, 0), (9, 9)], TRANSPARENT))
+                .unwrap();
             let mut chart = ChartBuilder::on(a)
                 .margin(5)
                 .x_label_area_size(20)
@@ -574,7 +590,10 @@ mod tests {
             chart.configure_mesh().draw().unwrap();
             chart.configure_secondary_axes().draw().unwrap();
             chart
-                .draw_series(LineSeries::new((0..10).map(|i| (i as f64, 0.1 * i as f64)), &BLUE))
+                .draw_series(LineSeries::new(
+                    (0..10).map(|i| (i as f64, 0.1 * i as f64)),
+                    &BLUE,
+                ))
                 .unwrap();
         }
         let mut theirs = String::new();

@@ -277,7 +277,11 @@ mod tests {
         assert!(s.contains("\npull-in\n"), "gap named: {}", texts(&s));
         assert!(s.contains("#EEEEEE") || s.contains("#eeeeee"), "gap shaded");
         assert!(s.contains("h_a0 (mm), log scale, at V = 20.00 kV"));
-        assert!(s.contains("\n0.001\n") && s.contains("\n1\n"), "decade ticks: {}", texts(&s));
+        assert!(
+            s.contains("\n0.001\n") && s.contains("\n1\n"),
+            "decade ticks: {}",
+            texts(&s)
+        );
         assert!(!s.contains("NaN") && !s.contains("inf"));
         // The curve is drawn in pieces between gaps only.
         let pieces = c.pieces();

@@ -776,7 +776,13 @@ where
         }
     }
     if let Some(p) = extras.pinned {
-        draw_pinned(area, chart.plotting_area(), &visible(&p.points, axes, w), None, sc)?;
+        draw_pinned(
+            area,
+            chart.plotting_area(),
+            &visible(&p.points, axes, w),
+            None,
+            sc,
+        )?;
     }
     if let Some((v_end, _)) = curve.end {
         if v_end < w.v.1 {
@@ -854,7 +860,11 @@ where
     if let Some(end) = label_at.or_else(|| pieces.iter().rev().find_map(|p| p.last().copied())) {
         let (x, y) = plot.map_coordinate(&end);
         let font = (FONT, sc.font(FONT_PX)).into_font().color(&PINNED);
-        area.draw(&Text::new("A".to_string(), (x + sc.i(5), y - sc.i(18)), font))?;
+        area.draw(&Text::new(
+            "A".to_string(),
+            (x + sc.i(5), y - sc.i(18)),
+            font,
+        ))?;
     }
     Ok(())
 }

@@ -211,7 +211,10 @@ pub fn ThetaVChart() -> impl IntoView {
                 let w = pinned.theta_v.with(|a| {
                     a.as_ref().map_or(w, |a| {
                         let wa = Window::auto(&c.value, Some(a), axes, tmax);
-                        Window { theta: (w.theta.0.min(wa.theta.0), w.theta.1.max(wa.theta.1)), ..w }
+                        Window {
+                            theta: (w.theta.0.min(wa.theta.0), w.theta.1.max(wa.theta.1)),
+                            ..w
+                        }
                     })
                 });
                 Some(w.fit_limit(axes, limit_deg))
@@ -237,21 +240,27 @@ pub fn ThetaVChart() -> impl IntoView {
         let Some(canvas) = base.get() else { return };
         d.curve.with(|c| {
             let Some(c) = c else { return };
-            ghosts.theta_v.with(|g| pinned.theta_v.with(|a| {
-                let extras = Extras { ghost: g.as_ref(), pinned: a.as_ref() };
-                let layout = paint(&canvas, surface, |a| {
-                    plot::theta_v::draw_base(a, &c.value, axes, &w, extras, surface.scale()).ok()
+            ghosts.theta_v.with(|g| {
+                pinned.theta_v.with(|a| {
+                    let extras = Extras {
+                        ghost: g.as_ref(),
+                        pinned: a.as_ref(),
+                    };
+                    let layout = paint(&canvas, surface, |a| {
+                        plot::theta_v::draw_base(a, &c.value, axes, &w, extras, surface.scale())
+                            .ok()
+                    })
+                    .flatten();
+                    let r = surface.dpr.0;
+                    plot_css.set_value(layout.as_ref().and_then(|l| l.plot).map(|p| Rect {
+                        x0: (f64::from(p.x0) / r) as i32,
+                        y0: (f64::from(p.y0) / r) as i32,
+                        x1: (f64::from(p.x1) / r) as i32,
+                        y1: (f64::from(p.y1) / r) as i32,
+                    }));
+                    publish(&canvas, layout);
                 })
-                .flatten();
-                let r = surface.dpr.0;
-                plot_css.set_value(layout.as_ref().and_then(|l| l.plot).map(|p| Rect {
-                    x0: (f64::from(p.x0) / r) as i32,
-                    y0: (f64::from(p.y0) / r) as i32,
-                    x1: (f64::from(p.x1) / r) as i32,
-                    y1: (f64::from(p.y1) / r) as i32,
-                }));
-                publish(&canvas, layout);
-            }));
+            });
         });
     });
     // In device pixels, as the canvas: the overlay's viewBox is the

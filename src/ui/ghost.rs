@@ -133,7 +133,8 @@ pub struct PinnedCurves {
 fn provide_pinned(derived: Derived) {
     let PinnedDesign(pinned) = expect_context::<PinnedDesign>();
     let Accuracy(acc) = expect_context::<Accuracy>();
-    let model = Memo::new(move |_| pinned.with(|p| p.as_ref()?.params.model(p.as_ref()?.scene).ok()));
+    let model =
+        Memo::new(move |_| pinned.with(|p| p.as_ref()?.params.model(p.as_ref()?.scene).ok()));
     let v_kv = Memo::new(move |_| pinned.with(|p| p.as_ref().map_or(0.0, |p| p.params.v_kv)));
     let solution = Memo::new(move |_| Some(model.get()?.solve(v_kv.get(), &acc.get())));
     let theta = Memo::new(move |_| solution.with(|s| s.as_ref()?.state().map(|st| st.theta_rad)));
