@@ -4,9 +4,11 @@
 //! solves that design (`Params::model` then `Model::solve`), so each point
 //! is bit for bit that solve's θ.
 //!
-//!     θ_i = θ(V; p = p_i),  p_i on a linear grid (exact decimals,
-//!           `Grid::voltage`) or, for a range of two decades or more (the
-//!           page's log sliders), a geometric grid rounded to 4 figures.
+//! ```text
+//! θ_i = θ(V; p = p_i),  p_i on a linear grid (exact decimals,
+//!       Grid::voltage) or, for a range of two decades or more (the
+//!       page's log sliders), a geometric grid rounded to 4 figures.
+//! ```
 //!
 //! Why cold solves and not continuation in p: a cold solve at Table 2 is
 //! ~1–3 µs (the branch march from θ = 0 up to V), of the order of building
