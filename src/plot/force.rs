@@ -98,8 +98,23 @@ pub fn draw_with<DB: DrawingBackend>(
     c: &ForceCurve,
     sc: Scale,
 ) -> DrawResult<DB> {
+    draw_ab(area, c, None, sc)
+}
+
+/// [`draw_with`], plus the pinned design's (A's) work curve dashed and
+/// labelled "A" (A/B comparison); the axes hold both.
+pub fn draw_ab<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    c: &ForceCurve,
+    pinned: Option<&ForceCurve>,
+    sc: Scale,
+) -> DrawResult<DB> {
     area.fill(&WHITE)?;
-    let ((t0, t1), (f0, f1)) = c.ranges();
+    let ((mut t0, mut t1), (mut f0, mut f1)) = c.ranges();
+    if let Some(a) = pinned {
+        let ((a0, a1), (b0, b1)) = a.ranges();
+        (t0, t1, f0, f1) = (t0.min(a0), t1.max(a1), f0.min(b0), f1.max(b1));
+    }
     let font = (FONT, sc.font(13.0)).into_font().color(&INK);
     let mut chart = ChartBuilder::on(area)
         .margin(sc.u(10))
@@ -131,6 +146,9 @@ pub fn draw_with<DB: DrawingBackend>(
         vec![(0.0, f0), (0.0, f1)],
         zero,
     )))?;
+    if let Some(a) = pinned {
+        super::theta_v::draw_pinned(area, &chart.plotting_area(), &[a.points.clone()], None, sc)?;
+    }
     chart.draw_series(std::iter::once(PathElement::new(
         c.points.clone(),
         BLUE.stroke_width(sc.u(2)),

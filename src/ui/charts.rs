@@ -656,8 +656,10 @@ fn EnergyLegend() -> impl IntoView {
 pub fn ForceChart() -> impl IntoView {
     let d = expect_context::<Derived>();
     let node = NodeRef::<Canvas>::new();
-    keep_painted(node, d.force, |a, c, scale| {
-        let _ = plot::force::draw_with(a, c, scale);
+    let pinned = expect_context::<PinnedCurves>();
+    let both = Memo::new(move |_| Some((d.force.get()?, pinned.force.get())));
+    keep_painted(node, both, |a, (c, pa), scale| {
+        let _ = plot::force::draw_ab(a, c, pa.as_ref(), scale);
         None
     });
     let points = move || {
@@ -672,7 +674,7 @@ pub fn ForceChart() -> impl IntoView {
         })
     };
     view! {
-        <figure class="chart chart-force">
+        <figure class="chart chart-force" data-pinned=move || pinned.force.with(Option::is_some).then_some("1")>
             <figcaption>"Tip force against θ at the current V (work curve)"</figcaption>
             <canvas
                 node_ref=node
@@ -683,7 +685,8 @@ pub fn ForceChart() -> impl IntoView {
                 aria-label="Tip force that holds each bending angle at the current voltage, from the blocked force at zero angle to zero force at the free angle; the current load marked"
             ></canvas>
             <p class="note">
-                "Blue: the force that holds each θ at this V. Ring: the current load F_tip and its θ."
+                "Blue: the force that holds each θ at this V. Ring: the current load F_tip and its θ. "
+                "Dashed, when a design is pinned: A's work curve at A's V."
             </p>
         </figure>
     }

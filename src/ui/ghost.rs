@@ -12,10 +12,14 @@
 
 use leptos::prelude::*;
 
-use super::state::{Accuracy, Derived, Design, Effects, PinnedDesign, SweepPoints, VMax};
+use super::state::{
+    theta_with, Accuracy, Derived, Design, Effects, PinnedDesign, SweepPoints, VMax,
+};
 use crate::model::kinematics::Kinematics;
+use crate::model::scene::Chart;
 use crate::model::{Effect as PhysEffect, Model, Scene, Solution};
 use crate::plot::energy::EnergyCurves;
+use crate::plot::force::ForceCurve;
 use crate::plot::shape::Shape;
 use crate::plot::theta_v::ThetaCurve;
 
@@ -128,6 +132,8 @@ pub struct PinnedCurves {
     pub theta_v: Memo<Option<ThetaCurve>>,
     pub energy: Memo<Option<EnergyCurves>>,
     pub shape: Memo<Option<Shape>>,
+    /// A's work curve at A's V (when both scenes have the tip load).
+    pub force: Memo<Option<ForceCurve>>,
 }
 
 fn provide_pinned(derived: Derived) {
@@ -149,6 +155,28 @@ fn provide_pinned(derived: Derived) {
             }
         })
     });
+    let Effects(live_scene) = expect_context::<Effects>();
+    let force = Memo::new(move |_| {
+        if !live_scene.with(|s| s.shows(Chart::Force)) {
+            return None;
+        }
+        let m = model.get()?;
+        if !m.scene.has(PhysEffect::TipLoad) {
+            return None;
+        }
+        let (v, opts) = (v_kv.get(), acc.get());
+        let blocked = m.blocked_force(v).filter(|f| f.is_finite())?;
+        let (free, f_tip) = pinned.with(|p| {
+            let p = p.as_ref()?;
+            let free = theta_with(&p.params, p.scene, v, &opts, |q| q.set("F_tip", 0.0).ok());
+            Some((
+                free.map(|s| s.theta_rad),
+                p.params.get("F_tip").unwrap_or(0.0),
+            ))
+        })?;
+        let now = theta.get();
+        Some(ForceCurve::compute(&m, v, blocked, free, now, f_tip))
+    });
     provide_context(PinnedCurves {
         model,
         v_kv,
@@ -156,5 +184,6 @@ fn provide_pinned(derived: Derived) {
         theta_v,
         energy,
         shape,
+        force,
     });
 }

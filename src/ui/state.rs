@@ -204,7 +204,7 @@ pub static OVERLAYS: std::sync::atomic::AtomicU32 = std::sync::atomic::AtomicU32
 
 /// The equilibrium at `v_kv` of `p` in `scene` with one setting changed by
 /// `edit` (None if the edit, the model or the solve gives none).
-fn theta_with(
+pub(crate) fn theta_with(
     p: &Params,
     scene: Scene,
     v_kv: f64,
