@@ -269,7 +269,7 @@ pub fn ToolsPanel() -> impl IntoView {
 
     // Sensitivities: at the current state, only while the section is open.
     let sens_details = NodeRef::<Details>::new();
-    let sens_open = RwSignal::new(true);
+    let sens_open = RwSignal::new(false);
     let sens = Memo::new(move |_| {
         if !sens_open.get() {
             return None;
@@ -339,7 +339,7 @@ pub fn ToolsPanel() -> impl IntoView {
 
     // Table 1: once per design (not V), only while the section is open.
     let t1_details = NodeRef::<Details>::new();
-    let t1_open = RwSignal::new(true);
+    let t1_open = RwSignal::new(false);
     let design_no_v = Memo::new(move |_| design.with(|p| Params { v_kv: 0.0, ..*p }));
     let table1 = Memo::new(move |_| {
         if !t1_open.get() {
@@ -432,7 +432,7 @@ pub fn ToolsPanel() -> impl IntoView {
             </div>
             <details
                 class="tool"
-                open=true
+                open=false
                 node_ref=sens_details
                 data-testid="sensitivity-details"
                 on:toggle=move |_| {
@@ -466,7 +466,7 @@ pub fn ToolsPanel() -> impl IntoView {
             </details>
             <details
                 class="tool"
-                open=true
+                open=false
                 node_ref=t1_details
                 data-testid="table1-details"
                 on:toggle=move |_| t1_open.set(t1_details.get_untracked().is_some_and(|e| e.open()))

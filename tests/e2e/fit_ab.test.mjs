@@ -214,6 +214,12 @@ test('a link with both designs: A drawn, the table lists the keys, round-trips; 
   // The materials scene: A on the overlay too.
   const m = await open('?ver=1&scene=materials&ab=1&a.h_a0=0.4');
   assert.equal(await m.page.locator('.chart-materials').getAttribute('data-pinned'), '1');
+  // The gripper scene: A's work curve on the force chart.
+  const g = await open('?ver=1&scene=gripper&F_tip=2&ab=1&a.scene=gripper&a.F_tip=2&a.h_a0=0.4');
+  assert.equal(await g.page.locator('.chart-force').getAttribute('data-pinned'), '1');
+  const g0 = await open('?ver=1&scene=gripper&F_tip=2');
+  assert.equal(await g0.page.locator('.chart-force').getAttribute('data-pinned'), null);
+  assert.notEqual(await g.pixels('chart-force'), await g0.pixels('chart-force'), 'A drawn on the force chart');
   // Bad or unknown prefixed keys: the plain keys' notices, prefixed.
   const bad = await open('?ver=1&a.h_a0=-3&a.zzz=1&a.vmax=3');
   const notices = await bad.page.getByTestId('link-notice').allTextContents();

@@ -41,6 +41,16 @@ async function inked(app, id) {
   });
 }
 
+/** Opens the tornado and Table 1 sections (closed by default: they
+ *  compute nothing until opened) and waits for the frame. */
+async function openSections(app) {
+  for (const id of ['sensitivity-details', 'table1-details']) {
+    const open = await app.byId(id).evaluate((d) => d.open);
+    if (!open) await app.byId(id).locator('summary').click();
+  }
+  await app.settle();
+}
+
 /** Types into a tools field (fires `input`) and waits for the frame. */
 async function typeInto(app, id, text) {
   await app.byId(id).fill(text);
@@ -49,6 +59,9 @@ async function typeInto(app, id, text) {
 
 test('the tornado and Table 1 charts draw, with the CLI\'s numbers', async () => {
   const app = await open('?ver=1&V=5');
+  // Closed on load: nothing drawn, nothing computed.
+  assert.equal(await app.byId('chart-tornado').count(), 0, 'no tornado while closed');
+  await openSections(app);
   for (const id of ['chart-tornado', 'chart-table1']) {
     await app.page.waitForFunction((i) => document.querySelector(`[data-testid="${i}"]`)?.width > 0, id);
     // Axes, labels and bars: far more than a few stray pixels (a blank
