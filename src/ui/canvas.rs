@@ -1,11 +1,13 @@
-//! Replays a recorded chart ([`Picture`]) onto a `<canvas>` 2D context,
-//! with as few calls into the browser as the picture allows: runs of
-//! strokes of one colour and width become one `Path2D` (built from a path
-//! string in one call, instead of a `moveTo`/`lineTo` call per point), the
-//! colour, width, font and alignment are set only when they change, and a
-//! polyline is decimated to the pixel grid (a point in the same device
-//! pixel as the one before it adds nothing). Pixels match plotters' own
-//! canvas backend: horizontal and vertical lines sit on pixel centres.
+//! Replays a recorded chart ([`Picture`]) onto a `<canvas>` 2D context in
+//! one call into JavaScript: the picture is encoded as numbers and one
+//! string of texts, and a small JavaScript loop makes the context calls
+//! (a call from wasm crosses the boundary each time, and strings are
+//! decoded per call). Runs of strokes of one colour and width become one
+//! path, the colour, width, font and alignment are set only when they
+//! change, and a polyline is decimated to the pixel grid (a point in the
+//! same device pixel as the one before it adds nothing). Pixels match
+//! plotters' own canvas backend: horizontal and vertical lines sit on
+//! pixel centres.
 //!
 //! A canvas remembers the last picture replayed onto it; replaying the same
 //! picture again on an untouched canvas does nothing ([`replay`] returns
@@ -13,8 +15,9 @@
 
 use std::cell::RefCell;
 
+use wasm_bindgen::prelude::wasm_bindgen;
 use wasm_bindgen::JsCast;
-use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement, Path2d};
+use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
 
 use crate::plot::record::{Align, Baseline, Font, Op, Picture, Rgba};
 
@@ -81,9 +84,139 @@ fn context(canvas: &HtmlCanvasElement) -> Option<CanvasRenderingContext2d> {
     canvas.get_context("2d").ok()??.dyn_into().ok()
 }
 
-/// `rgba(r,g,b,a)`, as plotters' canvas backend writes it.
-fn css(c: Rgba) -> String {
-    format!("rgba({},{},{},{})", c.rgb.0, c.rgb.1, c.rgb.2, c.alpha)
+/// The replayer: one call into JavaScript per picture. The picture is
+/// encoded ([`encode`]) as numbers (a `Float64Array` view of wasm memory,
+/// not copied) and one string of texts and fonts (decoded once), and this
+/// loop makes the 2D context calls from JavaScript, where a call into the
+/// canvas costs a few tens of nanoseconds; from wasm each call crosses the
+/// boundary, and a path went through a string the browser parsed.
+#[wasm_bindgen(inline_js = r#"
+export function dea_replay(ctx, c, text) {
+  const t = text.split('\u0000');
+  const rgba = (i) => `rgba(${c[i]},${c[i + 1]},${c[i + 2]},${c[i + 3]})`;
+  const n = c.length;
+  let i = 0;
+  while (i < n) {
+    switch (c[i]) {
+      case 1: ctx.strokeStyle = rgba(i + 1); i += 5; break;
+      case 2: ctx.lineWidth = c[i + 1]; i += 2; break;
+      case 3: ctx.fillStyle = rgba(i + 1); i += 5; break;
+      case 4: ctx.font = t[c[i + 1]]; i += 2; break;
+      case 5: ctx.textAlign = c[i + 1] === 0 ? 'start' : c[i + 1] === 1 ? 'center' : 'end'; i += 2; break;
+      case 6: ctx.textBaseline = c[i + 1] === 0 ? 'top' : c[i + 1] === 1 ? 'middle' : 'bottom'; i += 2; break;
+      case 7: ctx.beginPath(); i += 1; break;
+      case 8: ctx.moveTo(c[i + 1], c[i + 2]); i += 3; break;
+      case 9: ctx.lineTo(c[i + 1], c[i + 2]); i += 3; break;
+      case 10: ctx.closePath(); i += 1; break;
+      case 11: ctx.stroke(); i += 1; break;
+      case 12: ctx.fill(); i += 1; break;
+      case 13: ctx.fillRect(c[i + 1], c[i + 2], c[i + 3], c[i + 4]); i += 5; break;
+      case 14: ctx.beginPath(); ctx.arc(c[i + 1], c[i + 2], c[i + 3], 0, 2 * Math.PI); i += 4; break;
+      case 15: ctx.fillText(t[c[i + 1]], c[i + 2], c[i + 3]); i += 4; break;
+      case 16:
+        ctx.save(); ctx.translate(c[i + 2], c[i + 3]); ctx.rotate(c[i + 4] * Math.PI / 180);
+        ctx.fillText(t[c[i + 1]], 0, 0); ctx.restore(); i += 5; break;
+      case 17: {
+        // A polyline: count, then x y pairs.
+        const m = c[i + 1];
+        let k = i + 2;
+        ctx.moveTo(c[k], c[k + 1]);
+        for (let e = k + 2 * m, k2 = k + 2; k2 < e; k2 += 2) ctx.lineTo(c[k2], c[k2 + 1]);
+        i = k + 2 * m; break;
+      }
+      default: return i;
+    }
+  }
+  return -1;
+}
+"#)]
+extern "C" {
+    /// Replays encoded commands on `ctx`; −1 when all were understood,
+    /// else the index of the first one that was not (a bug in [`encode`]).
+    fn dea_replay(ctx: &CanvasRenderingContext2d, commands: &[f64], text: &str) -> f64;
+}
+
+/// The command codes [`dea_replay`] understands.
+mod cmd {
+    pub const STROKE_STYLE: f64 = 1.0;
+    pub const LINE_WIDTH: f64 = 2.0;
+    pub const FILL_STYLE: f64 = 3.0;
+    pub const FONT: f64 = 4.0;
+    pub const ALIGN: f64 = 5.0;
+    pub const BASELINE: f64 = 6.0;
+    pub const BEGIN: f64 = 7.0;
+    pub const MOVE: f64 = 8.0;
+    pub const LINE: f64 = 9.0;
+    pub const CLOSE: f64 = 10.0;
+    pub const STROKE: f64 = 11.0;
+    pub const FILL: f64 = 12.0;
+    pub const FILL_RECT: f64 = 13.0;
+    pub const CIRCLE: f64 = 14.0;
+    pub const TEXT: f64 = 15.0;
+    pub const TEXT_ROTATED: f64 = 16.0;
+    pub const POLYLINE: f64 = 17.0;
+}
+
+/// A picture as [`dea_replay`]'s commands and texts.
+#[derive(Default)]
+struct Encoded {
+    c: Vec<f64>,
+    text: String,
+    texts: usize,
+}
+
+impl Encoded {
+    fn op(&mut self, code: f64, args: &[f64]) {
+        self.c.push(code);
+        self.c.extend_from_slice(args);
+    }
+
+    fn rgba(&mut self, code: f64, c: Rgba) {
+        let (r, g, b) = c.rgb;
+        self.op(code, &[f64::from(r), f64::from(g), f64::from(b), c.alpha]);
+    }
+
+    /// Adds a string to the text table; its index.
+    fn string(&mut self, s: &str) -> f64 {
+        if self.texts > 0 {
+            self.text.push('\0');
+        }
+        // A NUL inside a label would split it; labels never hold one.
+        self.text.extend(s.chars().filter(|&ch| ch != '\0'));
+        self.texts += 1;
+        (self.texts - 1) as f64
+    }
+
+    /// A polyline decimated to the pixel grid (a point in the same device
+    /// pixel as the one before it adds nothing); one that stays in one
+    /// pixel still paints its caps.
+    fn polyline(&mut self, points: &[(i32, i32)], close: bool) {
+        let Some(&first) = points.first() else { return };
+        let at = self.c.len();
+        self.op(
+            cmd::POLYLINE,
+            &[0.0, f64::from(first.0), f64::from(first.1)],
+        );
+        let mut last = first;
+        let mut m = 1usize;
+        for &p in &points[1..] {
+            if p != last {
+                self.c.push(f64::from(p.0));
+                self.c.push(f64::from(p.1));
+                last = p;
+                m += 1;
+            }
+        }
+        if m == 1 && points.len() > 1 && !close {
+            self.c.push(f64::from(first.0));
+            self.c.push(f64::from(first.1));
+            m += 1;
+        }
+        self.c[at + 1] = m as f64;
+        if close {
+            self.op(cmd::CLOSE, &[]);
+        }
+    }
 }
 
 /// The context's style, as last set by this replay (`None`: not yet set).
@@ -98,20 +231,20 @@ struct State {
 }
 
 impl State {
-    fn stroke(&mut self, ctx: &CanvasRenderingContext2d, c: Rgba, w: u32) {
+    fn stroke(&mut self, e: &mut Encoded, c: Rgba, w: u32) {
         if self.stroke != Some(c) {
-            ctx.set_stroke_style_str(&css(c));
+            e.rgba(cmd::STROKE_STYLE, c);
             self.stroke = Some(c);
         }
         if self.width != Some(w) {
-            ctx.set_line_width(f64::from(w));
+            e.op(cmd::LINE_WIDTH, &[f64::from(w)]);
             self.width = Some(w);
         }
     }
 
-    fn fill(&mut self, ctx: &CanvasRenderingContext2d, c: Rgba) {
+    fn fill(&mut self, e: &mut Encoded, c: Rgba) {
         if self.fill != Some(c) {
-            ctx.set_fill_style_str(&css(c));
+            e.rgba(cmd::FILL_STYLE, c);
             self.fill = Some(c);
         }
     }
@@ -132,58 +265,8 @@ fn stroke_key(op: &Op) -> Option<(Rgba, u32)> {
     }
 }
 
-/// Appends `v` to a path string: coordinates are whole device pixels, or
-/// halves for a line on pixel centres (written by hand: `format!` per
-/// number costs more than the stroke).
-fn num(s: &mut String, v: f64) {
-    if !v.is_finite() {
-        s.push('0');
-        return;
-    }
-    if v < 0.0 {
-        s.push('-');
-    }
-    let a = v.abs();
-    let whole = a.floor();
-    int(s, whole as u64);
-    if a - whole >= 0.25 {
-        s.push_str(".5");
-    }
-}
-
-/// Appends the decimal digits of `n`.
-fn int(s: &mut String, mut n: u64) {
-    let mut buf = [0u8; 20];
-    let mut i = buf.len();
-    loop {
-        i -= 1;
-        buf[i] = b'0' + (n % 10) as u8;
-        n /= 10;
-        if n == 0 {
-            break;
-        }
-    }
-    for &b in &buf[i..] {
-        s.push(b as char);
-    }
-}
-
-fn move_to(s: &mut String, (x, y): (f64, f64)) {
-    s.push('M');
-    num(s, x);
-    s.push(' ');
-    num(s, y);
-}
-
-fn line_to(s: &mut String, (x, y): (f64, f64)) {
-    s.push('L');
-    num(s, x);
-    s.push(' ');
-    num(s, y);
-}
-
-/// Adds one stroke operation to a path string.
-fn add_stroke(s: &mut String, op: &Op) {
+/// Adds one stroke operation to the current path.
+fn add_stroke(e: &mut Encoded, op: &Op) {
     match op {
         Op::Line { from, to, .. } => {
             // plotters-canvas: a horizontal or vertical line on pixel centres.
@@ -199,70 +282,48 @@ fn add_stroke(s: &mut String, op: &Op) {
                 a.1 -= 0.5;
                 b.1 -= 0.5;
             }
-            move_to(s, a);
-            line_to(s, b);
+            e.op(cmd::MOVE, &[a.0, a.1]);
+            e.op(cmd::LINE, &[b.0, b.1]);
         }
-        Op::Path { points, .. } => {
-            let mut it = points.iter();
-            let Some(&first) = it.next() else { return };
-            move_to(s, (f64::from(first.0), f64::from(first.1)));
-            let mut last = first;
-            let mut drawn = false;
-            for &p in it {
-                // Decimated to the pixel grid: the same device pixel again
-                // adds nothing to the stroke.
-                if p != last {
-                    line_to(s, (f64::from(p.0), f64::from(p.1)));
-                    last = p;
-                    drawn = true;
-                }
-            }
-            if !drawn && points.len() > 1 {
-                // A path that stays in one pixel still paints its caps.
-                line_to(s, (f64::from(first.0), f64::from(first.1)));
-            }
-        }
+        Op::Path { points, .. } => e.polyline(points, false),
         Op::Rect {
             upper_left: (x0, y0),
             bottom_right: (x1, y1),
             ..
         } => {
-            move_to(s, (f64::from(*x0), f64::from(*y0)));
-            s.push('H');
-            num(s, f64::from(*x1));
-            s.push('V');
-            num(s, f64::from(*y1));
-            s.push('H');
-            num(s, f64::from(*x0));
-            s.push('Z');
+            let (x0, y0, x1, y1) = (
+                f64::from(*x0),
+                f64::from(*y0),
+                f64::from(*x1),
+                f64::from(*y1),
+            );
+            e.op(cmd::MOVE, &[x0, y0]);
+            e.op(cmd::LINE, &[x1, y0]);
+            e.op(cmd::LINE, &[x1, y1]);
+            e.op(cmd::LINE, &[x0, y1]);
+            e.op(cmd::CLOSE, &[]);
         }
         _ => {}
     }
 }
 
-/// Strokes a path string in one call (`moveTo`/`lineTo` one by one if the
-/// browser refuses the string, which it never should).
-fn stroke_path(ctx: &CanvasRenderingContext2d, s: &str) {
-    if let Ok(p) = Path2d::new_with_path_string(s) {
-        ctx.stroke_with_path(&p);
-    }
-}
-
-fn draw(ctx: &CanvasRenderingContext2d, pic: &Picture) {
+/// The picture's operations as replay commands, style set only where it
+/// changes.
+fn encode(pic: &Picture) -> Encoded {
+    let mut e = Encoded::default();
     let mut st = State::default();
     let ops = &pic.ops;
     let mut i = 0;
-    let mut path = String::new();
     while i < ops.len() {
         if let Some(key) = stroke_key(&ops[i]) {
-            path.clear();
+            st.stroke(&mut e, key.0, key.1);
+            e.op(cmd::BEGIN, &[]);
             let mut j = i;
             while j < ops.len() && stroke_key(&ops[j]) == Some(key) {
-                add_stroke(&mut path, &ops[j]);
+                add_stroke(&mut e, &ops[j]);
                 j += 1;
             }
-            st.stroke(ctx, key.0, key.1);
-            stroke_path(ctx, &path);
+            e.op(cmd::STROKE, &[]);
             i = j;
             continue;
         }
@@ -283,15 +344,18 @@ fn draw(ctx: &CanvasRenderingContext2d, pic: &Picture) {
                     .then(fa.3.cmp(fb.3))
             });
             for op in run {
-                text(ctx, &mut st, op);
+                text(&mut e, &mut st, op);
             }
             i = j;
             continue;
         }
         match &ops[i] {
             Op::Pixel { at, color } => {
-                st.fill(ctx, *color);
-                ctx.fill_rect(f64::from(at.0), f64::from(at.1), 1.0, 1.0);
+                st.fill(&mut e, *color);
+                e.op(
+                    cmd::FILL_RECT,
+                    &[f64::from(at.0), f64::from(at.1), 1.0, 1.0],
+                );
             }
             Op::Rect {
                 upper_left: (x0, y0),
@@ -300,31 +364,23 @@ fn draw(ctx: &CanvasRenderingContext2d, pic: &Picture) {
                 ..
             } => {
                 // Filled (a stroked one is a stroke run above).
-                st.fill(ctx, *color);
-                ctx.fill_rect(
-                    f64::from(*x0),
-                    f64::from(*y0),
-                    f64::from(x1 - x0),
-                    f64::from(y1 - y0),
+                st.fill(&mut e, *color);
+                e.op(
+                    cmd::FILL_RECT,
+                    &[
+                        f64::from(*x0),
+                        f64::from(*y0),
+                        f64::from(x1 - x0),
+                        f64::from(y1 - y0),
+                    ],
                 );
             }
             Op::Polygon { points, color } => {
-                let mut it = points.iter();
-                if let Some(&first) = it.next() {
-                    path.clear();
-                    move_to(&mut path, (f64::from(first.0), f64::from(first.1)));
-                    let mut last = first;
-                    for &p in it {
-                        if p != last {
-                            line_to(&mut path, (f64::from(p.0), f64::from(p.1)));
-                            last = p;
-                        }
-                    }
-                    path.push('Z');
-                    st.fill(ctx, *color);
-                    if let Ok(p) = Path2d::new_with_path_string(&path) {
-                        ctx.fill_with_path_2d(&p);
-                    }
+                if !points.is_empty() {
+                    st.fill(&mut e, *color);
+                    e.op(cmd::BEGIN, &[]);
+                    e.polyline(points, true);
+                    e.op(cmd::FILL, &[]);
                 }
             }
             Op::Circle {
@@ -335,32 +391,31 @@ fn draw(ctx: &CanvasRenderingContext2d, pic: &Picture) {
                 fill,
             } => {
                 if *fill {
-                    st.fill(ctx, *color);
+                    st.fill(&mut e, *color);
                 } else {
-                    st.stroke(ctx, *color, *width);
+                    st.stroke(&mut e, *color, *width);
                 }
-                ctx.begin_path();
-                let _ = ctx.arc(
-                    f64::from(center.0),
-                    f64::from(center.1),
-                    f64::from(*radius),
-                    0.0,
-                    std::f64::consts::TAU,
+                e.op(
+                    cmd::CIRCLE,
+                    &[f64::from(center.0), f64::from(center.1), f64::from(*radius)],
                 );
-                if *fill {
-                    ctx.fill();
-                } else {
-                    ctx.stroke();
-                }
+                e.op(if *fill { cmd::FILL } else { cmd::STROKE }, &[]);
             }
             Op::Text { .. } | Op::Line { .. } | Op::Path { .. } => {}
         }
         i += 1;
     }
+    e
+}
+
+fn draw(ctx: &CanvasRenderingContext2d, pic: &Picture) {
+    let e = encode(pic);
+    let stopped = dea_replay(ctx, &e.c, &e.text);
+    debug_assert!(stopped < 0.0, "replay stopped at command {stopped}");
 }
 
 /// Draws one text op (style set only where it changes).
-fn text(ctx: &CanvasRenderingContext2d, st: &mut State, op: &Op) {
+fn text(e: &mut Encoded, st: &mut State, op: &Op) {
     let Op::Text {
         text,
         at,
@@ -374,36 +429,35 @@ fn text(ctx: &CanvasRenderingContext2d, st: &mut State, op: &Op) {
     };
 
     if st.font.as_ref() != Some(font) {
-        ctx.set_font(&format!("{} {}px {}", font.style, font.size, font.family));
+        let f = e.string(&format!("{} {}px {}", font.style, font.size, font.family));
+        e.op(cmd::FONT, &[f]);
         st.font = Some(font.clone());
     }
     if st.align != Some(*align) {
-        ctx.set_text_align(match align {
-            Align::Left => "start",
-            Align::Center => "center",
-            Align::Right => "end",
-        });
+        let k = match align {
+            Align::Left => 0.0,
+            Align::Center => 1.0,
+            Align::Right => 2.0,
+        };
+        e.op(cmd::ALIGN, &[k]);
         st.align = Some(*align);
     }
     if st.baseline != Some(*baseline) {
-        ctx.set_text_baseline(match baseline {
-            Baseline::Top => "top",
-            Baseline::Middle => "middle",
-            Baseline::Bottom => "bottom",
-        });
+        let k = match baseline {
+            Baseline::Top => 0.0,
+            Baseline::Middle => 1.0,
+            Baseline::Bottom => 2.0,
+        };
+        e.op(cmd::BASELINE, &[k]);
         st.baseline = Some(*baseline);
     }
-    st.fill(ctx, *color);
+    st.fill(e, *color);
     let (x, y) = (f64::from(at.0), f64::from(at.1));
+    let t = e.string(text);
     if font.rotate == 0 {
-        let _ = ctx.fill_text(text, x, y);
+        e.op(cmd::TEXT, &[t, x, y]);
     } else {
-        // save/restore keeps the style set above.
-        ctx.save();
-        let _ = ctx.translate(x, y);
-        let _ = ctx.rotate(f64::from(font.rotate).to_radians());
-        let _ = ctx.fill_text(text, 0.0, 0.0);
-        ctx.restore();
+        e.op(cmd::TEXT_ROTATED, &[t, x, y, f64::from(font.rotate)]);
     }
 }
 
