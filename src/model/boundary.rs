@@ -54,12 +54,18 @@
 //! it; the tests compare the traced curves with the per-design limits at
 //! grid values of p to show where they agree.
 //!
-//! **Seeds.** V(p): [`Model::limits`](super::energy::Model::limits) at the design's value of p (or the
+//! **Seeds.** V(p): [`Model::limit_only`](super::energy::Model::limit_only) at the design's value of p (or the
 //! first of 11 values along the axis that has the limit), refined at that
 //! p. Map lines: V(p_x) traced along three lines y = const (the map's edges
 //! and the design's y) and V(p_y) along three lines x = const, and every
 //! crossing of the design's V is a seed; a seed on a curve already traced
 //! is skipped. A closed curve that meets none of these six lines is missed.
+//!
+//! **In pieces.** [`BoundaryTracer::step`] does one bounded piece: one
+//! predictor–corrector step of a curve, one candidate of a seed line's
+//! seed search (one limit search and one corrector), or one seed's
+//! corrector; [`map_boundaries`] and [`trace_v`] are the same pieces run
+//! to the end, so a page that yields between pieces gets the same curves.
 
 use std::collections::VecDeque;
 
@@ -562,7 +568,10 @@ fn theta_scale(p: &Params) -> f64 {
 
 /// The limit of `kind` of design p: (V kV, θ rad).
 fn limit_of(p: &Params, scene: Scene, kind: Kind, opts: &solver::Options) -> Option<(f64, f64)> {
-    let l = p.model(scene).ok()?.limits(opts);
+    // Only the branch end and breakdown (no hysteresis loop): the same
+    // numbers as `limits` gives them (src/model/limits.rs), at a tenth of
+    // the cost.
+    let l = p.model(scene).ok()?.limit_only(opts);
     match kind {
         Kind::PullIn => l.pull_in(),
         Kind::Breakdown => l.breakdown.and_then(|b| Some((b.v_kv?, b.theta_rad?))),
@@ -602,53 +611,84 @@ pub fn trace_v(
     axis: &Axis,
     opts: &solver::Options,
 ) -> Result<Curve, BoundaryError> {
-    let mut t = seed_v(base, scene, kind, axis, opts)?;
+    let mut t = SeedV::new(base, scene, kind, axis, opts).run()?;
     while t.advance() {}
     Ok(t.curve())
 }
 
-/// The seeded, not yet followed, trace of [`trace_v`].
-fn seed_v(
-    base: &Params,
+/// The seed search of [`trace_v`], one candidate value of p per
+/// [`SeedV::step`] (one limit search, a march and a breakdown root, and
+/// one corrector), so a page can yield between candidates.
+#[derive(Clone, Debug)]
+struct SeedV {
+    base: Params,
     scene: Scene,
     kind: Kind,
-    axis: &Axis,
-    opts: &solver::Options,
-) -> Result<Trace, BoundaryError> {
-    let (lo, hi) = (axis.from.min(axis.to), axis.from.max(axis.to));
-    let here = axis.spec.value(base).clamp(lo, hi);
-    let candidates =
-        std::iter::once(here).chain((0..=10).map(|i| lo + (hi - lo) * i as f64 / 10.0));
-    let ls = limit_scene(scene);
-    for p0 in candidates {
-        let mut p = *base;
+    axis: Axis,
+    opts: solver::Options,
+    /// The design's value of p (clamped to the axis), then 11 values along it.
+    candidates: Vec<f64>,
+    next: usize,
+}
+
+impl SeedV {
+    fn new(base: &Params, scene: Scene, kind: Kind, axis: &Axis, opts: &solver::Options) -> SeedV {
+        let (lo, hi) = (axis.from.min(axis.to), axis.from.max(axis.to));
+        let here = axis.spec.value(base).clamp(lo, hi);
+        let candidates = std::iter::once(here)
+            .chain((0..=10).map(|i| lo + (hi - lo) * i as f64 / 10.0))
+            .collect();
+        SeedV {
+            base: *base,
+            scene,
+            kind,
+            axis: *axis,
+            opts: *opts,
+            candidates,
+            next: 0,
+        }
+    }
+
+    /// Tries the next candidate: Some(Ok) a seeded trace, Some(Err) no
+    /// candidate left, None not yet.
+    fn step(&mut self) -> Option<Result<Trace, BoundaryError>> {
+        let (kind, axis) = (self.kind, &self.axis);
+        let Some(&p0) = self.candidates.get(self.next) else {
+            return Some(Err(BoundaryError {
+                message: format!(
+                    "no {} along {} = {}…{}: no seed",
+                    kind.key(),
+                    axis.spec.key,
+                    axis.from,
+                    axis.to
+                ),
+            }));
+        };
+        self.next += 1;
+        let mut p = self.base;
         axis.spec.put(&mut p, p0);
-        let Some((v, th)) = limit_of(&p, ls, kind, opts) else {
-            continue;
-        };
-        let pr = v_problem(base, scene, kind, axis, v);
+        let (v, th) = limit_of(&p, limit_scene(self.scene), kind, &self.opts)?;
+        let pr = v_problem(&self.base, self.scene, kind, axis, v);
         let z = pr.z_of([th, v, p0]);
-        let Ok((z0, e0, it)) = pr.correct(z, Extra::Fix { k: 2, value: z[2] }) else {
-            continue;
-        };
-        return Ok(Trace::new(
+        let (z0, e0, it) = pr.correct(z, Extra::Fix { k: 2, value: z[2] }).ok()?;
+        Some(Ok(Trace::new(
             pr,
             z0,
             e0,
             UnitBox(&[2]),
             ["V", axis.spec.key],
             it,
-        ));
+        )))
     }
-    Err(BoundaryError {
-        message: format!(
-            "no {} along {} = {}…{}: no seed",
-            kind.key(),
-            axis.spec.key,
-            axis.from,
-            axis.to
-        ),
-    })
+
+    /// All candidates until one seeds.
+    fn run(mut self) -> Result<Trace, BoundaryError> {
+        loop {
+            if let Some(r) = self.step() {
+                return r;
+            }
+        }
+    }
 }
 
 /// The point of a V(p) curve at exactly p = `p_value`, by Newton from the
@@ -726,6 +766,8 @@ pub struct BoundaryTracer {
     tasks: VecDeque<Task>,
     /// The curve being followed and the task it belongs to.
     current: Option<(Trace, Task)>,
+    /// A seed line's seed search, one candidate per step.
+    seeding: Option<(SeedV, Task)>,
     pub out: MapBoundaries,
 }
 
@@ -764,6 +806,7 @@ impl BoundaryTracer {
             opts: *opts,
             tasks,
             current: None,
+            seeding: None,
             out: MapBoundaries::default(),
         }
     }
@@ -805,8 +848,8 @@ impl BoundaryTracer {
         })
     }
 
-    /// Does one piece of work (one continuation step, or a seed); false
-    /// when nothing is left.
+    /// Does one piece of work (one continuation step, one seed-line
+    /// candidate, or a seed's corrector); false when nothing is left.
     pub fn step(&mut self) -> bool {
         if let Some((tr, task)) = &mut self.current {
             if tr.advance() {
@@ -816,6 +859,17 @@ impl BoundaryTracer {
             let task = *task;
             self.current = None;
             self.finish(task, c);
+            return true;
+        }
+        if let Some((seed, task)) = &mut self.seeding {
+            match seed.step() {
+                None => {}
+                Some(Ok(t)) => {
+                    self.current = Some((t, *task));
+                    self.seeding = None;
+                }
+                Some(Err(_)) => self.seeding = None,
+            }
             return true;
         }
         let Some(task) = self.tasks.pop_front() else {
@@ -831,9 +885,8 @@ impl BoundaryTracer {
                 };
                 let mut line_base = self.base;
                 fixed.spec.put(&mut line_base, value);
-                if let Ok(t) = seed_v(&line_base, self.scene, kind, &along, &self.opts) {
-                    self.current = Some((t, task));
-                }
+                let seed = SeedV::new(&line_base, self.scene, kind, &along, &self.opts);
+                self.seeding = Some((seed, task));
             }
             Task::Iso { kind, seed, pin } => {
                 let pr = self.iso_problem(kind);
@@ -899,7 +952,7 @@ impl BoundaryTracer {
 
     /// Pieces of work left (grows as seeds are found).
     pub fn pending(&self) -> usize {
-        self.tasks.len() + usize::from(self.current.is_some())
+        self.tasks.len() + usize::from(self.current.is_some() || self.seeding.is_some())
     }
 }
 

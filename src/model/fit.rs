@@ -51,9 +51,17 @@
 //! and a smallest eigenvalue below 1e-10 (the Jacobian's own ~1e-8
 //! precision, squared, is ~1e-16; 1e-10 is a standard-error inflation of
 //! 10⁵) names the parameters with the largest weight in its eigenvector.
+//!
+//! **In pieces.** [`Fitter`] runs the iteration one bounded piece per
+//! [`Fitter::step`]: a block of [`FIT_BLOCK`] solves of one θ vector (the
+//! start's, one side of one Jacobian column, or the trial point's), plus
+//! the k × k algebra that vector completes. [`fit`] is the same pieces run
+//! to the end, so the page (which yields between pieces) and `dea fit`
+//! give the same bits (tests/steppers.rs).
 
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
 
+use super::energy::Model;
 use super::equilibrium::Solution;
 use super::params::{spec, ParamSpec, Params};
 use super::scene::Scene;
@@ -258,18 +266,74 @@ pub struct Fit {
 }
 
 /// The working problem: start design, keys, scales, data.
-struct Problem<'a> {
+#[derive(Clone, Debug)]
+struct Problem {
     start: Params,
     scene: Scene,
     specs: Vec<&'static ParamSpec>,
     x0: Vec<f64>,
     scale: Vec<f64>,
-    data: &'a [Point],
-    opts: &'a solver::Options,
+    data: Vec<Point>,
+    opts: solver::Options,
     solves: u64,
 }
 
-impl Problem<'_> {
+/// Solves per [`Fitter::step`]: one block of the residual vector θ_model(V_i).
+/// A cold solve costs a few µs (native and wasm alike: 29 799 solves of the
+/// 301-point, three-key fit take ~70 ms native), so a block is ~0.1 ms,
+/// far inside a page's 4 ms slice even on a loaded machine.
+pub const FIT_BLOCK: usize = 32;
+
+/// θ_model(V_i) of one design at every point, computed [`FIT_BLOCK`]
+/// solves at a time, stopping at the first point without an equilibrium.
+#[derive(Clone, Debug)]
+struct Thetas {
+    /// None: the design is invalid (no solve is made).
+    model: Option<Model>,
+    out: Vec<f64>,
+    /// The first point without an equilibrium (0 for an invalid design).
+    failed: Option<usize>,
+}
+
+impl Thetas {
+    fn new(p: Option<Params>, scene: Scene, n: usize) -> Thetas {
+        let model = p.and_then(|p| p.model(scene).ok());
+        Thetas {
+            failed: model.is_none().then_some(0),
+            model,
+            out: Vec::with_capacity(n),
+        }
+    }
+
+    /// Up to [`FIT_BLOCK`] solves; true when finished.
+    fn step(&mut self, pb: &mut Problem) -> bool {
+        let Some(m) = self.model.filter(|_| self.failed.is_none()) else {
+            return true;
+        };
+        let end = (self.out.len() + FIT_BLOCK).min(pb.data.len());
+        while self.out.len() < end {
+            let i = self.out.len();
+            pb.solves += 1;
+            match m.solve(pb.data[i].v_kv, &pb.opts) {
+                Solution::Ok(s) => self.out.push(s.theta_deg),
+                Solution::NoEquilibrium { .. } => {
+                    self.failed = Some(i);
+                    return true;
+                }
+            }
+        }
+        self.out.len() == pb.data.len()
+    }
+
+    fn result(self) -> Result<Vec<f64>, usize> {
+        match self.failed {
+            Some(i) => Err(i),
+            None => Ok(self.out),
+        }
+    }
+}
+
+impl Problem {
     /// The design at scaled offsets `x`, or the first key out of range.
     fn params(&self, x: &[f64]) -> Result<Params, &'static str> {
         let mut p = self.start;
@@ -280,18 +344,11 @@ impl Problem<'_> {
         Ok(p)
     }
 
-    /// θ_model(V_i) in degrees, or the first point without an equilibrium.
-    fn thetas(&mut self, p: &Params) -> Result<Vec<f64>, usize> {
-        let model = p.model(self.scene).map_err(|_| 0usize)?;
-        let mut out = Vec::with_capacity(self.data.len());
-        for (i, pt) in self.data.iter().enumerate() {
-            self.solves += 1;
-            match model.solve(pt.v_kv, self.opts) {
-                Solution::Ok(s) => out.push(s.theta_deg),
-                Solution::NoEquilibrium { .. } => return Err(i),
-            }
-        }
-        Ok(out)
+    /// θ at `x` with x_j moved by `d` (a Jacobian column's side).
+    fn side(&self, x: &[f64], j: usize, d: f64) -> Thetas {
+        let mut xs = x.to_vec();
+        xs[j] += d;
+        Thetas::new(self.params(&xs).ok(), self.scene, self.data.len())
     }
 
     fn weights(&self) -> DVector<f64> {
@@ -303,39 +360,33 @@ impl Problem<'_> {
         )
     }
 
-    /// Jacobian ∂θ_i/∂x_j (deg per unit of x) by central differences.
-    fn jacobian(&mut self, x: &[f64], theta: &[f64]) -> Result<DMatrix<f64>, FitError> {
-        const H: f64 = 1e-4;
-        let (n, k) = (self.data.len(), self.specs.len());
-        let mut jac = DMatrix::zeros(n, k);
-        for j in 0..k {
-            let at = |me: &mut Self, d: f64| -> Option<Vec<f64>> {
-                let mut xs = x.to_vec();
-                xs[j] += d;
-                let p = me.params(&xs).ok()?;
-                me.thetas(&p).ok()
-            };
-            let col: Vec<f64> = match (at(self, H), at(self, -H)) {
-                (Some(a), Some(b)) => a.iter().zip(&b).map(|(a, b)| (a - b) / (2.0 * H)).collect(),
-                (Some(a), None) => a.iter().zip(theta).map(|(a, t)| (a - t) / H).collect(),
-                (None, Some(b)) => theta.iter().zip(&b).map(|(t, b)| (t - b) / H).collect(),
-                (None, None) => {
-                    return Err(FitError::key(
+    /// Column j of the Jacobian ∂θ_i/∂x_j (deg per unit of x) from θ at
+    /// x ± H e_j (`plus`, `minus`; None where there is none): central
+    /// differences, one-sided where one side has no θ.
+    fn column(
+        &self,
+        x: &[f64],
+        theta: &[f64],
+        j: usize,
+        plus: Option<Vec<f64>>,
+        minus: Option<Vec<f64>>,
+    ) -> Result<Vec<f64>, FitError> {
+        Ok(match (plus, minus) {
+            (Some(a), Some(b)) => a.iter().zip(&b).map(|(a, b)| (a - b) / (2.0 * H)).collect(),
+            (Some(a), None) => a.iter().zip(theta).map(|(a, t)| (a - t) / H).collect(),
+            (None, Some(b)) => theta.iter().zip(&b).map(|(t, b)| (t - b) / H).collect(),
+            (None, None) => {
+                return Err(FitError::key(
+                    self.specs[j].key,
+                    format!(
+                        "{}: θ cannot be evaluated on either side of {} (the branch ends \
+                         before a measured V, or the range ends)",
                         self.specs[j].key,
-                        format!(
-                            "{}: θ cannot be evaluated on either side of {} (the branch ends \
-                             before a measured V, or the range ends)",
-                            self.specs[j].key,
-                            self.x0[j] + self.scale[j] * x[j]
-                        ),
-                    ))
-                }
-            };
-            for i in 0..n {
-                jac[(i, j)] = col[i];
+                        self.x0[j] + self.scale[j] * x[j]
+                    ),
+                ))
             }
-        }
-        Ok(jac)
+        })
     }
 
     /// Fails naming the parameters if JᵀWJ is singular or nearly so.
@@ -387,7 +438,451 @@ impl Problem<'_> {
     }
 }
 
-/// Fits `keys` of `start` (in `scene`) to `data` by Levenberg–Marquardt.
+/// The Jacobian's difference step in x (see the module doc).
+const H: f64 = 1e-4;
+
+/// What the Fitter is computing.
+#[derive(Clone, Debug)]
+enum Phase {
+    /// θ of the start design.
+    Start(Thetas),
+    /// Column `j` of the Jacobian at x: θ at x + H e_j (`plus` None), then
+    /// at x − H e_j. `then`: the step just accepted (None: the first
+    /// Jacobian, at the start).
+    Jacobian {
+        j: usize,
+        plus: Option<Option<Vec<f64>>>,
+        at: Thetas,
+        jac: DMatrix<f64>,
+        then: Option<f64>,
+    },
+    /// θ at the trial point x + δ.
+    Trial {
+        delta: DVector<f64>,
+        xt: Vec<f64>,
+        at: Thetas,
+    },
+    Done,
+}
+
+/// Where a running fit is, for a progress display.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FitProgress {
+    /// Accepted steps so far.
+    pub iterations: u32,
+    pub solves: u64,
+    /// Σ w r² at the current point (NaN before the start's θ).
+    pub chi2: f64,
+}
+
+/// A Levenberg–Marquardt fit one bounded piece at a time
+/// ([`Fitter::step`]: at most [`FIT_BLOCK`] solves and the k × k algebra
+/// of the step they finish), so a page can yield between pieces. [`fit`]
+/// is this run to the end: the same operations in the same order, so the
+/// results are the same bits.
+#[derive(Clone, Debug)]
+pub struct Fitter {
+    pb: Problem,
+    fo: FitOptions,
+    meas: DVector<f64>,
+    w: DVector<f64>,
+    x: Vec<f64>,
+    theta: Vec<f64>,
+    chi2: f64,
+    /// JᵀWJ and JᵀW r at x.
+    a: DMatrix<f64>,
+    g: DVector<f64>,
+    lambda: f64,
+    nu: f64,
+    iterations: u32,
+    phase: Phase,
+    result: Option<Result<Fit, FitError>>,
+}
+
+impl Fitter {
+    /// Checks the inputs and sets up the fit of `keys` of `start` (in
+    /// `scene`) to `data`; nothing is solved yet.
+    ///
+    /// Errors: an unknown or non-numeric key, a key listed twice, fewer
+    /// points than keys, an invalid start design. (A measured V past the
+    /// start's fold and an unidentifiable parameter are found while
+    /// stepping: the result is then that error.)
+    pub fn new(
+        start: &Params,
+        scene: Scene,
+        keys: &[&str],
+        data: &[Point],
+        opts: &solver::Options,
+        fo: &FitOptions,
+    ) -> Result<Fitter, FitError> {
+        if keys.is_empty() {
+            return Err(FitError::key("fit", "no parameter to fit".into()));
+        }
+        let mut specs = Vec::new();
+        for (i, &key) in keys.iter().enumerate() {
+            let sp = spec(key).ok_or_else(|| {
+                FitError::key(
+                    key,
+                    format!("{key} is not a numeric parameter (see `dea params`)"),
+                )
+            })?;
+            if key == "V" {
+                return Err(FitError::key(
+                    key,
+                    "V is the load each point is measured at, not a design parameter".into(),
+                ));
+            }
+            if keys[..i].contains(&key) {
+                return Err(FitError::key(key, format!("{key} is listed twice")));
+            }
+            if !start.uses(sp) {
+                let (c, _) = sp.when.expect("unused means conditional");
+                return Err(FitError::key(
+                    key,
+                    format!(
+                        "{key} cannot be fitted: it is not used with {c}={} (θ does not depend on it)",
+                        start.choice(c).unwrap_or("?")
+                    ),
+                ));
+            }
+            specs.push(sp);
+        }
+        let (n, k) = (data.len(), specs.len());
+        if n < k {
+            return Err(FitError::key(
+                "data",
+                format!(
+                    "{n} points for {k} parameters: need at least as many points as parameters"
+                ),
+            ));
+        }
+        start
+            .validate()
+            .map_err(|e| FitError::key(&e.key, format!("start design: {e}")))?;
+        let x0: Vec<f64> = specs.iter().map(|s| s.value(start)).collect();
+        let scale: Vec<f64> = specs
+            .iter()
+            .zip(&x0)
+            .map(|(s, &v)| {
+                if v != 0.0 {
+                    v.abs()
+                } else {
+                    (s.slider_max - s.slider_min) * 0.01
+                }
+            })
+            .collect();
+        let pb = Problem {
+            start: *start,
+            scene,
+            specs,
+            x0,
+            scale,
+            data: data.to_vec(),
+            opts: *opts,
+            solves: 0,
+        };
+        let meas = DVector::from_iterator(n, data.iter().map(|p| p.theta_deg));
+        let w = pb.weights();
+        let first = Thetas::new(Some(*start), scene, n);
+        Ok(Fitter {
+            pb,
+            fo: *fo,
+            meas,
+            w,
+            x: vec![0.0; k],
+            theta: Vec::new(),
+            chi2: f64::NAN,
+            a: DMatrix::zeros(k, k),
+            g: DVector::zeros(k),
+            lambda: 1e-3,
+            nu: 2.0,
+            iterations: 0,
+            phase: Phase::Start(first),
+            result: None,
+        })
+    }
+
+    fn chi2_of(&self, th: &[f64]) -> f64 {
+        let (w, meas) = (&self.w, &self.meas);
+        (0..th.len())
+            .map(|i| w[i] * (th[i] - meas[i]).powi(2))
+            .sum()
+    }
+
+    /// JᵀWJ and JᵀW r.
+    fn normal(&self, jac: &DMatrix<f64>) -> (DMatrix<f64>, DVector<f64>) {
+        let (n, k) = (self.meas.len(), self.x.len());
+        let (w, th, meas) = (&self.w, &self.theta, &self.meas);
+        let wj = DMatrix::from_fn(n, k, |i, j| w[i] * jac[(i, j)]);
+        let a = jac.transpose() * &wj;
+        let r = DVector::from_iterator(n, (0..n).map(|i| th[i] - meas[i]));
+        let g = wj.transpose() * r;
+        (a, g)
+    }
+
+    /// The Jacobian at x, from column 0.
+    fn jacobian(&self, then: Option<f64>) -> Phase {
+        let (n, k) = (self.meas.len(), self.x.len());
+        Phase::Jacobian {
+            j: 0,
+            plus: None,
+            at: self.pb.side(&self.x, 0, H),
+            jac: DMatrix::zeros(n, k),
+            then,
+        }
+    }
+
+    /// The head of the LM loop: the next trial point, or the end.
+    fn next_trial(&mut self) -> Phase {
+        let k = self.x.len();
+        while self.iterations < self.fo.max_iter {
+            if self.chi2 == 0.0 {
+                return self.finish(FitStatus::Ok);
+            }
+            // (A + λ diag A) δ = −g, diag A > 0 (checked at the start).
+            let mut m = self.a.clone();
+            for j in 0..k {
+                m[(j, j)] += self.lambda * self.a[(j, j)];
+            }
+            let Some(ch) = m.cholesky() else {
+                self.lambda *= self.nu;
+                self.nu *= 2.0;
+                if self.lambda > 1e20 {
+                    return self.finish(FitStatus::Ok);
+                }
+                continue;
+            };
+            let delta = ch.solve(&(-&self.g));
+            let xt: Vec<f64> = (0..k).map(|j| self.x[j] + delta[j]).collect();
+            let at = Thetas::new(self.pb.params(&xt).ok(), self.pb.scene, self.meas.len());
+            return Phase::Trial { delta, xt, at };
+        }
+        self.finish(FitStatus::MaxIterations)
+    }
+
+    /// The trial's θ (None: no θ there): accept the step or raise λ.
+    fn judge(&mut self, delta: DVector<f64>, xt: Vec<f64>, trial: Option<Vec<f64>>) -> Phase {
+        let k = self.x.len();
+        let accepted = match trial {
+            Some(th) => {
+                let c = self.chi2_of(&th);
+                // Predicted decrease δᵀ(λ D δ − g) > 0.
+                let pred: f64 = (0..k)
+                    .map(|j| delta[j] * (self.lambda * self.a[(j, j)] * delta[j] - self.g[j]))
+                    .sum();
+                let rho = (self.chi2 - c) / pred;
+                if c <= self.chi2 && rho > 0.0 {
+                    Some((th, c, rho))
+                } else {
+                    None
+                }
+            }
+            None => None,
+        };
+        match accepted {
+            Some((th, c, rho)) => {
+                self.iterations += 1;
+                self.x = xt;
+                self.theta = th;
+                self.chi2 = c;
+                self.lambda *= (1.0f64 / 3.0).max(1.0 - (2.0 * rho - 1.0).powi(3));
+                self.nu = 2.0;
+                let step = delta.iter().cloned().map(f64::abs).fold(0.0, f64::max);
+                self.jacobian(Some(step))
+            }
+            None => {
+                self.lambda *= self.nu;
+                self.nu *= 2.0;
+                // No step lowers χ² any more: at the noise floor of θ.
+                if self.lambda > 1e20 {
+                    return self.finish(FitStatus::Ok);
+                }
+                self.next_trial()
+            }
+        }
+    }
+
+    /// A finished Jacobian: the normal equations, then the identifiability
+    /// check (at the start) or the step test (after a step).
+    fn jacobian_done(&mut self, jac: DMatrix<f64>, then: Option<f64>) -> Phase {
+        (self.a, self.g) = self.normal(&jac);
+        match then {
+            None => {
+                if let Err(e) = self.pb.identifiable(&self.a) {
+                    return self.fail(e);
+                }
+            }
+            Some(step) => {
+                if step <= self.fo.x_tol {
+                    return self.finish(FitStatus::Ok);
+                }
+            }
+        }
+        self.next_trial()
+    }
+
+    fn fail(&mut self, e: FitError) -> Phase {
+        self.result = Some(Err(e));
+        Phase::Done
+    }
+
+    /// The end: the identifiability check at the optimum, the covariance.
+    fn finish(&mut self, status: FitStatus) -> Phase {
+        if let Err(e) = self.pb.identifiable(&self.a) {
+            return self.fail(e);
+        }
+        let pb = &self.pb;
+        let (n, k) = (self.meas.len(), self.x.len());
+        let (chi2, a, theta, meas) = (self.chi2, &self.a, &self.theta, &self.meas);
+        let dof = n - k;
+        let params = pb.params(&self.x).expect("accepted points are valid");
+        let values: Vec<f64> = pb.specs.iter().map(|s| s.value(&params)).collect();
+        let s2 = if dof > 0 { chi2 / dof as f64 } else { f64::NAN };
+        let inv = a
+            .clone()
+            .try_inverse()
+            .unwrap_or_else(|| DMatrix::from_element(k, k, f64::NAN));
+        let mut covariance = vec![0.0; k * k];
+        for r in 0..k {
+            for c in 0..k {
+                covariance[r * k + c] = s2 * inv[(r, c)] * pb.scale[r] * pb.scale[c];
+            }
+        }
+        let std_error = (0..k).map(|j| covariance[j * k + j].sqrt()).collect();
+        let residuals_deg: Vec<f64> = (0..n).map(|i| theta[i] - meas[i]).collect();
+        let residual_rms_deg = (residuals_deg.iter().map(|r| r * r).sum::<f64>() / n as f64).sqrt();
+        self.result = Some(Ok(Fit {
+            status,
+            keys: pb.specs.iter().map(|s| s.key).collect(),
+            values,
+            std_error,
+            covariance,
+            params,
+            residual_rms_deg,
+            residuals_deg,
+            chi2,
+            dof,
+            iterations: self.iterations,
+            solves: pb.solves,
+        }));
+        Phase::Done
+    }
+
+    /// One piece of work: up to [`FIT_BLOCK`] solves, and the algebra of
+    /// the Jacobian or the step they complete. False once the fit has
+    /// ended (its result is then ready, [`Fitter::take_result`]).
+    pub fn step(&mut self) -> bool {
+        let phase = std::mem::replace(&mut self.phase, Phase::Done);
+        self.phase = match phase {
+            Phase::Done => return false,
+            Phase::Start(mut at) => {
+                if !at.step(&mut self.pb) {
+                    Phase::Start(at)
+                } else {
+                    match at.result() {
+                        Ok(th) => {
+                            self.chi2 = self.chi2_of(&th);
+                            self.theta = th;
+                            self.jacobian(None)
+                        }
+                        Err(i) => {
+                            let pt = &self.pb.data[i];
+                            let e = FitError::line(
+                                pt.line,
+                                format!(
+                                    "V_kV = {} is past the fold: the start design has no \
+                                     equilibrium there (θ would be past pull-in); start from a \
+                                     stiffer design or drop the point",
+                                    pt.v_kv
+                                ),
+                            );
+                            self.fail(e)
+                        }
+                    }
+                }
+            }
+            Phase::Jacobian {
+                j,
+                plus,
+                mut at,
+                mut jac,
+                then,
+            } => {
+                if !at.step(&mut self.pb) {
+                    Phase::Jacobian {
+                        j,
+                        plus,
+                        at,
+                        jac,
+                        then,
+                    }
+                } else {
+                    let th = at.result().ok();
+                    match plus {
+                        None => Phase::Jacobian {
+                            j,
+                            plus: Some(th),
+                            at: self.pb.side(&self.x, j, -H),
+                            jac,
+                            then,
+                        },
+                        Some(p) => match self.pb.column(&self.x, &self.theta, j, p, th) {
+                            Err(e) => self.fail(e),
+                            Ok(col) => {
+                                for (i, c) in col.into_iter().enumerate() {
+                                    jac[(i, j)] = c;
+                                }
+                                if j + 1 < self.x.len() {
+                                    Phase::Jacobian {
+                                        j: j + 1,
+                                        plus: None,
+                                        at: self.pb.side(&self.x, j + 1, H),
+                                        jac,
+                                        then,
+                                    }
+                                } else {
+                                    self.jacobian_done(jac, then)
+                                }
+                            }
+                        },
+                    }
+                }
+            }
+            Phase::Trial { delta, xt, mut at } => {
+                if !at.step(&mut self.pb) {
+                    Phase::Trial { delta, xt, at }
+                } else {
+                    self.judge(delta, xt, at.result().ok())
+                }
+            }
+        };
+        !matches!(self.phase, Phase::Done)
+    }
+
+    /// Where the fit is.
+    pub fn progress(&self) -> FitProgress {
+        FitProgress {
+            iterations: self.iterations,
+            solves: self.pb.solves,
+            chi2: self.chi2,
+        }
+    }
+
+    /// The result once [`Fitter::step`] has returned false (None before,
+    /// and after it was taken).
+    pub fn take_result(&mut self) -> Option<Result<Fit, FitError>> {
+        self.result.take()
+    }
+
+    /// Steps to the end and returns the result.
+    pub fn run(mut self) -> Result<Fit, FitError> {
+        while self.step() {}
+        self.result.expect("a finished fit has a result")
+    }
+}
+
+/// Fits `keys` of `start` (in `scene`) to `data` by Levenberg–Marquardt:
+/// [`Fitter`] run to the end.
 ///
 /// Errors: an unknown or non-numeric key, a key listed twice, fewer points
 /// than keys, a measured V where the start design has no equilibrium (past
@@ -400,198 +895,5 @@ pub fn fit(
     opts: &solver::Options,
     fo: &FitOptions,
 ) -> Result<Fit, FitError> {
-    if keys.is_empty() {
-        return Err(FitError::key("fit", "no parameter to fit".into()));
-    }
-    let mut specs = Vec::new();
-    for (i, &key) in keys.iter().enumerate() {
-        let sp = spec(key).ok_or_else(|| {
-            FitError::key(
-                key,
-                format!("{key} is not a numeric parameter (see `dea params`)"),
-            )
-        })?;
-        if key == "V" {
-            return Err(FitError::key(
-                key,
-                "V is the load each point is measured at, not a design parameter".into(),
-            ));
-        }
-        if keys[..i].contains(&key) {
-            return Err(FitError::key(key, format!("{key} is listed twice")));
-        }
-        if !start.uses(sp) {
-            let (c, _) = sp.when.expect("unused means conditional");
-            return Err(FitError::key(
-                key,
-                format!(
-                    "{key} cannot be fitted: it is not used with {c}={} (θ does not depend on it)",
-                    start.choice(c).unwrap_or("?")
-                ),
-            ));
-        }
-        specs.push(sp);
-    }
-    let (n, k) = (data.len(), specs.len());
-    if n < k {
-        return Err(FitError::key(
-            "data",
-            format!("{n} points for {k} parameters: need at least as many points as parameters"),
-        ));
-    }
-    start
-        .validate()
-        .map_err(|e| FitError::key(&e.key, format!("start design: {e}")))?;
-    let x0: Vec<f64> = specs.iter().map(|s| s.value(start)).collect();
-    let scale: Vec<f64> = specs
-        .iter()
-        .zip(&x0)
-        .map(|(s, &v)| {
-            if v != 0.0 {
-                v.abs()
-            } else {
-                (s.slider_max - s.slider_min) * 0.01
-            }
-        })
-        .collect();
-    let mut pb = Problem {
-        start: *start,
-        scene,
-        specs,
-        x0,
-        scale,
-        data,
-        opts,
-        solves: 0,
-    };
-    let meas = DVector::from_iterator(n, data.iter().map(|p| p.theta_deg));
-    let w = pb.weights();
-    let chi2_of = |th: &[f64]| -> f64 { (0..n).map(|i| w[i] * (th[i] - meas[i]).powi(2)).sum() };
-
-    let mut x = vec![0.0; k];
-    let mut theta = pb.thetas(start).map_err(|i| {
-        let pt = &data[i];
-        FitError::line(
-            pt.line,
-            format!(
-                "V_kV = {} is past the fold: the start design has no equilibrium there \
-                 (θ would be past pull-in); start from a stiffer design or drop the point",
-                pt.v_kv
-            ),
-        )
-    })?;
-    let mut chi2 = chi2_of(&theta);
-    let normal = |jac: &DMatrix<f64>, th: &[f64]| {
-        let wj = DMatrix::from_fn(n, k, |i, j| w[i] * jac[(i, j)]);
-        let a = jac.transpose() * &wj;
-        let r = DVector::from_iterator(n, (0..n).map(|i| th[i] - meas[i]));
-        let g = wj.transpose() * r;
-        (a, g)
-    };
-    let mut jac = pb.jacobian(&x, &theta)?;
-    let (mut a, mut g) = normal(&jac, &theta);
-    pb.identifiable(&a)?;
-
-    let mut lambda = 1e-3;
-    let mut nu = 2.0;
-    let mut iterations = 0u32;
-    let mut status = FitStatus::MaxIterations;
-    while iterations < fo.max_iter {
-        if chi2 == 0.0 {
-            status = FitStatus::Ok;
-            break;
-        }
-        // (A + λ diag A) δ = −g, diag A > 0 (checked above).
-        let mut m = a.clone();
-        for j in 0..k {
-            m[(j, j)] += lambda * a[(j, j)];
-        }
-        let Some(ch) = m.cholesky() else {
-            lambda *= nu;
-            nu *= 2.0;
-            if lambda > 1e20 {
-                status = FitStatus::Ok;
-                break;
-            }
-            continue;
-        };
-        let delta = ch.solve(&(-&g));
-        let xt: Vec<f64> = (0..k).map(|j| x[j] + delta[j]).collect();
-        let trial = pb.params(&xt).ok().and_then(|p| pb.thetas(&p).ok());
-        let accepted = match trial {
-            Some(th) => {
-                let c = chi2_of(&th);
-                // Predicted decrease δᵀ(λ D δ − g) > 0.
-                let pred: f64 = (0..k)
-                    .map(|j| delta[j] * (lambda * a[(j, j)] * delta[j] - g[j]))
-                    .sum();
-                let rho = (chi2 - c) / pred;
-                if c <= chi2 && rho > 0.0 {
-                    Some((th, c, rho))
-                } else {
-                    None
-                }
-            }
-            None => None,
-        };
-        match accepted {
-            Some((th, c, rho)) => {
-                iterations += 1;
-                x = xt;
-                theta = th;
-                chi2 = c;
-                lambda *= (1.0f64 / 3.0).max(1.0 - (2.0 * rho - 1.0).powi(3));
-                nu = 2.0;
-                let step = delta.iter().cloned().map(f64::abs).fold(0.0, f64::max);
-                jac = pb.jacobian(&x, &theta)?;
-                (a, g) = normal(&jac, &theta);
-                if step <= fo.x_tol {
-                    status = FitStatus::Ok;
-                    break;
-                }
-            }
-            None => {
-                lambda *= nu;
-                nu *= 2.0;
-                // No step lowers χ² any more: at the noise floor of θ.
-                if lambda > 1e20 {
-                    status = FitStatus::Ok;
-                    break;
-                }
-            }
-        }
-    }
-    pb.identifiable(&a)?;
-
-    let dof = n - k;
-    let params = pb.params(&x).expect("accepted points are valid");
-    let values: Vec<f64> = pb.specs.iter().map(|s| s.value(&params)).collect();
-    let s2 = if dof > 0 { chi2 / dof as f64 } else { f64::NAN };
-    let inv = a
-        .clone()
-        .try_inverse()
-        .unwrap_or_else(|| DMatrix::from_element(k, k, f64::NAN));
-    let mut covariance = vec![0.0; k * k];
-    for r in 0..k {
-        for c in 0..k {
-            covariance[r * k + c] = s2 * inv[(r, c)] * pb.scale[r] * pb.scale[c];
-        }
-    }
-    let std_error = (0..k).map(|j| covariance[j * k + j].sqrt()).collect();
-    let residuals_deg: Vec<f64> = (0..n).map(|i| theta[i] - meas[i]).collect();
-    let residual_rms_deg = (residuals_deg.iter().map(|r| r * r).sum::<f64>() / n as f64).sqrt();
-    Ok(Fit {
-        status,
-        keys: pb.specs.iter().map(|s| s.key).collect(),
-        values,
-        std_error,
-        covariance,
-        params,
-        residual_rms_deg,
-        residuals_deg,
-        chi2,
-        dof,
-        iterations,
-        solves: pb.solves,
-    })
+    Fitter::new(start, scene, keys, data, opts, fo)?.run()
 }

@@ -34,6 +34,10 @@
 //! bound) has |g|_∞ ≤ `g_tol` · θ (status `ok`), when backtracking fails
 //! or the step moves no coordinate by more than 1e-12 (`stalled`), or at
 //! `max_iter` (`max_iterations`).
+//!
+//! **In pieces.** [`Optimizer`] does one objective evaluation per
+//! [`Optimizer::step`]; [`optimize`] runs it to the end (the same
+//! evaluations in the same order, the same bits: tests/steppers.rs).
 
 use super::equilibrium::Solution;
 use super::limits::LimitedBy;
@@ -303,8 +307,366 @@ pub fn check_keys(start: &Params, keys: &[&str]) -> Result<Vec<&'static ParamSpe
     Ok(specs)
 }
 
+/// The working problem: keys, box, start (in ln p).
+#[derive(Clone, Debug)]
+struct Problem {
+    start: Params,
+    scene: Scene,
+    cap_kv: Option<f64>,
+    opts: solver::Options,
+    specs: Vec<&'static ParamSpec>,
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+    ylo: Vec<f64>,
+    yhi: Vec<f64>,
+    evals: u64,
+}
+
+impl Problem {
+    fn project(&self, y: &mut [f64]) {
+        for i in 0..y.len() {
+            y[i] = y[i].clamp(self.ylo[i], self.yhi[i]);
+        }
+    }
+
+    /// The objective at y (and the design there).
+    fn eval(&mut self, y: &[f64]) -> (Option<Objective>, Params) {
+        let mut p = self.start;
+        for (i, (sp, &yi)) in self.specs.iter().zip(y).enumerate() {
+            // At a bound, the bound itself (exp ∘ ln is not the identity).
+            let x = if yi <= self.ylo[i] {
+                self.lo[i]
+            } else if yi >= self.yhi[i] {
+                self.hi[i]
+            } else {
+                yi.exp()
+            };
+            sp.put(&mut p, x);
+        }
+        self.evals += 1;
+        (objective(&p, self.scene, self.cap_kv, &self.opts), p)
+    }
+
+    fn projected(&self, y: &[f64], g: &[f64]) -> Vec<f64> {
+        (0..y.len())
+            .map(|i| {
+                if (y[i] <= self.ylo[i] && g[i] < 0.0) || (y[i] >= self.yhi[i] && g[i] > 0.0) {
+                    0.0
+                } else {
+                    g[i]
+                }
+            })
+            .collect()
+    }
+
+    fn values(&self, p: &Params) -> Vec<f64> {
+        self.specs.iter().map(|s| s.value(p)).collect()
+    }
+}
+
+/// What the Optimizer evaluates next.
+#[derive(Clone, Debug)]
+enum Phase {
+    /// The start.
+    Start,
+    /// ∂θ/∂y_i by central differences: f(y + h e_i) (`plus` None), then
+    /// f(y − h e_i).
+    Gradient {
+        i: usize,
+        plus: Option<Option<Objective>>,
+        g: Vec<f64>,
+    },
+    /// Backtracking along the gradient: the `tries`-th trial.
+    Line {
+        tries: u32,
+    },
+    Done,
+}
+
+/// Where a running optimisation is, for a progress display.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OptProgress {
+    pub iterations: u32,
+    pub evaluations: u64,
+    /// θ at the current point, rad (NaN before the start's).
+    pub theta_rad: f64,
+}
+
+/// The projected-gradient ascent of [`optimize`], one objective
+/// evaluation per [`Optimizer::step`] (one limit search: a march and a
+/// breakdown root, ~0.1 ms), so a page can yield between evaluations.
+/// [`optimize`] is this run to the end: the same evaluations in the same
+/// order, the same bits.
+#[derive(Clone, Debug)]
+pub struct Optimizer {
+    pb: Problem,
+    oo: OptimizeOptions,
+    y: Vec<f64>,
+    p: Params,
+    first: Option<Objective>,
+    cur: Option<Objective>,
+    g: Vec<f64>,
+    t: f64,
+    iterations: u32,
+    path: Vec<(Vec<f64>, f64)>,
+    phase: Phase,
+    result: Option<Result<Optimum, OptError>>,
+}
+
+impl Optimizer {
+    /// Checks the inputs and sets up the optimisation; nothing is
+    /// evaluated yet. Errors name the key (or `cap`, or the design).
+    pub fn new(
+        start: &Params,
+        scene: Scene,
+        keys: &[&str],
+        cap_kv: Option<f64>,
+        opts: &solver::Options,
+        oo: &OptimizeOptions,
+    ) -> Result<Optimizer, OptError> {
+        if let Some(c) = cap_kv {
+            if !(c.is_finite() && c > 0.0) {
+                return Err(err("cap", format!("cap = {c}: must be > 0 kV")));
+            }
+        }
+        let specs = check_keys(start, keys)?;
+        start
+            .validate()
+            .map_err(|e| err(&e.key, format!("start design: {e}")))?;
+        let scene = scene_for(scene);
+        let (lo, hi): (Vec<f64>, Vec<f64>) = specs.iter().map(|s| bounds(s, oo.inset)).unzip();
+        let (ylo, yhi): (Vec<f64>, Vec<f64>) =
+            lo.iter().zip(&hi).map(|(a, b)| (a.ln(), b.ln())).unzip();
+        let pb = Problem {
+            start: *start,
+            scene,
+            cap_kv,
+            opts: *opts,
+            specs,
+            lo,
+            hi,
+            ylo,
+            yhi,
+            evals: 0,
+        };
+        let mut y: Vec<f64> = pb
+            .specs
+            .iter()
+            .map(|s| s.value(start).max(f64::MIN_POSITIVE).ln())
+            .collect();
+        pb.project(&mut y);
+        Ok(Optimizer {
+            pb,
+            oo: *oo,
+            y,
+            p: *start,
+            first: None,
+            cur: None,
+            g: Vec::new(),
+            t: 1.0,
+            iterations: 0,
+            path: Vec::new(),
+            phase: Phase::Start,
+            result: None,
+        })
+    }
+
+    fn cur(&self) -> Objective {
+        self.cur.expect("the start was evaluated")
+    }
+
+    /// The loop's head, at a new gradient: the end, or the first trial.
+    fn head(&mut self) -> Phase {
+        let pg = self.pb.projected(&self.y, &self.g);
+        let pgmax = pg.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+        if pgmax <= self.oo.g_tol * self.cur().theta_rad.abs().max(1e-300) {
+            return self.finish(OptStatus::Ok);
+        }
+        if self.iterations >= self.oo.max_iter {
+            return self.finish(OptStatus::MaxIterations);
+        }
+        Phase::Line { tries: 0 }
+    }
+
+    /// The trial point at step t, or None if it does not move.
+    fn trial(&self) -> Option<(Vec<f64>, f64)> {
+        let (y, g, t) = (&self.y, &self.g, self.t);
+        let k = y.len();
+        let mut yn: Vec<f64> = (0..k).map(|i| y[i] + t * g[i]).collect();
+        self.pb.project(&mut yn);
+        let moved = (0..k).fold(0.0f64, |a, i| a.max((yn[i] - y[i]).abs()));
+        if moved <= 1e-12 {
+            return None;
+        }
+        let dec: f64 = (0..k).map(|i| g[i] * (yn[i] - y[i])).sum();
+        Some((yn, dec))
+    }
+
+    fn finish(&mut self, status: OptStatus) -> Phase {
+        let (y, pb) = (&self.y, &self.pb);
+        let k = y.len();
+        let pg = pb.projected(y, &self.g);
+        let at_bound = (0..k)
+            .map(|i| {
+                if y[i] <= pb.ylo[i] {
+                    Some(Bound::Lower)
+                } else if y[i] >= pb.yhi[i] {
+                    Some(Bound::Upper)
+                } else {
+                    None
+                }
+            })
+            .collect();
+        self.result = Some(Ok(Optimum {
+            status,
+            keys: pb.specs.iter().map(|s| s.key).collect(),
+            values: pb.values(&self.p),
+            lower: pb.lo.clone(),
+            upper: pb.hi.clone(),
+            params: self.p,
+            objective: self.cur(),
+            start: self.first.expect("the start was evaluated"),
+            gradient: std::mem::take(&mut self.g),
+            projected_gradient: pg,
+            at_bound,
+            iterations: self.iterations,
+            evaluations: pb.evals,
+            path: std::mem::take(&mut self.path),
+        }));
+        Phase::Done
+    }
+
+    /// The gradient at y, from coordinate 0.
+    fn gradient(&self) -> Phase {
+        Phase::Gradient {
+            i: 0,
+            plus: None,
+            g: Vec::with_capacity(self.y.len()),
+        }
+    }
+
+    /// One objective evaluation (and the bookkeeping it completes); false
+    /// once the optimisation has ended ([`Optimizer::take_result`]).
+    pub fn step(&mut self) -> bool {
+        let phase = std::mem::replace(&mut self.phase, Phase::Done);
+        let h = self.oo.fd_h;
+        self.phase = match phase {
+            Phase::Done => return false,
+            Phase::Start => {
+                let y = self.y.clone();
+                let (f0, p) = self.pb.eval(&y);
+                self.p = p;
+                match f0 {
+                    None => {
+                        self.result = Some(Err(err(
+                            "design",
+                            "the start design has no θ at its limit voltage (no limit and no cap, or no equilibrium at the cap)"
+                                .into(),
+                        )));
+                        Phase::Done
+                    }
+                    Some(f) => {
+                        self.first = Some(f);
+                        self.cur = Some(f);
+                        self.path = vec![(self.pb.values(&self.p), f.theta_rad)];
+                        self.gradient()
+                    }
+                }
+            }
+            Phase::Gradient { i, plus, mut g } => {
+                let mut a = self.y.clone();
+                a[i] += if plus.is_none() { h } else { -h };
+                let f = self.pb.eval(&a).0;
+                match plus {
+                    None => Phase::Gradient {
+                        i,
+                        plus: Some(f),
+                        g,
+                    },
+                    Some(fa) => {
+                        g.push(match (fa, f) {
+                            (Some(fa), Some(fb)) => (fa.theta_rad - fb.theta_rad) / (2.0 * h),
+                            _ => 0.0,
+                        });
+                        if i + 1 < self.y.len() {
+                            Phase::Gradient {
+                                i: i + 1,
+                                plus: None,
+                                g,
+                            }
+                        } else {
+                            self.g = g;
+                            if self.iterations == 0 && self.path.len() == 1 {
+                                // First step: move ln p by at most 0.2.
+                                let gmax = self.g.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+                                self.t = if gmax > 0.0 { 0.2 / gmax } else { 1.0 };
+                            }
+                            self.head()
+                        }
+                    }
+                }
+            }
+            Phase::Line { tries } => match self.trial() {
+                None => self.finish(OptStatus::Stalled),
+                Some((yn, dec)) => {
+                    let (fnew, pn) = self.pb.eval(&yn);
+                    let ok = fnew.filter(|f| f.theta_rad >= self.cur().theta_rad + 1e-4 * dec);
+                    match ok {
+                        Some(f) => {
+                            if tries == 0 {
+                                self.t *= 2.0;
+                            }
+                            self.y = yn;
+                            self.cur = Some(f);
+                            self.p = pn;
+                            self.iterations += 1;
+                            self.path.push((self.pb.values(&self.p), f.theta_rad));
+                            self.gradient()
+                        }
+                        None => {
+                            self.t *= 0.5;
+                            if tries + 1 < 50 {
+                                Phase::Line { tries: tries + 1 }
+                            } else {
+                                self.finish(OptStatus::Stalled)
+                            }
+                        }
+                    }
+                }
+            },
+        };
+        !matches!(self.phase, Phase::Done)
+    }
+
+    /// Where the optimisation is.
+    pub fn progress(&self) -> OptProgress {
+        OptProgress {
+            iterations: self.iterations,
+            evaluations: self.pb.evals,
+            theta_rad: self.cur.map_or(f64::NAN, |c| c.theta_rad),
+        }
+    }
+
+    /// (values, θ rad) after each accepted step so far, the start first.
+    pub fn path(&self) -> &[(Vec<f64>, f64)] {
+        &self.path
+    }
+
+    /// The result once [`Optimizer::step`] has returned false (None
+    /// before, and after it was taken).
+    pub fn take_result(&mut self) -> Option<Result<Optimum, OptError>> {
+        self.result.take()
+    }
+
+    /// Steps to the end and returns the result.
+    pub fn run(mut self) -> Result<Optimum, OptError> {
+        while self.step() {}
+        self.result.expect("a finished optimisation has a result")
+    }
+}
+
 /// Maximises θ at the limit voltage (capped at `cap_kv`) over `keys`,
-/// from `start`, in `scene_for(scene)`.
+/// from `start`, in `scene_for(scene)`: [`Optimizer`] run to the end.
 pub fn optimize(
     start: &Params,
     scene: Scene,
@@ -313,157 +675,5 @@ pub fn optimize(
     opts: &solver::Options,
     oo: &OptimizeOptions,
 ) -> Result<Optimum, OptError> {
-    if let Some(c) = cap_kv {
-        if !(c.is_finite() && c > 0.0) {
-            return Err(err("cap", format!("cap = {c}: must be > 0 kV")));
-        }
-    }
-    let specs = check_keys(start, keys)?;
-    start
-        .validate()
-        .map_err(|e| err(&e.key, format!("start design: {e}")))?;
-    let scene = scene_for(scene);
-    let k = specs.len();
-    let (lo, hi): (Vec<f64>, Vec<f64>) = specs.iter().map(|s| bounds(s, oo.inset)).unzip();
-    let (ylo, yhi): (Vec<f64>, Vec<f64>) =
-        lo.iter().zip(&hi).map(|(a, b)| (a.ln(), b.ln())).unzip();
-    let project = |y: &mut [f64]| {
-        for i in 0..k {
-            y[i] = y[i].clamp(ylo[i], yhi[i]);
-        }
-    };
-    let mut evals = 0u64;
-    let mut eval = |y: &[f64]| -> (Option<Objective>, Params) {
-        let mut p = *start;
-        for (i, (sp, &yi)) in specs.iter().zip(y).enumerate() {
-            // At a bound, the bound itself (exp ∘ ln is not the identity).
-            let x = if yi <= ylo[i] {
-                lo[i]
-            } else if yi >= yhi[i] {
-                hi[i]
-            } else {
-                yi.exp()
-            };
-            sp.put(&mut p, x);
-        }
-        evals += 1;
-        (objective(&p, scene, cap_kv, opts), p)
-    };
-    let mut y: Vec<f64> = specs
-        .iter()
-        .map(|s| s.value(start).max(f64::MIN_POSITIVE).ln())
-        .collect();
-    project(&mut y);
-    let (f0, mut p) = eval(&y);
-    let first = f0.ok_or_else(|| {
-        err(
-            "design",
-            "the start design has no θ at its limit voltage (no limit and no cap, or no equilibrium at the cap)"
-                .into(),
-        )
-    })?;
-    let mut cur = first;
-    let h = oo.fd_h;
-    let grad = |y: &[f64], eval: &mut dyn FnMut(&[f64]) -> (Option<Objective>, Params)| {
-        (0..k)
-            .map(|i| {
-                let mut a = y.to_vec();
-                let mut b = y.to_vec();
-                a[i] += h;
-                b[i] -= h;
-                match (eval(&a).0, eval(&b).0) {
-                    (Some(fa), Some(fb)) => (fa.theta_rad - fb.theta_rad) / (2.0 * h),
-                    _ => 0.0,
-                }
-            })
-            .collect::<Vec<f64>>()
-    };
-    let projected = |y: &[f64], g: &[f64]| -> Vec<f64> {
-        (0..k)
-            .map(|i| {
-                if (y[i] <= ylo[i] && g[i] < 0.0) || (y[i] >= yhi[i] && g[i] > 0.0) {
-                    0.0
-                } else {
-                    g[i]
-                }
-            })
-            .collect()
-    };
-    let mut g = grad(&y, &mut eval);
-    let gmax = g.iter().fold(0.0f64, |a, b| a.max(b.abs()));
-    // First step: move ln p by at most 0.2.
-    let mut t = if gmax > 0.0 { 0.2 / gmax } else { 1.0 };
-    let mut iterations = 0;
-    let mut path = vec![(
-        specs.iter().map(|s| s.value(&p)).collect::<Vec<_>>(),
-        cur.theta_rad,
-    )];
-    let status = loop {
-        let pg = projected(&y, &g);
-        let pgmax = pg.iter().fold(0.0f64, |a, b| a.max(b.abs()));
-        if pgmax <= oo.g_tol * cur.theta_rad.abs().max(1e-300) {
-            break OptStatus::Ok;
-        }
-        if iterations >= oo.max_iter {
-            break OptStatus::MaxIterations;
-        }
-        let mut accepted = None;
-        for tries in 0..50 {
-            let mut yn: Vec<f64> = (0..k).map(|i| y[i] + t * g[i]).collect();
-            project(&mut yn);
-            let moved = (0..k).fold(0.0f64, |a, i| a.max((yn[i] - y[i]).abs()));
-            if moved <= 1e-12 {
-                break;
-            }
-            let dec: f64 = (0..k).map(|i| g[i] * (yn[i] - y[i])).sum();
-            let (fnew, pn) = eval(&yn);
-            if let Some(f) = fnew {
-                if f.theta_rad >= cur.theta_rad + 1e-4 * dec {
-                    accepted = Some((yn, f, pn, tries));
-                    break;
-                }
-            }
-            t *= 0.5;
-        }
-        let Some((yn, f, pn, tries)) = accepted else {
-            break OptStatus::Stalled;
-        };
-        if tries == 0 {
-            t *= 2.0;
-        }
-        y = yn;
-        cur = f;
-        p = pn;
-        iterations += 1;
-        path.push((specs.iter().map(|s| s.value(&p)).collect(), cur.theta_rad));
-        g = grad(&y, &mut eval);
-    };
-    let pg = projected(&y, &g);
-    let at_bound = (0..k)
-        .map(|i| {
-            if y[i] <= ylo[i] {
-                Some(Bound::Lower)
-            } else if y[i] >= yhi[i] {
-                Some(Bound::Upper)
-            } else {
-                None
-            }
-        })
-        .collect();
-    Ok(Optimum {
-        status,
-        keys: specs.iter().map(|s| s.key).collect(),
-        values: specs.iter().map(|s| s.value(&p)).collect(),
-        lower: lo,
-        upper: hi,
-        params: p,
-        objective: cur,
-        start: first,
-        gradient: g,
-        projected_gradient: pg,
-        at_bound,
-        iterations,
-        evaluations: evals,
-        path,
-    })
+    Optimizer::new(start, scene, keys, cap_kv, opts, oo)?.run()
 }
