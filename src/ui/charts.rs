@@ -126,16 +126,57 @@ fn publish(canvas: &HtmlCanvasElement, layout: Option<Layout>) {
     }
 }
 
+/// Whether the element is (partly) in the viewport, from an
+/// IntersectionObserver; false until its first report (the next frame).
+pub(crate) fn on_screen<E>(node: NodeRef<E>) -> ReadSignal<bool>
+where
+    E: leptos::html::ElementType,
+    E::Output: wasm_bindgen::JsCast + Clone + 'static,
+{
+    use wasm_bindgen::closure::Closure;
+    use wasm_bindgen::JsCast;
+    use web_sys::{js_sys, IntersectionObserver, IntersectionObserverEntry};
+    let (visible, set_visible) = signal(false);
+    Effect::new(move |_| {
+        let Some(el) = node.get() else { return };
+        let el: &web_sys::Element = el.unchecked_ref();
+        let cb = Closure::<dyn FnMut(js_sys::Array)>::new(move |entries: js_sys::Array| {
+            if let Some(e) = entries.iter().last() {
+                set_visible.set(
+                    e.unchecked_into::<IntersectionObserverEntry>()
+                        .is_intersecting(),
+                );
+            }
+        });
+        match IntersectionObserver::new(cb.as_ref().unchecked_ref()) {
+            Ok(obs) => {
+                obs.observe(el);
+                // The observer and its callback live as long as the page.
+                cb.forget();
+            }
+            // No observer: always visible.
+            Err(_) => set_visible.set(true),
+        }
+    });
+    visible
+}
+
 /// Keeps the canvas at `node` painted with `draw` over the value of
 /// `data`: repainted when the data changes or the canvas changes size or
-/// pixel density, and only then.
+/// pixel density, and only then. Off screen nothing is tracked or drawn
+/// (dragging V with the shape scrolled away does not draw the shape); the
+/// chart catches up when it scrolls into view.
 pub(crate) fn keep_painted<T: Send + Sync + 'static>(
     node: NodeRef<Canvas>,
     data: Memo<Option<T>>,
     draw: impl Fn(&DrawingArea<Recorder, Shift>, &T, Scale) -> Option<Layout> + 'static,
 ) {
     let surface = canvas_surface(node);
+    let visible = on_screen(node);
     Effect::new(move |_| {
+        if !visible.get() {
+            return;
+        }
         let surface = surface.get();
         let Some(canvas) = node.get() else { return };
         data.with(|v| {

@@ -4,6 +4,7 @@
 
 use leptos::prelude::*;
 
+use super::charts::on_screen;
 use super::state::Derived;
 use crate::model::kinematics::Kinematics;
 use crate::model::params::{BendLength, EPS0};
@@ -151,36 +152,6 @@ fn substitutions(m: &Model, st: &State) -> Vec<String> {
         ]
         .join("\n"),
     ]
-}
-
-/// Whether the element is (partly) in the viewport, from an
-/// IntersectionObserver; false until the first report.
-fn on_screen(node: NodeRef<leptos::html::Section>) -> ReadSignal<bool> {
-    use web_sys::wasm_bindgen::closure::Closure;
-    use web_sys::wasm_bindgen::JsCast;
-    use web_sys::{js_sys, IntersectionObserver, IntersectionObserverEntry};
-    let (visible, set_visible) = signal(false);
-    Effect::new(move |_| {
-        let Some(el) = node.get() else { return };
-        let cb = Closure::<dyn FnMut(js_sys::Array)>::new(move |entries: js_sys::Array| {
-            if let Some(e) = entries.iter().last() {
-                set_visible.set(
-                    e.unchecked_into::<IntersectionObserverEntry>()
-                        .is_intersecting(),
-                );
-            }
-        });
-        match IntersectionObserver::new(cb.as_ref().unchecked_ref()) {
-            Ok(obs) => {
-                obs.observe(&el);
-                // The observer and its callback live as long as the page.
-                cb.forget();
-            }
-            // No observer: always visible.
-            Err(_) => set_visible.set(true),
-        }
-    });
-    visible
 }
 
 /// Eq. 4, 6, 7, 16, 17 with the current numbers. The blocks are built

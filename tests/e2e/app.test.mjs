@@ -213,6 +213,8 @@ test('on a 2× screen the charts are drawn at device resolution', async () => {
   try {
     const page = new Designer(await hi.context.newPage());
     await page.open(open.base());
+    // A chart is drawn (its backing store sized) once it is on screen.
+    for (const id of ['chart-theta-v', 'chart-energy', 'chart-shape']) await page.inView(id);
     const dims = await page.page.evaluate(() =>
       ['chart-theta-v', 'chart-energy', 'chart-shape'].map((id) => {
         const c = document.querySelector(`[data-testid="${id}"]`);

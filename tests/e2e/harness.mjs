@@ -136,8 +136,19 @@ export class Designer {
     await this.settle();
   }
 
+  /** Scrolls the element into view (if it is not) and waits for it to be
+   *  drawn: a chart off screen is drawn only when it scrolls in. */
+  async inView(id) {
+    await this.byId(id).scrollIntoViewIfNeeded();
+    // The IntersectionObserver reports in the next frame's rendering, and
+    // the chart draws in the microtasks after it.
+    await this.settle();
+    await this.settle();
+  }
+
   /** The canvas as a PNG data URL: any change in the drawing changes it. */
   async pixels(id) {
+    await this.inView(id);
     return this.byId(id).evaluate((c) => c.toDataURL());
   }
 

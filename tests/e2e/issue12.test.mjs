@@ -60,6 +60,7 @@ test('defect 2: a state off the θ–V chart is an arrow with its value, never a
 
 /** The chart's published labels, each with its measured width. */
 async function measuredLabels(app, id) {
+  await app.inView(id);
   return app.byId(id).evaluate((c) => {
     const l = JSON.parse(c.getAttribute('data-labels'));
     const ctx = document.createElement('canvas').getContext('2d');

@@ -3,30 +3,41 @@
 // slider (c1 by default) — a fresh browser (cold profile: no wasm code
 // cache) opens the page and the slider is dragged across its whole range
 // and back, with NO warm-up: the first move is measured like the rest,
-// while the wasm is still running baseline code. For each move:
-//   work  = input event dispatched → every effect and all drawing done
-//           (the first macrotask after the event: Leptos runs effects in
-//           microtasks, so they are all done by then);
-//   frame = input event dispatched → the next frame painted
-//           (requestAnimationFrame, then one more macrotask).
+// while the wasm is still running baseline code. Moves alternate between
+// two measurements, so each covers the whole range from the first move:
+//   work  (even moves) = input event dispatched in a task of its own →
+//           every effect and all drawing done (the first macrotask after
+//           the event: Leptos runs effects in microtasks, so they are all
+//           done by then);
+//   frame (odd moves)  = input event dispatched at the start of a frame →
+//           that frame painted (the first macrotask after the frame's
+//           rendering). Chromium delivers a drag's pointer moves, and with
+//           them the slider's input events, aligned to frames, just before
+//           requestAnimationFrame callbacks; this dispatches the event in
+//           one. Frame ≤ 16.7 ms means the input was shown in the frame it
+//           arrived in: no missed 60 Hz frame. (Dispatching right after a
+//           painted frame and waiting for the next, as this script did
+//           before, measures ~16.9 ms for a page that does nothing at all:
+//           the wait for vsync, not the page.)
 // Prints median, p95 and max of both per control, and every long task
 // (> 50 ms, PerformanceObserver 'longtask') seen while dragging.
 // Also from a Chromium trace: the main thread's CPU time (thread time,
 // which other processes on a loaded machine do not inflate as they do
 // wall time) for the same two spans: *work cpu* is the task that
 // dispatches the input and runs every effect, *frame cpu* every main-thread
-// task until the frame is painted (style, layout, paint included).
+// task from the frame's start until it is painted (style, layout, paint
+// included).
 // Targets (issue 11): V work p95 ≤ 4 ms, frame p95 ≤ 16.7 ms; geometry
 // work p95 ≤ 12 ms; no long task on any control. (A log slider is moved
 // over its position, log10 of the value.)
 // Run: node tests/e2e/latency.mjs (after a build). Env: MOVES (per
-// control, default 240), CONTROLS (default "V,h_a0,c1"), WARMUP (default 0),
-// DIST_DIR (another build), QUERY (appended to the page's URL, e.g.
-// "?scene=gripper"). To compare builds on a loaded machine in one run:
-// DISTS=dist-a,dist-b (paths) and ROUNDS=n: every control is measured
-// n times on each build, alternating the order each round, and a row is
-// printed per build and round. Exits 1 when a target is missed (by the
-// first build in DISTS).
+// control, default 240: 120 of each kind), CONTROLS (default "V,h_a0,c1"),
+// WARMUP (default 0), DIST_DIR (another build), QUERY (appended to the
+// page's URL, e.g. "?scene=gripper"), VIEWPORT (default "1280x900"). To
+// compare builds on a loaded machine in one run: DISTS=dist-a,dist-b
+// (paths) and ROUNDS=n: every control is measured n times on each build,
+// alternating the order each round, and a row is printed per build and
+// round. Exits 1 when a target is missed (by the first build in DISTS).
 import { loadavg } from 'node:os';
 import { basename, resolve } from 'node:path';
 import { serve, launch, Designer, DIST } from './harness.mjs';
@@ -37,6 +48,7 @@ const CONTROLS = (process.env.CONTROLS ?? 'V,h_a0,c1').split(',');
 const DISTS = (process.env.DISTS ?? DIST).split(',').map((d) => resolve(d));
 const ROUNDS = Number(process.env.ROUNDS ?? 1);
 const QUERY = process.env.QUERY ?? '';
+const [VW, VH] = (process.env.VIEWPORT ?? '1280x900').split('x').map(Number);
 // COUNT_CALLS=1: also count calls into the canvas 2D API per move (its
 // methods and style setters, wrapped before the page loads; the wrapping
 // itself costs time, so use it in a run of its own).
@@ -82,8 +94,9 @@ const LONGTASKS = () => {
   } catch {}
 };
 
-// Per move: thread time (ms) of the task holding mark lat-s<i> (work) and
-// of every main-thread task from it to mark lat-f<i> (frame).
+// Per move: thread time (ms) of the task holding mark lat-s<i> (a work
+// move), or of every main-thread task from the one holding lat-s<i> to
+// mark lat-f<i> (a frame move).
 function cpuTimes(events, moves) {
   const marks = new Map();
   let main = null;
@@ -105,12 +118,15 @@ function cpuTimes(events, moves) {
     if (s === undefined || f === undefined) continue;
     const k = tasks.findIndex((t) => t.ts <= s && s <= t.ts + t.dur);
     if (k < 0) continue;
-    work.push(tasks[k].tdur / 1000);
+    if (i % 2 === 0) {
+      work.push(tasks[k].tdur / 1000);
+      continue;
+    }
     let sum = 0;
     for (let j = k; j < tasks.length && tasks[j].ts <= f; j++) sum += tasks[j].tdur / 1000;
     frame.push(sum);
   }
-  return work.length ? { cpu: { work: stats(work), frame: stats(frame), n: work.length } } : { cpu: null };
+  return work.length && frame.length ? { cpu: { work: stats(work), frame: stats(frame), n: work.length + frame.length } } : { cpu: null };
 }
 
 const servers = [];
@@ -128,7 +144,7 @@ for (const key of CONTROLS) {
 try {
   for (const { key, round, s } of jobs) {
     const server = s.server;
-    const browser = await launch();
+    const browser = await launch({ width: VW, height: VH });
     try {
       const page = await browser.context.newPage();
       await page.addInitScript(LONGTASKS);
@@ -163,21 +179,39 @@ try {
           const k = ((i % moves) + moves) % moves;
           const u = k < half ? k / (half - 1 || 1) : (moves - 1 - k) / (moves - half - 1 || 1);
           const pos = lo + (hi - lo) * Math.min(1, Math.max(0, u));
-          // Start after a frame has been painted, as a user's input arrives.
+          // Start after a frame has been painted.
           await frame();
           await macrotask();
-          performance.mark(`lat-s${i}`);
           const c0 = window.__canvasCalls ?? 0;
-          const t0 = performance.now();
-          el.value = String(pos);
-          el.dispatchEvent(new Event('input', { bubbles: true }));
-          await macrotask();
-          const t1 = performance.now();
-          await frame();
-          await macrotask();
-          const t2 = performance.now();
-          performance.mark(`lat-f${i}`);
-          if (i >= 0) out.push({ work: t1 - t0, frame: t2 - t0, calls: (window.__canvasCalls ?? 0) - c0 });
+          const move = () => {
+            el.value = String(pos);
+            el.dispatchEvent(new Event('input', { bubbles: true }));
+          };
+          if (k % 2 === 0) {
+            performance.mark(`lat-s${i}`);
+            const t0 = performance.now();
+            move();
+            await macrotask();
+            const t1 = performance.now();
+            performance.mark(`lat-f${i}`);
+            if (i >= 0) out.push({ work: t1 - t0, calls: (window.__canvasCalls ?? 0) - c0 });
+          } else {
+            const t = await new Promise((ok) =>
+              requestAnimationFrame(() => {
+                performance.mark(`lat-s${i}`);
+                const t0 = performance.now();
+                move();
+                const ch = new MessageChannel();
+                ch.port1.onmessage = () => {
+                  const t2 = performance.now();
+                  performance.mark(`lat-f${i}`);
+                  ok(t2 - t0);
+                };
+                ch.port2.postMessage(0);
+              }),
+            );
+            if (i >= 0) out.push({ frame: t });
+          }
         }
         el.value = String(start);
         el.dispatchEvent(new Event('input', { bubbles: true }));
@@ -196,7 +230,7 @@ try {
         console.error(app.errors.join('\n'));
         failed = true;
       }
-      rows.push({ key, build: s.label, first: s === servers[0], round, family: FAMILY[key] ?? 'material', info, ...r, work: stats(r.out.map((s) => s.work)), frame: stats(r.out.map((s) => s.frame)) });
+      rows.push({ key, build: s.label, first: s === servers[0], round, family: FAMILY[key] ?? 'material', info, ...r, work: stats(r.out.filter((s) => s.work !== undefined).map((s) => s.work)), frame: stats(r.out.filter((s) => s.frame !== undefined).map((s) => s.frame)) });
     } finally {
       await browser.close();
     }
@@ -208,7 +242,7 @@ const f = (x) => x.toFixed(2);
 console.log(`moves per control: ${MOVES} (warm-up ${WARMUP}), a fresh browser per control; load average ${load0.toFixed(2)} → ${loadavg()[0].toFixed(2)} (2 cores)`);
 const bi = (r) => servers.findIndex((s) => s.label === r.build);
 rows.sort((a, b) => CONTROLS.indexOf(a.key) - CONTROLS.indexOf(b.key) || bi(a) - bi(b) || a.round - b.round);
-console.log(`builds: ${servers.map((s) => s.label).join(', ')}${QUERY ? `; page ${QUERY}` : ''}`);
+console.log(`builds: ${servers.map((s) => s.label).join(', ')}${QUERY ? `; page ${QUERY}` : ''}; viewport ${VW}×${VH}`);
 console.log('control (family, range)              | work median | work p95 | work max | frame median | frame p95 | frame max | long tasks > 50 ms');
 for (const r of rows) {
   const g = (x) => String(Number(x.toPrecision(3)));
@@ -226,7 +260,7 @@ for (const r of rows) {
     if (r.first) failed = true;
   }
   if (COUNT_CALLS) {
-    const c = stats(r.out.map((m) => m.calls));
+    const c = stats(r.out.filter((m) => m.calls !== undefined).map((m) => m.calls));
     console.log(`  canvas API calls per move: median ${c.median}, p95 ${c.p95}, max ${c.max}`);
   }
   if (r.cpu) console.log(`  main-thread cpu (${r.cpu.n} moves): work median ${f(r.cpu.work.median)}, p95 ${f(r.cpu.work.p95)}, max ${f(r.cpu.work.max)}; frame median ${f(r.cpu.frame.median)}, p95 ${f(r.cpu.frame.p95)}, max ${f(r.cpu.frame.max)} ms`);
