@@ -35,7 +35,9 @@ use leptos::html::{Canvas, Details};
 use leptos::prelude::*;
 
 use super::controls::FieldError;
-use super::state::{now_ms, Accuracy, Derived, EnergyPoints, SweepPoints, VMax, Viewport};
+use super::state::{
+    now_ms, Accuracy, Debounce, Derived, EnergyPoints, SweepPoints, VMax, Viewport,
+};
 use crate::model::accuracy::{self, options, CurveError, Row, TOLS};
 use crate::model::reference::Reference;
 use crate::model::{BranchEnd, Model, Solution};
@@ -800,22 +802,14 @@ pub fn AccuracyPanel() -> impl IntoView {
     // shown once the input pauses, as rewriting the text on every drag
     // step cost ~1 ms per input (measured with tests/e2e/latency.mjs).
     let energy_ms = RwSignal::new(None::<f64>);
-    let energy_pending = StoredValue::new(None::<TimeoutHandle>);
+    let energy_pending = Debounce::new(150);
     Effect::new(move |_| {
         let t = derived.energy.with(|e| e.as_ref().map(|e| e.ms));
-        if let Some(h) = energy_pending.get_value() {
-            h.clear();
-        }
-        let h = set_timeout_with_handle(
-            move || {
-                if energy_ms.get_untracked() != t {
-                    energy_ms.set(t);
-                }
-            },
-            Duration::from_millis(150),
-        )
-        .ok();
-        energy_pending.set_value(h);
+        energy_pending.call(move || {
+            if energy_ms.get_untracked() != t {
+                energy_ms.set(t);
+            }
+        });
     });
     let energy_cost = Signal::derive(move || match energy_ms.get() {
         Some(t) => format!("{} per V change", ms(t)),

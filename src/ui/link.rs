@@ -16,7 +16,7 @@ use leptos::prelude::*;
 use wasm_bindgen::JsValue;
 use wasm_bindgen_futures::JsFuture;
 
-use super::state::LinkSignals;
+use super::state::{Debounce, LinkSignals};
 use crate::share::{self, Decoded, LinkState};
 
 /// Wait after the last change before the URL is rewritten, ms. Long enough
@@ -188,23 +188,13 @@ pub fn sync_url(link: LinkSignals) -> UndoHistory {
     // What the current entry shows (or will, once the debounce writes).
     let entry = StoredValue::new(link.get_untracked());
     let settled = StoredValue::new(true);
-    let debounce = StoredValue::new(None::<TimeoutHandle>);
-    let settle = StoredValue::new(None::<TimeoutHandle>);
-    let rearm = move |slot: StoredValue<Option<TimeoutHandle>>, ms: u64, f: Box<dyn FnOnce()>| {
-        if let Some(h) = slot.get_value() {
-            h.clear();
-        }
-        slot.set_value(set_timeout_with_handle(f, Duration::from_millis(ms)).ok());
-    };
+    let debounce = Debounce::new(URL_DEBOUNCE_MS);
+    let settle = Debounce::new(SETTLE_MS);
     Effect::new(move |first: Option<()>| {
         let state = link.get();
         if first.is_none() {
             // The opening link, rewritten to the state actually shown.
-            rearm(
-                debounce,
-                URL_DEBOUNCE_MS,
-                Box::new(move || write_url(&state, hist.index.get_untracked())),
-            );
+            debounce.call(move || write_url(&state, hist.index.get_untracked()));
             return;
         }
         if entry.with_value(|e| *e == state) {
@@ -219,29 +209,18 @@ pub fn sync_url(link: LinkSignals) -> UndoHistory {
             hist.index.set(i);
             hist.top.set(i);
         } else {
-            rearm(
-                debounce,
-                URL_DEBOUNCE_MS,
-                Box::new(move || write_url(&state, hist.index.get_untracked())),
-            );
+            debounce.call(move || write_url(&state, hist.index.get_untracked()));
         }
-        rearm(
-            settle,
-            SETTLE_MS,
-            Box::new(move || {
-                write_url(&state, hist.index.get_untracked());
-                settled.set_value(true);
-            }),
-        );
+        settle.call(move || {
+            write_url(&state, hist.index.get_untracked());
+            settled.set_value(true);
+        });
     });
     // Back/forward (and Undo/Redo, which call them): the entry's URL is
     // the state to show.
     let pop = window_event_listener(leptos::ev::popstate, move |ev| {
-        for slot in [debounce, settle] {
-            if let Some(h) = slot.get_value() {
-                h.clear();
-            }
-        }
+        debounce.cancel();
+        settle.cancel();
         let decoded = initial();
         entry.set_value(decoded.state);
         settled.set_value(true);

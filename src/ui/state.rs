@@ -165,6 +165,88 @@ pub fn now_ms() -> f64 {
         .unwrap_or(0.0)
 }
 
+/// A trailing-edge debounce that leaves the browser's timers alone while
+/// calls keep coming: [`Debounce::call`] stores the action and moves the
+/// deadline; one timer is armed at a time, and when it fires early (the
+/// deadline moved) it is armed again for the rest. Clearing and setting a
+/// timeout on every input, as a plain debounce does, costs a closure
+/// handed to the browser and two calls into it per slider move.
+#[derive(Clone, Copy)]
+pub struct Debounce {
+    inner: StoredValue<DebounceInner, LocalStorage>,
+}
+
+struct DebounceInner {
+    ms: f64,
+    /// When the stored action is due, ms on [`now_ms`]'s clock.
+    deadline: f64,
+    armed: bool,
+    action: Option<Box<dyn FnOnce()>>,
+}
+
+impl Debounce {
+    /// A debounce that runs an action `ms` after the last call.
+    pub fn new(ms: u64) -> Self {
+        Debounce {
+            inner: StoredValue::new_local(DebounceInner {
+                ms: ms as f64,
+                deadline: 0.0,
+                armed: false,
+                action: None,
+            }),
+        }
+    }
+
+    /// Runs `f` once no call has come for the debounce's time (replacing
+    /// the action of any earlier call still waiting).
+    pub fn call(self, f: impl FnOnce() + 'static) {
+        let now = now_ms();
+        let arm = self.inner.try_update_value(|d| {
+            d.deadline = now + d.ms;
+            d.action = Some(Box::new(f));
+            let arm = !d.armed;
+            d.armed = true;
+            arm.then_some(d.ms)
+        });
+        if let Some(Some(ms)) = arm {
+            self.arm(ms);
+        }
+    }
+
+    /// Drops the waiting action, if any (its timer fires and does nothing).
+    pub fn cancel(self) {
+        self.inner.try_update_value(|d| d.action = None);
+    }
+
+    fn arm(self, ms: f64) {
+        let ms = ms.clamp(0.0, 1e7).ceil() as u64;
+        if set_timeout_with_handle(move || self.fire(), std::time::Duration::from_millis(ms))
+            .is_err()
+        {
+            // No timer: run now rather than never.
+            self.inner.try_update_value(|d| d.deadline = 0.0);
+            self.fire();
+        }
+    }
+
+    fn fire(self) {
+        let now = now_ms();
+        let next = self.inner.try_update_value(|d| {
+            if now < d.deadline && d.action.is_some() {
+                Err(d.deadline - now)
+            } else {
+                d.armed = false;
+                Ok(d.action.take())
+            }
+        });
+        match next {
+            Some(Err(rest)) => self.arm(rest),
+            Some(Ok(Some(f))) => f(),
+            _ => {}
+        }
+    }
+}
+
 /// Everything derived from the design, the scene and the solver options.
 #[derive(Clone, Copy)]
 pub struct Derived {
