@@ -324,8 +324,8 @@ struct Problem {
 
 impl Problem {
     fn project(&self, y: &mut [f64]) {
-        for i in 0..y.len() {
-            y[i] = y[i].clamp(self.ylo[i], self.yhi[i]);
+        for (yi, (lo, hi)) in y.iter_mut().zip(self.ylo.iter().zip(&self.yhi)) {
+            *yi = yi.clamp(*lo, *hi);
         }
     }
 

@@ -9,24 +9,37 @@
 //! current one (so the link follows). Errors are the model's own text,
 //! naming the data line or the parameter.
 //!
-//! The fit runs on the main thread in one piece, after a timer so the
-//! "Fitting…" state is painted first. One LM step costs (2k + 1)·n cold
-//! solves (central-difference Jacobian and the trial point; k keys, n
-//! points); a cold solve is a few µs, so a typical fit (tens of points,
-//! one to three keys, under 20 steps) takes a few ms; the time of every
-//! fit is shown (`data-ms`) and the browser test bounds it. Data are
-//! capped at [`MAX_POINTS`] points so the worst fit stays short.
+//! The fit runs on the main thread in time slices ([`super::slices`]):
+//! [`Fitter`] steps (a block of at most
+//! [`FIT_BLOCK`](crate::model::fit::FIT_BLOCK) solves each) for
+//! about 4 ms per `setTimeout` task, so the page stays responsive while a
+//! long fit runs (the 301-point, three-key fit is ~30 000 solves, ~100 ms
+//! of work). While it runs the button says "Fitting…" and
+//! `data-testid="fit-progress"` shows the iterations and solves so far;
+//! it also publishes `data-state` (`idle`, `running`, `done`),
+//! `data-longest-chunk` and `data-longest-step` (ms, the longest slice and
+//! the longest single step of any fit on this page) and `data-chunk-p95`
+//! (the last fit's 95th-percentile slice) for the browser tests.
+//! A change of the design, the scene or the accuracy while a fit runs
+//! restarts it from the new design (the same data and keys); V alone does
+//! not (the points carry their own V), and Apply keeps the current V.
+//! `data-ms` is the fit's work (its slices added up), the wall time is
+//! shown beside it. Data are capped at [`MAX_POINTS`] points so the worst
+//! fit stays short.
 
 use leptos::html::Canvas;
 use leptos::prelude::*;
 use wasm_bindgen_futures::JsFuture;
 
 use super::charts::keep_painted;
+use super::slices::{drive, Slice};
 use super::state::{now_ms, Accuracy, Design, Effects, Viewport};
-use crate::model::fit::{fit, parse_csv, Fit, FitOptions};
-use crate::model::params::{fmt_num, Group, SPECS};
+use crate::model::fit::{parse_csv, Data, Fit, FitOptions, FitProgress, Fitter};
+use crate::model::params::{fmt_num, Group, Params, SPECS};
+use crate::model::Scene;
 use crate::plot;
 use crate::plot::residuals::Residuals;
+use crate::solver::Options;
 
 /// Most data points a fit on the page takes (a `dea sweep` export of the
 /// default 301 voltages fits; larger sets go to `dea fit`).
@@ -43,8 +56,28 @@ struct Done {
     v_kv: Vec<f64>,
     sigma_deg: Vec<Option<f64>>,
     ignored: Vec<String>,
-    /// Wall time of the fit, ms.
+    /// The fit's work (its slices added up), ms.
     ms: f64,
+    /// Wall time from the click (or the restart) to the result, ms.
+    wall_ms: f64,
+    /// Whether it was restarted by a change of the design.
+    restarted: bool,
+}
+
+/// What a fit depends on besides the data and keys: the design without V
+/// (each point has its own), the scene and the accuracy.
+fn fit_key(p: &Params, scene: Scene, acc: Options) -> (Params, Scene, Options) {
+    let mut p = *p;
+    p.v_kv = 0.0;
+    (p, scene, acc)
+}
+
+/// The running fit, for restarts.
+#[derive(Clone)]
+struct Job {
+    data: Data,
+    keys: Vec<&'static str>,
+    key: (Params, Scene, Options),
 }
 
 /// The fit panel.
@@ -71,65 +104,95 @@ pub fn FitPanel() -> impl IntoView {
                 .collect::<Vec<_>>()
         })
     });
-    let run = move || {
-        error.set(None);
-        applied.set(false);
-        let data = match text.with_untracked(|t| parse_csv(t)) {
-            Ok(d) => d,
-            Err(e) => {
-                error.set(Some((e.key.clone(), e.message)));
-                result.set(None);
-                return;
-            }
-        };
-        if data.points.len() > MAX_POINTS {
-            error.set(Some((
-                "data".into(),
-                format!(
-                    "{} points: the page fits at most {MAX_POINTS} (use `dea fit` for more)",
-                    data.points.len()
-                ),
-            )));
-            result.set(None);
-            return;
-        }
-        // Keys in the order offered, whatever the order they were ticked.
-        let keys: Vec<&str> = offered.with_untracked(|o| {
-            chosen.with_untracked(|c| o.iter().map(|x| x.0).filter(|k| c.contains(k)).collect())
-        });
-        let start = design.get_untracked();
-        let t0 = now_ms();
-        let r = fit(
-            &start,
+    // The running fit: its generation (a newer start makes older slices
+    // stop), its inputs, its progress; the longest slice and step seen.
+    let generation = StoredValue::new(0u64);
+    let job = StoredValue::new(None::<Job>);
+    let progress = RwSignal::new(None::<FitProgress>);
+    let state = RwSignal::new("idle");
+    let longest_chunk = RwSignal::new(0.0f64);
+    let longest_step = RwSignal::new(0.0f64);
+    let restarts = RwSignal::new(0u32);
+    let chunk_p95 = RwSignal::new(0.0f64);
+    let steps = RwSignal::new((0u64, 0u32));
+    let Viewport(viewport) = expect_context::<Viewport>();
+    let show_error = move |key: String, message: String| {
+        error.set(Some((key, message)));
+        result.set(None);
+    };
+    // Starts (or restarts) the fit of `j` from the current design.
+    let start = move |j: Job, restarted: bool| {
+        generation.update_value(|g| *g += 1);
+        let me = generation.get_value();
+        let p = design.get_untracked();
+        let f = Fitter::new(
+            &p,
             scene.get_untracked(),
-            &keys,
-            &data.points,
+            &j.keys,
+            &j.data.points,
             &acc.get_untracked(),
             &FitOptions::default(),
         );
-        let ms = now_ms() - t0;
-        match r {
-            Ok(f) => result.set(Some(Done {
-                v_kv: data.points.iter().map(|p| p.v_kv).collect(),
-                sigma_deg: data.points.iter().map(|p| p.sigma_deg).collect(),
-                ignored: data.ignored_columns,
-                fit: f,
-                ms,
-            })),
+        let f = match f {
+            Ok(f) => f,
             Err(e) => {
-                error.set(Some((e.key.clone(), e.message)));
-                result.set(None);
-            }
-        }
-    };
-    let Viewport(viewport) = expect_context::<Viewport>();
-    let on_fit = move |_| {
-        busy.set(true);
-        // After a timer: the button shows "Fitting…" before the fit runs.
-        set_timeout(
-            move || {
-                run();
+                show_error(e.key.clone(), e.message);
+                job.set_value(None);
                 busy.set(false);
+                state.set("done");
+                return;
+            }
+        };
+        let mut j = j;
+        j.key = fit_key(&p, scene.get_untracked(), acc.get_untracked());
+        job.set_value(Some(j.clone()));
+        result.set(None);
+        restarts.set(if restarted {
+            restarts.get_untracked() + 1
+        } else {
+            0
+        });
+        busy.set(true);
+        state.set("running");
+        progress.set(None);
+        let t0 = now_ms();
+        let note = move |s: Slice| {
+            if s.chunk_ms > longest_chunk.get_untracked() {
+                longest_chunk.set(s.chunk_ms);
+            }
+            if s.longest_step_ms > longest_step.get_untracked() {
+                longest_step.set(s.longest_step_ms);
+            }
+            chunk_p95.set(s.chunk_p95_ms);
+            steps.set((s.steps, s.slow_steps));
+        };
+        drive(
+            f,
+            Fitter::step,
+            move || generation.get_value() == me,
+            move |f: &Fitter, s| {
+                note(s);
+                progress.set(Some(f.progress()));
+            },
+            move |mut f, total| {
+                let wall_ms = now_ms() - t0;
+                job.set_value(None);
+                progress.set(None);
+                match f.take_result() {
+                    Some(Ok(fit)) => result.set(Some(Done {
+                        v_kv: j.data.points.iter().map(|p| p.v_kv).collect(),
+                        sigma_deg: j.data.points.iter().map(|p| p.sigma_deg).collect(),
+                        ignored: j.data.ignored_columns,
+                        fit,
+                        ms: total.work_ms,
+                        wall_ms,
+                        restarted,
+                    })),
+                    Some(Err(e)) => show_error(e.key.clone(), e.message),
+                    None => {}
+                }
+                busy.set(false);
+                state.set("done");
                 // The residual chart was hidden until now: let it measure
                 // its canvas once it is laid out.
                 set_timeout(
@@ -137,9 +200,46 @@ pub fn FitPanel() -> impl IntoView {
                     std::time::Duration::from_millis(0),
                 );
             },
-            std::time::Duration::from_millis(0),
         );
     };
+    let on_fit = move |_| {
+        error.set(None);
+        applied.set(false);
+        let data = match text.with_untracked(|t| parse_csv(t)) {
+            Ok(d) => d,
+            Err(e) => return show_error(e.key.clone(), e.message),
+        };
+        if data.points.len() > MAX_POINTS {
+            return show_error(
+                "data".into(),
+                format!(
+                    "{} points: the page fits at most {MAX_POINTS} (use `dea fit` for more)",
+                    data.points.len()
+                ),
+            );
+        }
+        // Keys in the order offered, whatever the order they were ticked.
+        let keys: Vec<&'static str> = offered.with_untracked(|o| {
+            chosen.with_untracked(|c| o.iter().map(|x| x.0).filter(|k| c.contains(k)).collect())
+        });
+        let key = fit_key(
+            &design.get_untracked(),
+            scene.get_untracked(),
+            acc.get_untracked(),
+        );
+        start(Job { data, keys, key }, false);
+    };
+    // A new design (not V alone), scene or accuracy while a fit runs:
+    // restart it from there.
+    Effect::new(move |_| {
+        let key = fit_key(&design.get(), scene.get(), acc.get());
+        if let Some(j) = job.get_value() {
+            if j.key != key {
+                error.set(None);
+                start(j, true);
+            }
+        }
+    });
     let on_file = move |ev: leptos::ev::Event| {
         let input = event_target::<web_sys::HtmlInputElement>(&ev);
         let Some(file) = input.files().and_then(|f| f.get(0)) else {
@@ -170,7 +270,10 @@ pub fn FitPanel() -> impl IntoView {
         });
     };
     let apply = move |_| {
-        if let Some(p) = result.with_untracked(|r| r.as_ref().map(|r| r.fit.params)) {
+        if let Some(mut p) = result.with_untracked(|r| r.as_ref().map(|r| r.fit.params)) {
+            // The fitted design at the current V (a drag during the fit
+            // does not restart it: the points carry their own V).
+            p.v_kv = design.get_untracked().v_kv;
             design.set(p);
             applied.set(true);
         }
@@ -276,7 +379,11 @@ pub fn FitPanel() -> impl IntoView {
                         {f.solves.to_string()}
                         " solves in "
                         <span data-testid="fit-ms" data-value=format!("{}", r.ms)>{format!("{:.1}", r.ms)}</span>
-                        " ms. "
+                        " ms of work ("
+                        {format!("{:.0}", r.wall_ms)}
+                        " ms on the clock, in slices"
+                        {r.restarted.then_some("; restarted when the design changed")}
+                        "). "
                         {ignored}
                     </p>
                 }
@@ -343,6 +450,31 @@ pub fn FitPanel() -> impl IntoView {
                 >
                     "Apply"
                 </button>
+                <span
+                    class="note"
+                    data-testid="fit-progress"
+                    role="status"
+                    data-state=move || state.get()
+                    data-longest-chunk=move || format!("{:.1}", longest_chunk.get())
+                    data-longest-step=move || format!("{:.2}", longest_step.get())
+                    data-chunk-p95=move || format!("{:.1}", chunk_p95.get())
+                    data-steps=move || steps.get().0.to_string()
+                    data-slow-steps=move || steps.get().1.to_string()
+                    data-restarts=move || restarts.get().to_string()
+                >
+                    {move || {
+                        progress
+                            .get()
+                            .map(|p| {
+                                format!(
+                                    "iteration {}, {} solves{}",
+                                    p.iterations,
+                                    p.solves,
+                                    if restarts.get() > 0 { " (restarted: the design changed)" } else { "" }
+                                )
+                            })
+                    }}
+                </span>
                 <span class="note" data-testid="fit-applied" role="status">
                     {move || applied.get().then_some("Applied: the fitted design is now the current design.")}
                 </span>

@@ -22,9 +22,18 @@
 //! `data-state` (`running`, `done`, `paused`), `data-longest-chunk` (ms)
 //! and `data-cells-per-s`.
 //!
-//! **Optimise θ at the limit** runs [`optimize`] over the map's two
-//! parameters in one go after a click (a deliberate action, shown as
-//! "optimising…" first; its time is shown).
+//! The longest single engine step (a cell, a continuation step, a seed
+//! line's candidate) is `data-longest-step` (ms), the slices' 95th
+//! percentile `data-chunk-p95` (ms: one slice preempted by another
+//! process on a loaded machine sets the longest, not the percentile).
+//!
+//! **Optimise θ at the limit** runs an [`Optimizer`] over the map's two
+//! parameters in slices of its own ([`super::slices::drive`], one
+//! objective evaluation per step), showing the iterations so far; a change
+//! of the design (not V: the objective is at the limit voltage), the
+//! scene, the accuracy or the axes restarts it from the new design.
+//! `data-testid="map-optimum"` carries `data-state`, `data-longest-chunk`
+//! and `data-longest-step` as the map does.
 
 use std::cell::{Cell, RefCell};
 use std::rc::Rc;
@@ -34,18 +43,17 @@ use leptos::html::{Canvas, Details};
 use leptos::prelude::*;
 
 use super::charts::keep_painted;
+use super::slices::{drive, ChunkStats, CHUNK_MS};
 use super::state::{now_ms, Accuracy, Derived, Design, Effects, Viewport};
 use crate::model::boundary::{BoundaryTracer, Curve, MapBoundaries};
 use crate::model::map::{cell, Axis, MapOut};
-use crate::model::optimize::{check_keys, optimize, OptimizeOptions};
+use crate::model::optimize::{check_keys, OptProgress, OptimizeOptions, Optimizer};
 use crate::model::params::{spec, Group, ParamSpec, Params, SPECS};
 use crate::model::Scene;
 use crate::plot::format::sig;
 use crate::plot::map::{MapChart, MapHits};
 use crate::solver::Options;
 
-/// Work per slice before yielding, ms.
-const CHUNK_MS: f64 = 4.0;
 /// The chart is redrawn at most this often while computing, ms.
 const PUBLISH_MS: f64 = 200.0;
 /// Grid sizes offered (per axis).
@@ -275,8 +283,33 @@ struct OptView {
     by: &'static str,
     iterations: u32,
     status: &'static str,
+    /// The optimiser's work (its slices added up) and wall time, ms.
     ms: f64,
+    wall_ms: f64,
     path: Vec<(f64, f64)>,
+}
+
+/// What an optimisation depends on: the design without V (the objective
+/// is taken at the limit voltage), the scene, the accuracy, the keys.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct OptKey {
+    base: Params,
+    scene: Scene,
+    opts: Options,
+    keys: [&'static str; 2],
+}
+
+impl OptKey {
+    fn of(p: &Params, scene: Scene, opts: Options, keys: [&'static str; 2]) -> OptKey {
+        let mut base = *p;
+        base.v_kv = 0.0;
+        OptKey {
+            base,
+            scene,
+            opts,
+            keys,
+        }
+    }
 }
 
 #[derive(Clone)]
@@ -285,11 +318,15 @@ struct Runner {
     scheduled: Rc<Cell<bool>>,
     last_publish: Rc<Cell<f64>>,
     longest: Rc<Cell<f64>>,
+    longest_step: Rc<Cell<f64>>,
+    chunks: Rc<RefCell<ChunkStats>>,
     details: NodeRef<Details>,
     chart: RwSignal<Option<MapChart>>,
     progress: RwSignal<f64>,
     state: RwSignal<&'static str>,
     longest_ms: RwSignal<f64>,
+    longest_step_ms: RwSignal<f64>,
+    chunk_p95: RwSignal<f64>,
     /// Longest redraw (publish), ms.
     longest_publish: RwSignal<f64>,
     rate: RwSignal<f64>,
@@ -316,6 +353,10 @@ impl Runner {
         let c = self.path.with_untracked(|p| e.chart(p));
         if self.chart.with_untracked(|o| *o != c) {
             self.chart.set(c);
+        }
+        let p95 = (self.chunks.borrow().p95_ms() * 10.0).round() / 10.0;
+        if self.chunk_p95.get_untracked() != p95 {
+            self.chunk_p95.set(p95);
         }
         let total = e.total().max(1);
         let pct = if e.busy() {
@@ -349,13 +390,23 @@ impl Runner {
         }
         let t0 = now_ms();
         let mut more = true;
+        let mut step = 0.0f64;
         {
             let mut e = self.engine.borrow_mut();
-            while more && now_ms() - t0 < CHUNK_MS {
+            let mut s0 = t0;
+            while more && s0 - t0 < CHUNK_MS {
                 more = e.step();
+                let s1 = now_ms();
+                step = step.max(s1 - s0);
+                s0 = s1;
             }
         }
+        if step > self.longest_step.get() {
+            self.longest_step.set(step);
+            self.longest_step_ms.set((step * 100.0).round() / 100.0);
+        }
         let dt = now_ms() - t0;
+        self.chunks.borrow_mut().add(dt);
         if dt > self.longest.get() {
             self.longest.set(dt);
             self.longest_ms.set((dt * 10.0).round() / 10.0);
@@ -398,6 +449,8 @@ pub fn MapPanel() -> impl IntoView {
     let progress = RwSignal::new(0.0f64);
     let state = RwSignal::new("paused");
     let longest_ms = RwSignal::new(0.0f64);
+    let longest_step_ms = RwSignal::new(0.0f64);
+    let chunk_p95 = RwSignal::new(0.0f64);
     let longest_publish = RwSignal::new(0.0f64);
     let rate = RwSignal::new(0.0f64);
     let path = RwSignal::new(Vec::<(f64, f64)>::new());
@@ -407,11 +460,15 @@ pub fn MapPanel() -> impl IntoView {
         scheduled: Rc::new(Cell::new(false)),
         last_publish: Rc::new(Cell::new(0.0)),
         longest: Rc::new(Cell::new(0.0)),
+        longest_step: Rc::new(Cell::new(0.0)),
+        chunks: Rc::new(RefCell::new(ChunkStats::default())),
         details,
         chart,
         progress,
         state,
         longest_ms,
+        longest_step_ms,
+        chunk_p95,
         longest_publish,
         rate,
         path,
@@ -553,41 +610,126 @@ pub fn MapPanel() -> impl IntoView {
         check_keys(&design.get(), &[a, b]).is_ok()
     };
     let busy = RwSignal::new(false);
-    let on_optimise = move |_| {
-        busy.set(true);
+    // The running optimisation: its generation (a newer start makes older
+    // slices stop), what it depends on, its progress; the longest slice
+    // and step seen.
+    let generation = StoredValue::new(0u64);
+    let opt_key = StoredValue::new(None::<OptKey>);
+    let opt_progress = RwSignal::new(None::<OptProgress>);
+    let opt_state = RwSignal::new("idle");
+    let opt_chunk = RwSignal::new(0.0f64);
+    let opt_step = RwSignal::new(0.0f64);
+    let opt_restarts = RwSignal::new(0u32);
+    let opt_p95 = RwSignal::new(0.0f64);
+    let opt_steps = RwSignal::new((0u64, 0u32));
+    let current_key = move || {
+        OptKey::of(
+            &design.get_untracked(),
+            effects.get_untracked(),
+            opts.get_untracked(),
+            [x.get_untracked().key, y.get_untracked().key],
+        )
+    };
+    let start_opt = move |restarted: bool| {
+        generation.update_value(|g| *g += 1);
+        let me = generation.get_value();
+        let key = current_key();
+        let [a, b] = key.keys;
         optimum.set(None);
-        set_timeout(
-            move || {
-                let (a, b) = (x.get_untracked().key, y.get_untracked().key);
-                let p = design.get_untracked();
-                let t0 = now_ms();
-                let r = optimize(
-                    &p,
-                    effects.get_untracked(),
-                    &[a, b],
-                    None,
-                    &opts.get_untracked(),
-                    &OptimizeOptions::default(),
-                );
-                let ms = now_ms() - t0;
-                let v = r.map(|o| OptView {
-                    keys: [a, b],
-                    values: [o.values[0], o.values[1]],
-                    theta_deg: o.objective.theta_rad.to_degrees(),
-                    limit_kv: o.objective.limit_kv,
-                    by: o.objective.by.key(),
-                    iterations: o.iterations,
-                    status: o.status.key(),
-                    ms,
-                    path: o.path.iter().map(|(v, _)| (v[0], v[1])).collect(),
-                });
-                path.set(v.as_ref().map(|v| v.path.clone()).unwrap_or_default());
-                optimum.set(Some(v.map_err(|e| e.to_string())));
+        path.set(Vec::new());
+        opt_restarts.set(if restarted {
+            opt_restarts.get_untracked() + 1
+        } else {
+            0
+        });
+        let o = Optimizer::new(
+            &design.get_untracked(),
+            key.scene,
+            &[a, b],
+            None,
+            &key.opts,
+            &OptimizeOptions::default(),
+        );
+        let o = match o {
+            Ok(o) => o,
+            Err(e) => {
+                opt_key.set_value(None);
+                optimum.set(Some(Err(e.to_string())));
                 busy.set(false);
+                opt_state.set("done");
+                return;
+            }
+        };
+        opt_key.set_value(Some(key));
+        busy.set(true);
+        opt_state.set("running");
+        opt_progress.set(None);
+        let t0 = now_ms();
+        drive(
+            o,
+            Optimizer::step,
+            move || generation.get_value() == me,
+            move |o: &Optimizer, s| {
+                if s.chunk_ms > opt_chunk.get_untracked() {
+                    opt_chunk.set(s.chunk_ms);
+                }
+                if s.longest_step_ms > opt_step.get_untracked() {
+                    opt_step.set(s.longest_step_ms);
+                }
+                opt_p95.set(s.chunk_p95_ms);
+                opt_steps.set((s.steps, s.slow_steps));
+                opt_progress.set(Some(o.progress()));
             },
-            Duration::from_millis(20),
+            move |mut o, total| {
+                let wall_ms = now_ms() - t0;
+                opt_key.set_value(None);
+                opt_progress.set(None);
+                if let Some(r) = o.take_result() {
+                    let v = r.map(|o| OptView {
+                        keys: [a, b],
+                        values: [o.values[0], o.values[1]],
+                        theta_deg: o.objective.theta_rad.to_degrees(),
+                        limit_kv: o.objective.limit_kv,
+                        by: o.objective.by.key(),
+                        iterations: o.iterations,
+                        status: o.status.key(),
+                        ms: total.work_ms,
+                        wall_ms,
+                        path: o.path.iter().map(|(v, _)| (v[0], v[1])).collect(),
+                    });
+                    path.set(v.as_ref().map(|v| v.path.clone()).unwrap_or_default());
+                    optimum.set(Some(v.map_err(|e| e.to_string())));
+                }
+                busy.set(false);
+                opt_state.set("done");
+            },
         );
     };
+    let on_optimise = move |_| start_opt(false);
+    // A new design (not V alone), scene, accuracy or axis while the
+    // optimiser runs: restart it from there (or stop, if the axes cannot
+    // be optimised).
+    Effect::new(move |_| {
+        let key = OptKey::of(
+            &design.get(),
+            effects.get(),
+            opts.get(),
+            [x.get().key, y.get().key],
+        );
+        if let Some(k) = opt_key.get_value() {
+            if k != key {
+                if check_keys(&design.get_untracked(), &key.keys).is_ok() {
+                    start_opt(true);
+                } else {
+                    generation.update_value(|g| *g += 1);
+                    opt_key.set_value(None);
+                    opt_progress.set(None);
+                    busy.set(false);
+                    opt_state.set("done");
+                }
+            }
+        }
+    });
     let apply = move |_| {
         if let Some(Ok(v)) = optimum.get_untracked() {
             let mut p = design.get_untracked();
@@ -597,12 +739,22 @@ pub fn MapPanel() -> impl IntoView {
             design.set(p);
         }
     };
-    let optimum_text = move || match optimum.get() {
-        None if busy.get() => "optimising…".to_string(),
+    let optimum_text = move || {
+        match optimum.get() {
+        None if busy.get() => match opt_progress.get() {
+            Some(p) => format!(
+                "optimising… iteration {}, {} evaluations, θ = {}°{}",
+                p.iterations,
+                p.evaluations,
+                sig(p.theta_rad.to_degrees(), 5),
+                if opt_restarts.get() > 0 { " (restarted: the design changed)" } else { "" }
+            ),
+            None => "optimising…".to_string(),
+        },
         None => String::new(),
         Some(Err(e)) => e,
         Some(Ok(v)) => format!(
-            "{} = {}, {} = {}: θ = {}° at {} kV (limited by {}); {} iterations ({}), {} ms",
+            "{} = {}, {} = {}: θ = {}° at {} kV (limited by {}); {} iterations ({}), {} ms of work ({} ms on the clock, in slices)",
             v.keys[0],
             sig(v.values[0], 5),
             v.keys[1],
@@ -612,8 +764,10 @@ pub fn MapPanel() -> impl IntoView {
             v.by,
             v.iterations,
             v.status,
-            sig(v.ms, 3)
+            sig(v.ms, 3),
+            sig(v.wall_ms, 3)
         ),
+    }
     };
     let optimum_value = move || match optimum.get() {
         Some(Ok(v)) => Some(format!("{}", v.theta_deg)),
@@ -627,6 +781,8 @@ pub fn MapPanel() -> impl IntoView {
             data-testid="map-details"
             data-state=move || state.get()
             data-longest-chunk=move || format!("{:.1}", longest_ms.get())
+            data-longest-step=move || format!("{:.2}", longest_step_ms.get())
+            data-chunk-p95=move || format!("{:.1}", chunk_p95.get())
             data-cells-per-s=move || rate.get().to_string()
             data-longest-publish=move || format!("{:.1}", longest_publish.get())
             on:toggle=on_toggle
@@ -710,7 +866,18 @@ pub fn MapPanel() -> impl IntoView {
                 >
                     "Optimise θ at the limit"
                 </button>
-                <span class="note" data-testid="map-optimum" data-value=optimum_value>
+                <span
+                    class="note"
+                    data-testid="map-optimum"
+                    data-value=optimum_value
+                    data-state=move || opt_state.get()
+                    data-longest-chunk=move || format!("{:.1}", opt_chunk.get())
+                    data-longest-step=move || format!("{:.2}", opt_step.get())
+                    data-chunk-p95=move || format!("{:.1}", opt_p95.get())
+                    data-steps=move || opt_steps.get().0.to_string()
+                    data-slow-steps=move || opt_steps.get().1.to_string()
+                    data-restarts=move || opt_restarts.get().to_string()
+                >
                     {optimum_text}
                 </span>
                 <Show when=move || matches!(optimum.get(), Some(Ok(_)))>

@@ -18,6 +18,7 @@ pub mod map;
 pub mod presets;
 pub mod readouts;
 pub mod scenes;
+pub mod slices;
 pub mod state;
 pub mod teach;
 pub mod theta_p;

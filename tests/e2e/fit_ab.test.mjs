@@ -16,6 +16,8 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { pageSuite } from './harness.mjs';
+import { loadavg } from 'node:os';
+import { LONGTASKS, dragV, stats, fmt, CHUNK_BOUND_MS, quiet } from './drag.mjs';
 
 const ROOT = fileURLToPath(new URL('../..', import.meta.url));
 const DEA = process.env.DEA_BIN ?? join(ROOT, 'target', 'release', 'dea');
@@ -32,6 +34,32 @@ async function value(app, id) {
 }
 
 const rel = (a, b) => Math.abs(a - b) / Math.abs(b);
+
+/** The slice figures a sliced job publishes on element `id`. */
+async function slices(app, id) {
+  const el = app.byId(id);
+  const n = async (a) => Number(await el.getAttribute(a));
+  const s = {
+    longest: await n('data-longest-chunk'),
+    p95: await n('data-chunk-p95'),
+    step: await n('data-longest-step'),
+    steps: await n('data-steps'),
+    slow: await n('data-slow-steps'),
+    load: loadavg()[0],
+  };
+  s.text = `slices p95 ${s.p95} ms, longest ${s.longest} ms; longest step ${s.step} ms, ${s.slow} of ${s.steps} steps over 1 ms; load average ${s.load.toFixed(1)}`;
+  return s;
+}
+
+/** Slices stay short: the 95th percentile always, the longest on a quiet
+ *  machine (drag.mjs). */
+function checkSlices(s) {
+  assert.ok(s.steps > 0 && s.p95 > 0, s.text);
+  assert.ok(s.p95 <= CHUNK_BOUND_MS, `95th-percentile slice ${s.p95} ms ≤ ${CHUNK_BOUND_MS} ms`);
+  if (quiet(s.load)) {
+    assert.ok(s.longest <= CHUNK_BOUND_MS, `longest slice ${s.longest} ms ≤ ${CHUNK_BOUND_MS} ms (${s.text})`);
+  }
+}
 
 /** Waits until the address bar's query is `q` (the link is written after
  *  a 250 ms debounce) and returns it. */
@@ -114,10 +142,76 @@ test('a larger fit (a 301-point sweep export, three keys) is timed', async () =>
   await runFit(app, csv, ['c1', 'c2', 'Y']);
   assert.equal(await app.byId('fit-error').isHidden(), true, await app.text('fit-error'));
   const ms = await value(app, 'fit-ms');
-  console.log(`fit of 301 points, 3 keys: ${ms.toFixed(1)} ms, ${await app.text('fit-results')}`);
+  const sl = await slices(app, 'fit-progress');
+  console.log(`fit of 301 points, 3 keys: ${ms.toFixed(1)} ms of work; ${sl.text}; ${await app.text('fit-results')}`);
+  // In slices (src/ui/slices.rs): no task holds the fit, whatever its size.
+  assert.equal(await app.byId('fit-progress').getAttribute('data-state'), 'done');
+  checkSlices(sl);
   // Not the freeze budget: the README reports this size; bounded so a
   // regression (a fit in seconds) fails.
   assert.ok(ms < 2000, `fit took ${ms} ms`);
+});
+
+test('a long fit runs in slices: V drags without a long task, a design change restarts it', async () => {
+  // 400 points (the page's cap), three keys: ~50 000 solves.
+  const csv = dea(['sweep', 'c1=0.016&Y=0.3&eps_r=3', '--from', '0.1', '--to', '15', '--steps', '400']);
+  const file = join(mkdtempSync(join(tmpdir(), 'fit-ab-')), 'l.csv');
+  writeFileSync(file, csv);
+  const app = await open('?ver=1', undefined, { init: LONGTASKS });
+  await dragV(app.page, 10); // warm-up
+  await app.byId('fit-data').fill(csv);
+  const boxes = await app.page.locator('[data-testid^="fit-key-"]').all();
+  for (const b of boxes) {
+    const key = (await b.getAttribute('data-testid')).slice('fit-key-'.length);
+    await b.setChecked(['c1', 'c2', 'Y'].includes(key));
+  }
+  const MOVES = Number(process.env.MOVES ?? 40);
+  await app.byId('fit-run').click();
+  const r = await dragV(app.page, MOVES, 'fit-progress');
+  const during = r.out.filter((s) => s.during);
+  await app.page.waitForFunction(() => document.querySelector('[data-testid="fit-progress"]')?.dataset.state === 'done', null, { timeout: 20000 });
+  await app.settle();
+  const prog = app.byId('fit-progress');
+  const sl = await slices(app, 'fit-progress');
+  const w = stats(r.out.map((s) => s.work));
+  const wd = during.length ? stats(during.map((s) => s.work)) : null;
+  console.log(`V drag while a 400-point fit runs: ${during.length} of ${MOVES} inputs during the fit; work ${fmt(w)}${wd ? `; during the fit ${fmt(wd)}` : ''}; ${sl.text}; long tasks ${r.long.join(', ') || 'none'}`);
+  assert.ok(during.length >= 3, `the fit was running during the drag (${during.length} inputs)`);
+  // The bound of drag.mjs: a 4 ms slice, one step (32 solves), one preemption.
+  checkSlices(sl);
+  // What a long task would be: the fit, or a slice of it, holding the
+  // page. None on a quiet machine; loaded, at most two (other processes).
+  if (quiet(sl.load)) {
+    assert.deepEqual(r.long, [], 'no long task (> 50 ms) while the fit runs and V is dragged');
+  } else {
+    assert.ok(r.long.length <= 2, `long tasks ${r.long.join(', ')} (loaded machine)`);
+  }
+  // V alone does not restart the fit (the points carry their own V), and
+  // the result is the CLI's on the same data.
+  assert.equal(await prog.getAttribute('data-restarts'), '0');
+  const cli = JSON.parse(dea(['fit', 'ver=1', '--data', file, '--fit', 'c1,c2,Y']));
+  for (const k of ['c1', 'c2', 'Y']) {
+    const v = await value(app, `fit-value-${k}`);
+    // The same Fitter on the same data: wasm's libm against the native one, 1e-9.
+    assert.ok(rel(v, cli.fitted[k]) < 1e-9, `${k}: page ${v} vs dea fit ${cli.fitted[k]}`);
+  }
+  // A design change while it runs restarts it from the new design.
+  await app.byId('fit-run').click();
+  await app.page.waitForFunction(() => document.querySelector('[data-testid="fit-progress"]')?.dataset.state === 'running');
+  await app.byId('param-h_a0').fill('0.45');
+  await app.page.waitForFunction(() => document.querySelector('[data-testid="fit-progress"]')?.dataset.state === 'done', null, { timeout: 20000 });
+  await app.settle();
+  if ((await prog.getAttribute('data-restarts')) === '0') {
+    // The fit ended before the change landed (a fast machine): nothing to check.
+    console.log('the fit finished before the design change: restart not exercised');
+    return;
+  }
+  assert.equal(await app.byId('fit-error').isHidden(), true, await app.text('fit-error'));
+  const cli2 = JSON.parse(dea(['fit', 'ver=1&h_a0=0.45', '--data', file, '--fit', 'c1,c2,Y']));
+  for (const k of ['c1', 'c2', 'Y']) {
+    const v = await value(app, `fit-value-${k}`);
+    assert.ok(rel(v, cli2.fitted[k]) < 1e-9, `restarted ${k}: page ${v} vs dea fit from h_a0 = 0.45 ${cli2.fitted[k]}`);
+  }
 });
 
 test('bad data and bad keys are named', async () => {

@@ -7,18 +7,10 @@ import { test, before, after, beforeEach, afterEach } from 'node:test';
 import assert from 'node:assert/strict';
 import { loadavg } from 'node:os';
 import { pageSuite } from './harness.mjs';
+import { LONGTASKS, dragV as drag, stats, fmt, CHUNK_BOUND_MS, quiet } from './drag.mjs';
 
 const open = pageSuite({ before, after, afterEach, assert });
 let app;
-
-const LONGTASKS = () => {
-  window.__longTasks = [];
-  try {
-    new PerformanceObserver((l) => {
-      for (const e of l.getEntries()) window.__longTasks.push({ start: e.startTime, duration: e.duration });
-    }).observe({ type: 'longtask', buffered: true });
-  } catch {}
-};
 
 beforeEach(async () => {
   app = await open('', undefined, { init: LONGTASKS });
@@ -99,44 +91,7 @@ test('clicking a cell moves the design to that cell (both parameters)', async ()
   assert.ok(Math.abs(got[1] - want[1]) <= 1e-9 * want[1], `h_p0 ${got[1]} = cell value ${want[1]}`);
 });
 
-/** Drags V over 30 % of its range and back; per-input work and frame, ms, and long tasks. */
-async function dragV(moves) {
-  return app.page.evaluate(async (moves) => {
-    const el = document.querySelector('[data-testid="slider-V"]');
-    const macrotask = () => new Promise((ok) => {
-      const ch = new MessageChannel();
-      ch.port1.onmessage = () => ok();
-      ch.port2.postMessage(0);
-    });
-    const frame = () => new Promise((ok) => requestAnimationFrame(() => ok()));
-    const lo = Number(el.min), hi = Number(el.max), start = el.value;
-    const tStart = performance.now();
-    const out = [];
-    for (let i = 0; i < moves; i++) {
-      const u = i < moves / 2 ? i / (moves / 2) : (moves - i) / (moves / 2);
-      await frame();
-      await macrotask();
-      const t0 = performance.now();
-      el.value = String(lo + (hi - lo) * 0.3 * u);
-      el.dispatchEvent(new Event('input', { bubbles: true }));
-      await macrotask();
-      const t1 = performance.now();
-      await frame();
-      await macrotask();
-      out.push({ work: t1 - t0, frame: performance.now() - t0 });
-    }
-    el.value = start;
-    el.dispatchEvent(new Event('input', { bubbles: true }));
-    const long = window.__longTasks.filter((t) => t.start >= tStart).map((t) => Math.round(t.duration));
-    return { out, long };
-  }, moves);
-}
-
-const stats = (xs) => {
-  const s = [...xs].sort((a, b) => a - b);
-  const q = (p) => s[Math.min(s.length - 1, Math.ceil(p * s.length) - 1)];
-  return { median: q(0.5), p95: q(0.95), max: s[s.length - 1] };
-};
+const dragV = (moves) => drag(app.page, moves, 'map-details');
 
 test('V-slider latency while the map computes stays within budget, with no long task', async () => {
   const MOVES = Number(process.env.MOVES ?? 100);
@@ -155,23 +110,32 @@ test('V-slider latency while the map computes stays within budget, with no long 
   const fr = stats(r.out.map((s) => s.frame));
   const wc = stats(closed.out.map((s) => s.work));
   const load = loadavg()[0];
-  const longest = await details().getAttribute('data-longest-chunk');
-  const f = (s) => `median ${s.median.toFixed(2)}, p95 ${s.p95.toFixed(2)}, max ${s.max.toFixed(2)} ms`;
+  const longest = Number(await details().getAttribute('data-longest-chunk'));
+  const step = Number(await details().getAttribute('data-longest-step'));
+  const p95 = Number(await details().getAttribute('data-chunk-p95'));
+  const during = r.out.filter((s) => s.during).length;
+  const f = fmt;
   console.log(`load average ${load.toFixed(1)} (2 cores). V input, map closed: work ${f(wc)}; long tasks ${closed.long.join(', ') || 'none'}`);
-  console.log(`V input while the map computes: work ${f(w)}; frame ${f(fr)}; map ${p0} → ${p1} %; longest chunk ${longest} ms; long tasks ${r.long.join(', ') || 'none'}`);
+  console.log(`V input while the map computes: work ${f(w)}; frame ${f(fr)}; map ${p0} → ${p1} %, running before ${during} of ${MOVES} inputs; slices p95 ${p95} ms, longest ${longest} ms; longest step ${step} ms; long tasks ${r.long.join(', ') || 'none'}`);
   assert.ok(p1 > p0, `the map computed between inputs (${p0} → ${p1} %)`);
   // What this test holds the map to is its own cost: the same drag with
   // the map closed is the baseline (the page's absolute latency is a
   // benchmark, tests/e2e/latency.mjs and README "Latency", not a timed
   // test). The typical input waits for at most one slice (CHUNK_MS ≈ 4 ms,
   // plus its redraw): median within the closed median + 8 ms. The p95 is
-  // logged, not asserted: a single engine step (boundary seeding) can run
-  // 12–23 ms (data-longest-chunk, measured on a quiet VM), a known overrun
-  // left in the closing note. Long tasks: none on a machine within its
+  // logged, not asserted (the closed page alone is at 11–14 ms on a quiet
+  // machine, README "Latency"). Every engine step is bounded (a cell, one
+  // continuation step, one seed-line candidate), so no slice runs past
+  // CHUNK_BOUND_MS (drag.mjs: a 4 ms slice, one step, one preemption on a
+  // 2-core VM): the 95th percentile always, the longest slice on a quiet
+  // machine (as the long tasks). Long tasks: none on a machine within its
   // cores (load average ≤ 2.5 on 2 cores); past that every task is
   // stretched by the others, so at most two more than the closed page had.
+  assert.ok(during > 0, `the map was computing during the drag (${during} of ${MOVES} inputs)`);
   assert.ok(w.median <= wc.median + 8, `work median ${w.median.toFixed(1)} ms ≤ closed ${wc.median.toFixed(1)} + 8 ms`);
-  if (load <= 2.5) {
+  assert.ok(p95 <= CHUNK_BOUND_MS, `95th-percentile slice ${p95} ms ≤ ${CHUNK_BOUND_MS} ms`);
+  if (quiet(load)) {
+    assert.ok(longest <= CHUNK_BOUND_MS, `longest slice ${longest} ms ≤ ${CHUNK_BOUND_MS} ms`);
     assert.deepEqual(r.long, [], 'no long task (> 50 ms) while dragging');
   } else {
     assert.ok(r.long.length <= closed.long.length + 2, `long tasks ${r.long.length} vs ${closed.long.length} closed (loaded machine)`);
@@ -193,6 +157,17 @@ test('"Optimise θ at the limit" draws its path on the map and applies the optim
   const text = await app.text('map-optimum');
   console.log(`optimum: ${text}`);
   assert.match(text, /^h_a0 = [\d.]+, h_p0 = [\d.]+: θ = [\d.]+° at [\d.]+ kV \(limited by (breakdown|pull_in)\)/);
+  // In slices like the map: one objective evaluation per step.
+  const opt = app.byId('map-optimum');
+  assert.equal(await opt.getAttribute('data-state'), 'done');
+  const a = async (k) => Number(await opt.getAttribute(k));
+  const [chunk, p95, step, steps, slow] = [await a('data-longest-chunk'), await a('data-chunk-p95'), await a('data-longest-step'), await a('data-steps'), await a('data-slow-steps')];
+  const load = loadavg()[0];
+  console.log(`optimiser: slices p95 ${p95} ms, longest ${chunk} ms; longest step ${step} ms, ${slow} of ${steps} steps over 1 ms; load average ${load.toFixed(1)}`);
+  assert.ok(steps > 0 && p95 > 0 && p95 <= CHUNK_BOUND_MS, `optimiser's 95th-percentile slice ${p95} ms ≤ ${CHUNK_BOUND_MS} ms`);
+  if (quiet(load)) {
+    assert.ok(chunk <= CHUNK_BOUND_MS, `optimiser's longest slice ${chunk} ms ≤ ${CHUNK_BOUND_MS} ms`);
+  }
   const pathLen = Number(await app.byId('chart-map').getAttribute('data-path'));
   assert.ok(pathLen >= 2, `the path has ${pathLen} points`);
   assert.notEqual(await app.byId('chart-map').evaluate((c) => c.toDataURL()), before, 'the path is drawn');
