@@ -140,6 +140,27 @@ test('V-slider latency while the map computes stays within budget, with no long 
   } else {
     assert.ok(r.long.length <= closed.long.length + 2, `long tasks ${r.long.length} vs ${closed.long.length} closed (loaded machine)`);
   }
+  // θ cells depend on V: every input restarts the map, so it computes
+  // through the whole drag (cells, then seed lines and curves). The same
+  // bounds, over the inputs made while it was running.
+  await app.byId('map-out').selectOption('theta_deg');
+  await app.settle();
+  const t = await dragV(MOVES);
+  const tr = t.out.filter((s) => s.during);
+  const wt = stats(tr.map((s) => s.work));
+  const loadT = loadavg()[0];
+  const p95T = Number(await details().getAttribute('data-chunk-p95'));
+  const longestT = Number(await details().getAttribute('data-longest-chunk'));
+  console.log(`V input while a θ map restarts per input: running before ${tr.length} of ${MOVES} inputs; work then ${f(wt)}; slices p95 ${p95T} ms, longest ${longestT} ms; long tasks ${t.long.join(', ') || 'none'}; load average ${loadT.toFixed(1)}`);
+  assert.ok(tr.length >= 0.8 * MOVES, `the map was computing before ${tr.length} of ${MOVES} inputs`);
+  assert.ok(wt.median <= wc.median + 8, `work median ${wt.median.toFixed(1)} ms ≤ closed ${wc.median.toFixed(1)} + 8 ms`);
+  assert.ok(p95T <= CHUNK_BOUND_MS, `95th-percentile slice ${p95T} ms ≤ ${CHUNK_BOUND_MS} ms`);
+  if (quiet(loadT)) {
+    assert.ok(longestT <= CHUNK_BOUND_MS, `longest slice ${longestT} ms ≤ ${CHUNK_BOUND_MS} ms`);
+    assert.deepEqual(t.long, [], 'no long task (> 50 ms) while dragging');
+  } else {
+    assert.ok(t.long.length <= closed.long.length + 2, `long tasks ${t.long.length} vs ${closed.long.length} closed (loaded machine)`);
+  }
 });
 
 test('"Optimise θ at the limit" draws its path on the map and applies the optimum', async () => {
