@@ -12,6 +12,7 @@ pub mod controls;
 pub mod export;
 pub mod fit;
 pub mod ghost;
+pub mod later;
 pub mod link;
 pub mod loads;
 pub mod map;
@@ -34,6 +35,7 @@ use controls::{
     BendLenField, ChoiceFields, EffectsPanel, MaterialPicker, ParamGroup, PresetBar, VMaxField,
 };
 use export::ExportPanel;
+use later::{Later, Stage};
 use link::{NoticeArea, Notices, ShareButton, UndoButtons};
 use loads::{LoadReadouts, WeightLesson};
 use readouts::Readouts;
@@ -67,6 +69,7 @@ pub fn App() -> impl IntoView {
     provide_context(viewport);
     let derived = Derived::new(state);
     provide_context(derived);
+    let stage = Stage::provide();
     ghost::provide(derived);
     tools::provide(derived);
     let present = Presentation(RwSignal::new(false));
@@ -85,6 +88,8 @@ pub fn App() -> impl IntoView {
     });
     let resize = window_event_listener(leptos::ev::resize, move |_| viewport.0.update(|n| *n += 1));
     on_cleanup(move || resize.remove());
+    // The panels in `Later` are built after the first frame.
+    stage.start();
 
     view! {
         <nav class="skip-links" aria-label="Skip links">
@@ -132,8 +137,8 @@ pub fn App() -> impl IntoView {
                 </ParamGroup>
                 <ParamGroup group=Group::Limits title="Limits" />
                 <EffectsPanel />
-                <AccuracyPanel />
-                <ExportPanel />
+                <Later><AccuracyPanel /></Later>
+                <Later><ExportPanel /></Later>
             </aside>
             <section class="results" id="results" tabindex="-1" aria-label="Results">
                 <Readouts />
@@ -147,13 +152,13 @@ pub fn App() -> impl IntoView {
                     <Show when=scenes::shows(state.effects.0, Chart::Energy)><EnergyChart /></Show>
                     <Show when=scenes::shows(state.effects.0, Chart::Shape)><ShapeChart /></Show>
                 </div>
-                <ToolsPanel />
-                <compare::ComparePanel />
-                <fit::FitPanel />
-                <map::MapPanel />
-                <TeachingPanel />
-                <WeightLesson />
-                <StabilityLesson />
+                <Later><ToolsPanel /></Later>
+                <Later><compare::ComparePanel /></Later>
+                <Later><fit::FitPanel /></Later>
+                <Later><map::MapPanel /></Later>
+                <Later><TeachingPanel /></Later>
+                <Later><WeightLesson /></Later>
+                <Later><StabilityLesson /></Later>
             </section>
         </main>
     }

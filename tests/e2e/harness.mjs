@@ -91,7 +91,9 @@ export class Designer {
     await this.page.waitForFunction((any) => {
       const t = document.querySelector('[data-testid="theta-deg"]')?.textContent ?? '';
       const c = document.querySelector('[data-testid="chart-theta-v"]');
-      return (any ? t.trim().length > 0 : /\d/.test(t)) && c && c.width > 0;
+      // data-ready: the panels built after the first frame are built too
+      // (a build without them has no data-ready).
+      return (any ? t.trim().length > 0 : /\d/.test(t)) && c && c.width > 0 && document.body.dataset.ready !== '0';
     }, anyState);
     await this.settle();
   }
