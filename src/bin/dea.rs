@@ -33,6 +33,12 @@ mod sensitivity;
 mod table1;
 
 use std::io::{self, BufWriter, Write};
+
+/// mimalloc, not glibc's malloc: `dea batch --jobs N` frees each chunk's
+/// buffers on the writer thread, and glibc's arena lock made two jobs no
+/// faster than one (Cargo.toml says more).
+#[global_allocator]
+static ALLOC: mimalloc::MiMalloc = mimalloc::MiMalloc;
 use std::process::ExitCode;
 
 use dea::model::effects::stability::NoneReason;
