@@ -16,6 +16,11 @@ try {
   const app = new Designer(await browser.context.newPage());
   await app.open(server.url);
   await app.page.screenshot({ path: join(DOCS, 'screenshot-default.png') });
+  // A chart off screen is drawn when it scrolls in: scroll each in once,
+  // then back to the top, before the whole-page picture.
+  for (const id of ['chart-energy', 'chart-shape']) await app.inView(id);
+  await app.page.evaluate(() => window.scrollTo(0, 0));
+  await app.settle();
   await app.page.screenshot({ path: join(DOCS, 'screenshot-default-full.png'), fullPage: true });
   // The θ–V chart on log–log axes, with the slope-2 reference line.
   await app.byId('theta-v-loglog').check();
