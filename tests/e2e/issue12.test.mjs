@@ -151,6 +151,22 @@ test('defect 7: on a 390 px phone the chart and the V slider are in view togethe
   assert.ok(over <= 0, `no horizontal overflow (${over} px)`);
   const reset = await rect(app, '[data-testid="reset"]');
   assert.ok(reset.right <= 390 && reset.left >= 0, `Reset inside the screen: ${JSON.stringify(reset)}`);
+  // The first screen is the readouts and the θ–V chart: every other panel
+  // of the results (tools, A/B, fit, map, θ–p, lessons) comes after the
+  // chart, and each is as wide as the screen allows.
+  const order = await app.page.evaluate(() => {
+    const chart = document.querySelector('[data-testid="chart-theta-v"]').getBoundingClientRect().bottom;
+    const theta = document.querySelector('[data-testid="theta-deg"]').getBoundingClientRect();
+    const panels = [...document.querySelectorAll('.results > *, .charts > *')]
+      .filter((e) => e.offsetParent !== null && !e.matches('.readouts, .chart-theta-v'))
+      .map((e) => ({ what: e.className || e.tagName, top: e.getBoundingClientRect().top, w: e.getBoundingClientRect().width }));
+    return { chart, theta: theta.bottom, panels };
+  });
+  assert.ok(order.theta <= 844 && order.chart <= 844, `readouts and chart on the first screen: ${JSON.stringify(order)}`);
+  for (const p of order.panels) {
+    assert.ok(p.top >= order.chart, `${p.what} below the θ–V chart (${p.top} vs ${order.chart})`);
+    assert.ok(p.w >= 390 - 40, `${p.what} spans the screen (${p.w} px)`);
+  }
   await app.byId('slider-V').scrollIntoViewIfNeeded();
   await app.settle();
   const slider = await rect(app, '[data-testid="slider-V"]');
