@@ -337,7 +337,7 @@ pub fn ParamGroup(
     let has_extra = children.is_some() || lead.is_some();
     let empty = move || !has_extra && !SPECS.iter().any(|s| s.group == group && enabled(s));
     view! {
-        <fieldset class="group" hidden=empty>
+        <fieldset class=format!("group group-{}", format!("{group:?}").to_lowercase()) hidden=empty>
             <legend>{title}</legend>
             {lead.map(|c| c())}
             {fields}

@@ -188,6 +188,32 @@ test('defect 7: on a 390 px phone the chart and the V slider are in view togethe
   assert.deepEqual(small, [], 'every visible control is at least 44 px tall');
 });
 
+test('defect 8: on a 1024×768 projector the θ–V chart is on the first screen; presentation mode keeps the V slider, drops the design panels, enlarges chart text', async () => {
+  const app = await open('', { width: 1024, height: 768 });
+  const chart = await rect(app, '[data-testid="chart-theta-v"]');
+  assert.ok(chart.top >= 0 && chart.bottom <= 768, `θ–V chart on the first screen: ${JSON.stringify(chart)}`);
+  const yArea = async () => JSON.parse(await app.byId('chart-theta-v').getAttribute('data-labels')).yArea;
+  const design = await yArea();
+  await app.byId('present').click();
+  await app.settle();
+  await app.settle();
+  assert.equal(await app.page.evaluate(() => document.body.dataset.mode), 'present');
+  const shown = (id) => app.page.evaluate((id) => document.querySelector(`[data-testid="${id}"]`)?.offsetParent != null, id);
+  // What a teacher drives and shows stays; the design panels go.
+  for (const id of ['slider-V', 'param-V', 'chart-theta-v', 'theta-deg']) assert.ok(await shown(id), `${id} shown in presentation mode`);
+  for (const id of ['slider-h_a0', 'slider-c1', 'tools', 'compare-panel', 'fit-panel', 'map-details']) {
+    assert.ok(!(await shown(id)), `${id} hidden in presentation mode`);
+  }
+  // Chart text grows with the mode (the y tick area holds the tick labels
+  // and the axis title, so it scales with the text).
+  const present = await yArea();
+  assert.ok(present > design, `y label area ${present} px in presentation > ${design} px`);
+  const before = await app.byId('chart-theta-v-marker').evaluate((e) => e.outerHTML);
+  await app.slide('V', 9);
+  assert.notEqual(await app.byId('chart-theta-v-marker').evaluate((e) => e.outerHTML), before, 'the V slider drives the chart');
+  assert.deepEqual(app.errors, []);
+});
+
 test('defect 11: exports say which design they are; grid voltages as asked', async () => {
   const app = await open('?ver=1&V=6.5&vmax=30');
   await app.page.waitForFunction(() => location.search === '?ver=1&V=6.5&vmax=30');
