@@ -977,7 +977,7 @@ pub fn AccuracyPanel() -> impl IntoView {
             }
             let (pic, drawn) =
                 crate::plot::record::record((w, h), |root| plot::accuracy::draw(root, s, r));
-            super::canvas::replay(&c, &pic);
+            super::canvas::replay(&c, pic);
             if let Ok(hh) = drawn {
                 // Where each point went, CSS px (for the browser tests).
                 let json: Vec<serde_json::Value> = hh

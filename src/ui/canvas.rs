@@ -26,26 +26,30 @@ use crate::plot::record::{Align, Baseline, Font, Op, Picture, Rgba};
 const REMEMBERED: usize = 16;
 
 thread_local! {
-    /// The last picture replayed on each canvas, newest last.
-    static LAST: RefCell<Vec<(HtmlCanvasElement, Picture)>> = const { RefCell::new(Vec::new()) };
+    /// The last picture replayed on each canvas and the canvas's 2D
+    /// context (asking the element for it is a call into the browser),
+    /// newest last.
+    static LAST: RefCell<Vec<(HtmlCanvasElement, Picture, CanvasRenderingContext2d)>> =
+        const { RefCell::new(Vec::new()) };
 }
 
 /// Paints `pic` on `canvas` (sized to the picture first), unless the canvas
-/// already shows exactly this picture. True if it painted.
-pub fn replay(canvas: &HtmlCanvasElement, pic: &Picture) -> bool {
+/// already shows exactly this picture. True if it painted. The picture is
+/// kept (moved, not copied) to compare the next one with.
+pub fn replay(canvas: &HtmlCanvasElement, pic: Picture) -> bool {
     // What this canvas showed last (its backing store's size included:
     // reading the size back from the element is a call into the browser).
     let last = LAST.with(|l| {
         l.borrow()
             .iter()
             .rev()
-            .find(|(c, _)| c == canvas)
-            .map(|(_, p)| (p.size, p == pic))
+            .find(|(c, _, _)| c == canvas)
+            .map(|(_, p, ctx)| (p.size, *p == pic, ctx.clone()))
     });
-    match last {
-        Some((_, true)) => return false,
-        Some((size, false)) if size == pic.size => {}
-        _ => {
+    let ctx = match last {
+        Some((_, true, _)) => return false,
+        Some((size, false, ctx)) if size == pic.size => ctx,
+        other => {
             let (w, h) = pic.size;
             if canvas.width() != w {
                 canvas.set_width(w);
@@ -53,19 +57,20 @@ pub fn replay(canvas: &HtmlCanvasElement, pic: &Picture) -> bool {
             if canvas.height() != h {
                 canvas.set_height(h);
             }
+            match other.map(|(_, _, ctx)| ctx).or_else(|| context(canvas)) {
+                Some(ctx) => ctx,
+                None => return false,
+            }
         }
-    }
-    let Some(ctx) = context(canvas) else {
-        return false;
     };
-    draw(&ctx, pic);
+    draw(&ctx, &pic);
     LAST.with(|l| {
         let mut l = l.borrow_mut();
-        l.retain(|(c, _)| c != canvas);
+        l.retain(|(c, _, _)| c != canvas);
         if l.len() >= REMEMBERED {
             l.remove(0);
         }
-        l.push((canvas.clone(), pic.clone()));
+        l.push((canvas.clone(), pic, ctx));
     });
     true
 }

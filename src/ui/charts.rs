@@ -110,7 +110,7 @@ fn paint<R>(
         return None;
     }
     let (pic, r) = record::record((w, h), f);
-    super::canvas::replay(canvas, &pic);
+    super::canvas::replay(canvas, pic);
     Some(r)
 }
 
@@ -700,8 +700,7 @@ pub fn ForceChart() -> impl IntoView {
     let pinned = expect_context::<PinnedCurves>();
     let both = Memo::new(move |_| Some((d.force.get()?, pinned.force.get())));
     keep_painted(node, both, |a, (c, pa), scale| {
-        let _ = plot::force::draw_ab(a, c, pa.as_ref(), scale);
-        None
+        plot::force::draw_ab(a, c, pa.as_ref(), scale).ok()
     });
     let points = move || {
         d.force
