@@ -8,6 +8,7 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use super::layout::{place, text_height, text_width, Label, Layout, Rect};
 use super::palette::{BLUE, VERMILLION};
 use super::{tick, DrawResult, Scale, FONT, GRID, INK};
 use crate::model::Model;
@@ -98,17 +99,20 @@ pub fn draw_with<DB: DrawingBackend>(
     c: &ForceCurve,
     sc: Scale,
 ) -> DrawResult<DB> {
-    draw_ab(area, c, None, sc)
+    draw_ab(area, c, None, sc).map(|_| ())
 }
 
 /// [`draw_with`], plus the pinned design's (A's) work curve dashed and
-/// labelled "A" (A/B comparison); the axes hold both.
+/// labelled "A" (A/B comparison); the axes hold both. Returns where its
+/// text went: the labels are placed inside the plot and clear of each
+/// other (the current state's label used to sit on the x ticks when
+/// F_tip = 0, where the ring lies on the bottom of the plot).
 pub fn draw_ab<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     c: &ForceCurve,
     pinned: Option<&ForceCurve>,
     sc: Scale,
-) -> DrawResult<DB> {
+) -> Result<Layout, DrawingAreaErrorKind<DB::ErrorType>> {
     area.fill(&WHITE)?;
     let ((mut t0, mut t1), (mut f0, mut f1)) = c.ranges();
     if let Some(a) = pinned {
@@ -159,49 +163,102 @@ pub fn draw_ab<DB: DrawingBackend>(
         sc.u(4),
         BLUE.filled(),
     )))?;
-    let (bx, by) = chart.backend_coord(&(0.0, c.blocked_mn));
-    area.draw(&Text::new(
+    let (xr, yr) = chart.plotting_area().get_pixel_range();
+    let plot = Rect {
+        x0: xr.start,
+        y0: yr.start,
+        x1: xr.end,
+        y1: yr.end,
+    };
+    let font_px = sc.font(13.0);
+    let (th, gap) = (text_height(font_px), sc.i(8));
+    let mut layout = Layout {
+        plot: Some(plot),
+        y_area: sc.i(56),
+        y_tick_widest: String::new(),
+        labels: Vec::new(),
+    };
+    // The markers' own boxes, so no label covers a dot or the ring.
+    let dot = |(x, y): (i32, i32), r: i32| Rect {
+        x0: x - r,
+        y0: y - r,
+        x1: x + r,
+        y1: y + r,
+    };
+    let mut avoid: Vec<Rect> = Vec::new();
+    let blocked = chart.backend_coord(&(0.0, c.blocked_mn));
+    avoid.push(dot(blocked, sc.i(4)));
+    let free = c
+        .theta_free_deg
+        .filter(|t| *t > 0.0)
+        .map(|tf| (tf, chart.backend_coord(&(tf, 0.0))));
+    if let Some((_, p)) = free {
+        avoid.push(dot(p, sc.i(4)));
+    }
+    let current = c
+        .current
+        .map(|(t, f)| ((t, f), chart.backend_coord(&(t, f))));
+    if let Some((_, p)) = current {
+        avoid.push(dot(p, sc.i(8)));
+    }
+    // Each label: candidates right/left × above/below its point, the
+    // first that fits inside the plot clear of the markers and of the
+    // labels placed before it.
+    let mut put = |text: String, (x, y): (i32, i32), avoid: &mut Vec<Rect>| {
+        let w = text_width(&text, font_px);
+        let cands = [
+            (x + gap, y - gap - th),
+            (x + gap, y + gap),
+            (x - gap - w, y - gap - th),
+            (x - gap - w, y + gap),
+            (x - w / 2, y - 2 * gap - 2 * th),
+            (x - gap - w, y - 2 * gap - 2 * th),
+        ];
+        let (lx, ly) = place(&cands, (w, th), plot, avoid);
+        let l = Label {
+            text,
+            x: lx,
+            y: ly,
+            font_px,
+        };
+        avoid.push(l.rect());
+        layout.labels.push(l);
+    };
+    put(
         format!("blocked {} mN", super::format::sig(c.blocked_mn, 4)),
-        (bx + sc.i(8), by - sc.i(20)),
-        font.clone(),
-    ))?;
-    if let Some(tf) = c.theta_free_deg.filter(|t| *t > 0.0) {
+        blocked,
+        &mut avoid,
+    );
+    if let Some((tf, _)) = free {
         chart.draw_series(std::iter::once(Circle::new(
             (tf, 0.0),
             sc.u(4),
             BLUE.filled(),
         )))?;
-        let (x, y) = chart.backend_coord(&(tf, 0.0));
-        area.draw(&Text::new(
-            "free".to_string(),
-            (x - sc.i(14), y - sc.i(20)),
-            font.clone(),
-        ))?;
     }
-    if let Some((t, f)) = c.current {
+    if let Some(((t, f), p)) = current {
         chart.draw_series(std::iter::once(Circle::new(
             (t, f),
             sc.u(6),
             VERMILLION.stroke_width(sc.u(2)),
         )))?;
-        let (x, y) = chart.backend_coord(&(t, f));
-        let label = format!(
-            "F_tip = {} mN, θ = {}°",
-            super::format::sig(f, 3),
-            super::format::sig(t, 3)
+        put(
+            format!(
+                "F_tip = {} mN, θ = {}°",
+                super::format::sig(f, 3),
+                super::format::sig(t, 3)
+            ),
+            p,
+            &mut avoid,
         );
-        // Right of the ring, or left of it where the label would leave
-        // the chart (width estimated at 7 px a character: no measuring).
-        let w = sc.i(7 * label.chars().count() as i32);
-        let right_edge = chart.plotting_area().get_pixel_range().0.end;
-        let lx = if x + sc.i(10) + w > right_edge {
-            x - sc.i(10) - w
-        } else {
-            x + sc.i(10)
-        };
-        area.draw(&Text::new(label, (lx, y + sc.i(4)), font))?;
     }
-    Ok(())
+    if let Some((_, p)) = free {
+        put("free".to_string(), p, &mut avoid);
+    }
+    for l in &layout.labels {
+        area.draw(&Text::new(l.text.clone(), (l.x, l.y), font.clone()))?;
+    }
+    Ok(layout)
 }
 
 #[cfg(test)]

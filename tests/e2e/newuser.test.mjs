@@ -1,0 +1,61 @@
+// Browser tests of defects found by trying the page as a new user would
+// (issue 12, second pass): a researcher typing into the design tools and
+// the fit box, a teacher in presentation mode at 1024×768, someone on a
+// phone. Each test fails on the build before its fix. Any page error or
+// console error, or NaN/inf on the page, fails a test (pageSuite).
+import { test, before, after, afterEach } from 'node:test';
+import assert from 'node:assert/strict';
+import { pageSuite } from './harness.mjs';
+
+const open = pageSuite({ before, after, afterEach, assert });
+
+/** The labels a chart published (`data-labels`), measured with the real
+ *  font the way issue12.test.mjs measures them: boxes in device px. */
+async function measuredLabels(app, id) {
+  await app.inView(id);
+  return app.byId(id).evaluate((c) => {
+    const l = JSON.parse(c.getAttribute('data-labels'));
+    const ctx = document.createElement('canvas').getContext('2d');
+    return {
+      plot: l.plot,
+      labels: l.labels.map((b) => {
+        ctx.font = `${b.font}px sans-serif`;
+        return { text: b.text, x0: b.x, y0: b.y, x1: b.x + ctx.measureText(b.text).width, y1: b.y + b.font * 1.15 };
+      }),
+    };
+  });
+}
+
+const overlaps = (a, b) => a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1;
+
+// Steps: ?scene=gripper (F_tip = 0, so the ring lies on the bottom of the
+// plot), look at the work-curve chart; also in presentation mode at
+// 1024×768. Seen: "F_tip = 0 mN, θ = 49.8°" drawn over the x ticks and
+// the axis title. Expected: every label inside the plot, none on another.
+test('force chart: its labels stay inside the plot and off each other', async () => {
+  const cases = [
+    ['?scene=gripper', { width: 1280, height: 900 }, false],
+    ['?scene=gripper', { width: 1024, height: 768 }, true],
+    ['?scene=gripper', { width: 390, height: 844 }, false],
+    ['?scene=gripper&F_tip=1', { width: 1280, height: 900 }, false],
+  ];
+  for (const [q, vp, present] of cases) {
+    const app = await open(q, vp);
+    if (present) {
+      await app.page.getByRole('button', { name: 'Presentation mode' }).click();
+      await app.settle();
+    }
+    const m = await measuredLabels(app, 'chart-force');
+    const what = `${q} ${vp.width}${present ? ' present' : ''}`;
+    assert.ok(m.labels.some((b) => b.text.startsWith('F_tip = ')), `${what}: the state's label is published`);
+    const [x0, y0, x1, y1] = m.plot;
+    for (const b of m.labels) {
+      assert.ok(b.x0 >= x0 && b.x1 <= x1 + 1 && b.y0 >= y0 && b.y1 <= y1 + 1, `${what}: "${b.text}" leaves the plot ${JSON.stringify(b)} ${m.plot}`);
+    }
+    for (let i = 0; i < m.labels.length; i++) {
+      for (let j = i + 1; j < m.labels.length; j++) {
+        assert.ok(!overlaps(m.labels[i], m.labels[j]), `${what}: "${m.labels[i].text}" on "${m.labels[j].text}"`);
+      }
+    }
+  }
+});
