@@ -189,7 +189,12 @@ fn TargetField(
                 error.set(None);
                 target.set(v);
             }
-            Err(e) => error.set(Some(e)),
+            // Not a target: no answer either (the previous one would be
+            // read as this text's).
+            Err(e) => {
+                error.set(Some(e));
+                target.set(None);
+            }
         }
         text.set(t);
     };

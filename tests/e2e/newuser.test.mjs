@@ -59,3 +59,34 @@ test('force chart: its labels stay inside the plot and off each other', async ()
     }
   }
 });
+
+/** Types into a design-tool field the way a user does (fires `input`). */
+async function typeInto(app, id, text) {
+  await app.byId(id).fill(text);
+  await app.settle();
+}
+
+// Steps: Design tools, target θ: type 0 (answer "V = 0 kV (θ = 0°)"),
+// then 1e9 (or 9x); the same with the tip target (0, then -5). Seen: the
+// error under the field and, beside it, the previous answer and its ◆
+// mark on the θ–V chart, as if it answered the text now in the field.
+// Expected: while the text is not a target, no answer and no mark.
+test('design tools: an invalid target clears the previous answer and mark', async () => {
+  const app = await open('?ver=1&V=5');
+  const mark = app.byId('theta-v-target');
+  for (const [field, answer, good, bads] of [
+    ['target-theta', 'target-v', '90', ['1e9', '9x', '-']],
+    ['target-tip', 'target-tip-v', '20', ['-5', 'abc']],
+  ]) {
+    for (const bad of bads) {
+      await typeInto(app, field, good);
+      assert.match(await app.text(answer), /^V = \d/, `${field} = ${good} is answered`);
+      if (field === 'target-theta') assert.equal(await mark.getAttribute('display'), 'inline');
+      await typeInto(app, field, bad);
+      assert.equal(await app.byId(field).getAttribute('aria-invalid'), 'true', `${field} = ${bad} is flagged`);
+      assert.equal(await app.text(answer), '', `${field} = ${bad}: no answer left from ${good}`);
+      assert.equal(await app.byId(answer).getAttribute('data-value'), null);
+      assert.equal(await mark.getAttribute('display'), 'none', `${field} = ${bad}: no mark on the θ–V chart`);
+    }
+  }
+});
