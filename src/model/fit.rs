@@ -63,9 +63,21 @@ use nalgebra::{DMatrix, DVector, SymmetricEigen};
 
 use super::energy::Model;
 use super::equilibrium::Solution;
-use super::params::{spec, ParamSpec, Params};
+use super::params::{fmt_num, spec, ParamSpec, Params};
 use super::scene::Scene;
 use crate::solver;
+
+/// Text from the CSV shortened for a message, so a huge cell cannot
+/// flood the page (numbers are printed by [`fmt_num`], never as a
+/// 309-digit decimal).
+fn clip(s: &str) -> String {
+    const MAX: usize = 40;
+    if s.chars().count() <= MAX {
+        s.to_string()
+    } else {
+        format!("{}…", s.chars().take(MAX).collect::<String>())
+    }
+}
 
 /// One measured point.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -142,7 +154,10 @@ pub fn parse_csv(text: &str) -> Result<Data, FitError> {
             let (Some(iv), Some(it)) = (find("V_kV"), find("theta_deg")) else {
                 return Err(FitError::line(
                     line,
-                    format!("expected the header V_kV,theta_deg[,sigma_deg], found `{l}`"),
+                    format!(
+                        "expected the header V_kV,theta_deg[,sigma_deg], found `{}`",
+                        clip(l)
+                    ),
                 ));
             };
             let is = find("sigma_deg");
@@ -165,18 +180,26 @@ pub fn parse_csv(text: &str) -> Result<Data, FitError> {
             c.parse::<f64>()
                 .ok()
                 .filter(|x| x.is_finite())
-                .ok_or_else(|| FitError::line(line, format!("{name} = `{c}` is not a number")))
+                .ok_or_else(|| {
+                    FitError::line(line, format!("{name} = `{}` is not a number", clip(c)))
+                })
         };
         let v_kv = num(iv, "V_kV")?;
         if v_kv < 0.0 {
-            return Err(FitError::line(line, format!("V_kV = {v_kv} is negative")));
+            return Err(FitError::line(
+                line,
+                format!("V_kV = {} is negative", fmt_num(v_kv)),
+            ));
         }
         let theta_deg = num(it, "theta_deg")?;
         let sigma_deg = match is {
             Some(j) => {
                 let s = num(j, "sigma_deg")?;
                 if s <= 0.0 {
-                    return Err(FitError::line(line, format!("sigma_deg = {s} must be > 0")));
+                    return Err(FitError::line(
+                        line,
+                        format!("sigma_deg = {} must be > 0", fmt_num(s)),
+                    ));
                 }
                 Some(s)
             }
@@ -793,7 +816,7 @@ impl Fitter {
                                     "V_kV = {} is past the fold: the start design has no \
                                      equilibrium there (θ would be past pull-in); start from a \
                                      stiffer design or drop the point",
-                                    pt.v_kv
+                                    fmt_num(pt.v_kv)
                                 ),
                             );
                             self.fail(e)

@@ -90,3 +90,33 @@ test('design tools: an invalid target clears the previous answer and mark', asyn
     }
   }
 });
+
+// Steps: Fit to measurements, paste "V_kV,theta_deg / 1e308,1 / 2,5",
+// press Fit; or a 500-character cell. Seen: the error prints V_kV as a
+// 309-digit decimal (or the whole cell), some 400 characters of one line.
+// Expected: the number as typed in short form (1e308), long text clipped.
+test('fit: an error echoes huge numbers and long cells short', async () => {
+  const app = await open('?ver=1');
+  await app.inView('fit-panel');
+  for (const [csv, want] of [
+    ['V_kV,theta_deg\n1e308,1\n2,5', /V_kV = 1e308 is past the fold/],
+    ['V_kV,theta_deg\n-1e300,1\n2,5', /V_kV = -1e300 is negative/],
+    ['V_kV,theta_deg,sigma_deg\n2,6.9,-1e-300', /sigma_deg = -1e-300 must be > 0/],
+    [`V_kV,theta_deg\n${'7'.repeat(500)}x,1`, /V_kV = `7{40}…` is not a number/],
+    [`${'h'.repeat(500)}\n2,5`, /found `h{40}…`/],
+  ]) {
+    await app.byId('fit-data').fill(csv);
+    await app.settle();
+    await app.byId('fit-run').click();
+    // The fit runs in slices: wait (up to 10 s) for the error to name
+    // this data (the previous case's error stays until then).
+    let msg = '';
+    for (let i = 0; i < 100 && !want.test(msg); i++) {
+      await app.settle();
+      msg = (await app.byId('fit-error').textContent()).trim();
+      if (!want.test(msg)) await new Promise((ok) => setTimeout(ok, 100));
+    }
+    assert.match(msg, want, msg.slice(0, 200));
+    assert.ok(msg.length < 220, `${msg.length} characters: ${msg.slice(0, 120)}…`);
+  }
+});
