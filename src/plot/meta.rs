@@ -144,44 +144,6 @@ pub fn base64_decode(text: &str) -> Option<Vec<u8>> {
     Some(out)
 }
 
-/// Decimals a grid `from..=to` in `steps` points is written in: the
-/// fewest (0–12) at which both ends and the step are exact to a
-/// millionth of the last decimal (0..30 kV in 301 points: 1, 0.1 kV apart). A step with no
-/// short decimal form (25 kV in 300 intervals) gets 6 digits below its
-/// first significant one.
-pub fn grid_decimals(from: f64, to: f64, steps: usize) -> usize {
-    let step = if steps > 1 {
-        (to - from) / (steps - 1) as f64
-    } else {
-        0.0
-    };
-    let exact = |x: f64, d: usize| {
-        let s = x * 10f64.powi(d as i32);
-        // A millionth of the last decimal, or the rounding error of the
-        // scaled value if that is larger.
-        (s - s.round()).abs() <= (4.0 * f64::EPSILON * s.abs()).max(1e-6)
-    };
-    for d in 0..=12 {
-        if exact(from, d) && exact(to, d) && exact(step, d) {
-            return d;
-        }
-    }
-    if step.is_finite() && step != 0.0 {
-        ((-step.abs().log10()).ceil() as i32 + 6).clamp(0, 15) as usize
-    } else {
-        12
-    }
-}
-
-/// Grid value `v` rounded to [`grid_decimals`], as the f64 that prints
-/// as that decimal (0.7000000000000001 → 0.7).
-pub fn grid_value(v: f64, decimals: usize) -> f64 {
-    if !v.is_finite() {
-        return v;
-    }
-    format!("{v:.decimals$}").parse().unwrap_or(v)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -233,27 +195,7 @@ mod tests {
     }
 
     #[test]
-    fn grid_voltages_print_as_asked() {
-        let d = grid_decimals(0.0, 30.0, 301);
-        assert_eq!(d, 1);
-        let step = 30.0 / 300.0;
-        let mut noisy = 0;
-        for i in 0..301 {
-            let v = 0.0 + step * i as f64;
-            let g = grid_value(v, d);
-            let text = format!("{g}");
-            assert!(text.len() <= 4, "{v} → {text}");
-            if format!("{v}").len() > 4 {
-                noisy += 1;
-            }
-            assert!((g - v).abs() <= 1e-12 * 30.0);
-        }
-        assert!(noisy > 0, "the raw grid has rounding noise to remove");
-        assert_eq!(grid_decimals(0.0, 25.0, 6), 0);
-        assert_eq!(grid_decimals(0.0, 20.0, 1001), 2);
-        // 25 kV in 300 steps (1/12 kV): 8 decimals, no 17-digit noise.
-        assert_eq!(grid_decimals(0.0, 25.0, 301), 8);
-        assert_eq!(format!("{}", grid_value(25.0 / 300.0, 8)), "0.08333333");
+    fn a_csv_comment_holds_the_link_on_one_line() {
         assert_eq!(
             csv_link_comment("http://x/?V=5\nx"),
             "# design: http://x/?V=5 x\n"
