@@ -120,3 +120,21 @@ test('fit: an error echoes huge numbers and long cells short', async () => {
     assert.ok(msg.length < 220, `${msg.length} characters: ${msg.slice(0, 120)}…`);
   }
 });
+
+// Steps: on a 390×844 phone, A/B comparison: Pin as A, move V to 7.
+// Seen: the table is 6 px wider than the screen; its Δ/A column is cut
+// at the right edge and the page scrolls sideways. Expected: the table
+// within its panel and no horizontal scroll.
+test('phone: the A/B table fits the screen', async () => {
+  const app = await open('?scene=gripper', { width: 390, height: 844 });
+  await app.byId('pin-a').click();
+  await app.slide('V', 7);
+  await app.inView('ab-table');
+  const [table, panel] = await app.page.evaluate(() => ['ab-table', 'compare-panel'].map((id) => {
+    const r = document.querySelector(`[data-testid="${id}"]`).getBoundingClientRect();
+    return { left: r.left, right: r.right };
+  }));
+  assert.ok(table.right <= panel.right + 0.5, `table right ${table.right} vs panel ${panel.right}`);
+  const over = await app.page.evaluate(() => document.documentElement.scrollWidth - document.documentElement.clientWidth);
+  assert.ok(over <= 0, `the page scrolls sideways by ${over} px`);
+});
