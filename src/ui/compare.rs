@@ -184,7 +184,11 @@ fn row_view(r: Row, prefix: &'static str) -> impl IntoView {
     let (delta, pct) = match (&r.a, &r.b) {
         (Value::Num(a), Value::Num(b)) => {
             let d = b - a;
-            let pct = (*a != 0.0).then(|| 100.0 * d / a.abs());
+            // Relative to A; none where that overflows (A subnormal,
+            // e.g. a.V=1e-320, gave "—%").
+            let pct = (*a != 0.0)
+                .then(|| 100.0 * d / a.abs())
+                .filter(|p| p.is_finite());
             (Some(d), pct)
         }
         _ => (None, None),

@@ -138,3 +138,16 @@ test('phone: the A/B table fits the screen', async () => {
   const over = await app.page.evaluate(() => document.documentElement.scrollWidth - document.documentElement.clientWidth);
   assert.ok(over <= 0, `the page scrolls sideways by ${over} px`);
 });
+
+// Steps: open a shared link whose pinned design has a subnormal voltage,
+// ?ver=1&ab=1&a.V=1e-320. Seen: the A/B table's Δ/A cell for V reads
+// "—%" (100·Δ/A overflows to infinity). Expected: "—", no value, as
+// where A is 0; every other cell a number or "—".
+test('A/B: a relative difference that overflows shows as —, not —%', async () => {
+  const app = await open('?ver=1&ab=1&a.V=1e-320');
+  await app.inView('ab-table');
+  assert.equal(await app.text('ab-row-p-V'), '—');
+  assert.equal(await app.byId('ab-row-p-V').getAttribute('data-value'), null);
+  const cells = await app.page.evaluate(() => [...document.querySelectorAll('[data-testid="ab-table"] td')].map((td) => td.textContent.trim()));
+  for (const c of cells) assert.ok(!/—%/.test(c), `cell "${c}"`);
+});
