@@ -151,3 +151,29 @@ test('A/B: a relative difference that overflows shows as —, not —%', async (
   const cells = await app.page.evaluate(() => [...document.querySelectorAll('[data-testid="ab-table"] td')].map((td) => td.textContent.trim()));
   for (const c of cells) assert.ok(!/—%/.test(c), `cell "${c}"`);
 });
+
+// Steps: open "Design map" (here on a 390 px phone). Seen: the only panel
+// without a frame: its selects, range text and notes start at the very
+// edge of the screen, on the page background. Expected: a panel like
+// the A/B and fit panels, its content inset from its border.
+test('design map: a framed panel with its content inset', async () => {
+  for (const vp of [{ width: 390, height: 844 }, { width: 1280, height: 900 }]) {
+    const app = await open('?ver=1', vp);
+    await app.page.locator('[data-testid="map-details"] summary').click();
+    await app.settle();
+    const r = await app.page.evaluate(() => {
+      const box = (s) => document.querySelector(s).getBoundingClientRect();
+      const d = document.querySelector('[data-testid="map-details"]');
+      const f = document.querySelector('[data-testid="fit-panel"]');
+      return {
+        inset: box('[data-testid="map-range"]').left - box('[data-testid="map-details"]').left,
+        border: getComputedStyle(d).borderTopWidth,
+        bg: getComputedStyle(d).backgroundColor,
+        fitBg: getComputedStyle(f).backgroundColor,
+      };
+    });
+    assert.ok(r.inset >= 8, `${vp.width}: the map's text is ${r.inset} px from its panel's edge`);
+    assert.equal(r.border, '1px', `${vp.width}: framed`);
+    assert.equal(r.bg, r.fitBg, `${vp.width}: the panels' background`);
+  }
+});
