@@ -168,8 +168,15 @@ pub(crate) fn legend<DB: DrawingBackend>(
 ) -> DrawResult<DB> {
     let font = (FONT, s.font(13.0)).into_font().color(&INK);
     let row_h = s.i(18);
-    let longest = rows.iter().map(|r| r.0.chars().count()).max().unwrap_or(0) as i32;
-    let w = s.i(34 + longest * 7 + 8);
+    // The box holds the longest label at the charts' text estimate
+    // (layout::TEXT_EM); 7 px a character (0.54 em) was narrower than the
+    // page's font, so "breakdown = V" ran out of the map's legend box.
+    let longest = rows
+        .iter()
+        .map(|r| layout::text_width(&r.0, s.font(13.0)))
+        .max()
+        .unwrap_or(0);
+    let w = s.i(34 + 8) + longest;
     let (x0, y0) = origin;
     area.draw(&Rectangle::new(
         [(x0, y0), (x0 + w, y0 + s.i(6) + row_h * rows.len() as i32)],
@@ -208,6 +215,28 @@ pub(crate) mod test_util {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_legend_box_holds_its_longest_label() {
+        for zoom in [1.0, 2.0, 1.75] {
+            let sc = Scale(zoom);
+            let rows = vec![("breakdown = V".to_string(), BLACK.stroke_width(2))];
+            let svg = test_util::svg(400, 200, |a| legend(a, (10, 10), &rows, sc).unwrap());
+            let w: i32 = svg
+                .split("<rect ")
+                .nth(1)
+                .and_then(|r| r.split("width=\"").nth(1))
+                .and_then(|r| r.split('"').next())
+                .and_then(|v| v.parse().ok())
+                .expect("the legend's box");
+            // The text starts 34 px in; it must end inside the box.
+            let text = layout::text_width("breakdown = V", sc.font(13.0));
+            assert!(
+                w >= sc.i(34) + text,
+                "zoom {zoom}: box {w} px for text {text} px"
+            );
+        }
+    }
 
     #[test]
     fn nice_limits() {
