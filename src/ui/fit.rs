@@ -91,7 +91,20 @@ pub fn FitPanel() -> impl IntoView {
     let result = RwSignal::new(None::<Done>);
     let error = RwSignal::new(None::<(String, String)>);
     let busy = RwSignal::new(false);
-    let applied = RwSignal::new(false);
+    // The design Apply set; the note says so only while the design is
+    // still that one (at any V): an Undo or an edit afterwards left it
+    // claiming "the fitted design is now the current design".
+    let applied = RwSignal::new(None::<Params>);
+    let still_applied = Memo::new(move |_| {
+        applied.with(|a| {
+            (*a).is_some_and(|mut a| {
+                design.with(|d| {
+                    a.v_kv = d.v_kv;
+                    a == *d
+                })
+            })
+        })
+    });
     // The keys offered: every numeric design key the current model uses,
     // except V (the load of each point) and the geometry's.
     let offered = Memo::new(move |_| {
@@ -204,7 +217,7 @@ pub fn FitPanel() -> impl IntoView {
     };
     let on_fit = move |_| {
         error.set(None);
-        applied.set(false);
+        applied.set(None);
         let data = match text.with_untracked(|t| parse_csv(t)) {
             Ok(d) => d,
             Err(e) => return show_error(e.key.clone(), e.message),
@@ -275,7 +288,7 @@ pub fn FitPanel() -> impl IntoView {
             // does not restart it: the points carry their own V).
             p.v_kv = design.get_untracked().v_kv;
             design.set(p);
-            applied.set(true);
+            applied.set(Some(p));
         }
     };
     let residuals = Memo::new(move |_| {
@@ -476,7 +489,7 @@ pub fn FitPanel() -> impl IntoView {
                     }}
                 </span>
                 <span class="note" data-testid="fit-applied" role="status">
-                    {move || applied.get().then_some("Applied: the fitted design is now the current design.")}
+                    {move || still_applied.get().then_some("Applied: the fitted design is now the current design.")}
                 </span>
             </div>
             <p

@@ -177,3 +177,37 @@ test('design map: a framed panel with its content inset', async () => {
     assert.equal(r.bg, r.fitBg, `${vp.width}: the panels' background`);
   }
 });
+
+// Steps: Fit to measurements: paste three points, Fit, Apply (the note
+// "Applied: the fitted design is now the current design."), then Undo
+// (or edit c1). Seen: the design is back to c1 = 0.01407 but the note
+// still says the fitted design is the current one. Expected: the note
+// only while the fitted design is current (a V move keeps it).
+test('fit: the "Applied" note goes when Undo or an edit leaves the fitted design', async () => {
+  const app = await open('?ver=1');
+  await app.inView('fit-panel');
+  const fitAndApply = async () => {
+    await app.byId('fit-data').fill('V_kV,theta_deg\n2,6.9\n4,27.1\n6,60');
+    await app.byId('fit-run').click();
+    await app.page.waitForFunction(() => !document.querySelector('[data-testid="fit-apply"]').disabled);
+    await app.byId('fit-apply').click();
+    await app.settle();
+    assert.match(await app.text('fit-applied'), /^Applied/);
+    assert.notEqual(await app.byId('param-c1').inputValue(), '0.01407', 'the fit moved c1');
+  };
+  await fitAndApply();
+  await app.slide('V', 6);
+  assert.match(await app.text('fit-applied'), /^Applied/, 'a V move keeps the fitted design');
+  await app.byId('undo').click();
+  await app.settle();
+  // (Undo goes back through the V move or straight to the design before.)
+  while ((await app.byId('param-c1').inputValue()) !== '0.01407' && !(await app.byId('undo').isDisabled())) {
+    await app.byId('undo').click();
+    await app.settle();
+  }
+  assert.equal(await app.byId('param-c1').inputValue(), '0.01407', 'undone');
+  assert.equal(await app.text('fit-applied'), '', 'no "Applied" after Undo');
+  await fitAndApply();
+  await app.type('c1', '0.02');
+  assert.equal(await app.text('fit-applied'), '', 'no "Applied" after an edit');
+});
