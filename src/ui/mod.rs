@@ -116,7 +116,8 @@ pub fn App() -> impl IntoView {
                     aria-pressed=move || if present.0.get() { "true" } else { "false" }
                     on:click=move |_| present.0.update(|p| *p = !*p)
                 >
-                    "Presentation mode"
+                    // Says how to leave once on (it looked the same either way).
+                    {move || if present.0.get() { "Exit presentation" } else { "Presentation mode" }}
                 </button>
             </div>
         </header>

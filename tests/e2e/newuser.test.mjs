@@ -211,3 +211,26 @@ test('fit: the "Applied" note goes when Undo or an edit leaves the fitted design
   await app.type('c1', '0.02');
   assert.equal(await app.text('fit-applied'), '', 'no "Applied" after an edit');
 });
+
+// Steps: at 1024×768 press "Presentation mode". Seen: the button looks
+// and reads exactly as before, so a teacher in front of a class cannot
+// tell it is on or see how to leave. Expected: a pressed look and a label
+// that says how to leave; pressing it again leaves.
+test('presentation mode: the toggle shows it is on and how to leave', async () => {
+  const app = await open('?ver=1', { width: 1024, height: 768 });
+  const btn = app.byId('present');
+  const look = () => btn.evaluate((b) => getComputedStyle(b).backgroundColor);
+  const off = await look();
+  assert.equal(await app.text('present'), 'Presentation mode');
+  await btn.click();
+  await app.settle();
+  assert.equal(await app.page.evaluate(() => document.body.dataset.mode), 'present');
+  assert.equal(await btn.getAttribute('aria-pressed'), 'true');
+  assert.equal(await app.text('present'), 'Exit presentation');
+  assert.notEqual(await look(), off, 'pressed looks different');
+  await btn.click();
+  await app.settle();
+  assert.notEqual(await app.page.evaluate(() => document.body.dataset.mode), 'present');
+  assert.equal(await app.text('present'), 'Presentation mode');
+  assert.equal(await look(), off);
+});
