@@ -234,3 +234,29 @@ test('presentation mode: the toggle shows it is on and how to leave', async () =
   assert.equal(await app.text('present'), 'Presentation mode');
   assert.equal(await look(), off);
 });
+
+// Steps: open the page (1280×900 or 1024×768, also in presentation mode)
+// and look at the top-left corner. Seen: a blue bar along the top edge:
+// the bottom of the hidden skip links (top: -3rem left a few px on
+// screen, more with presentation mode's 19 px type). Expected: nothing
+// until a skip link is focused; then it is fully on screen.
+test('skip links: off screen until focused, then fully shown', async () => {
+  for (const [vp, present] of [[{ width: 1280, height: 900 }, false], [{ width: 1024, height: 768 }, true]]) {
+    const app = await open('?ver=1', vp);
+    if (present) {
+      await app.byId('present').click();
+      await app.settle();
+    }
+    const boxes = () => app.page.evaluate(() => [...document.querySelectorAll('.skip-links a')].map((a) => {
+      const r = a.getBoundingClientRect();
+      return { top: r.top, bottom: r.bottom };
+    }));
+    const hidden = await boxes();
+    assert.ok(hidden.length > 0, 'skip links exist');
+    for (const b of hidden) assert.ok(b.bottom <= 0, `${vp.width}${present ? ' present' : ''}: a skip link shows ${b.bottom} px`);
+    await app.page.evaluate(() => window.scrollTo(0, 0));
+    await app.page.evaluate(() => document.querySelector('.skip-links a').focus());
+    const shown = await boxes();
+    assert.ok(shown.some((b) => b.top >= 0 && b.bottom > 0), 'the focused skip link is on screen');
+  }
+});
