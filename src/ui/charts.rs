@@ -713,6 +713,11 @@ pub fn ForceChart() -> impl IntoView {
                 .map(|(t, f)| format!("{f},{t}"))
         })
     };
+    // Past pull-in there is no F = 0 state: say why the curve is a point.
+    let no_free = move || {
+        d.force
+            .with(|c| c.as_ref().is_some_and(|c| c.theta_free_deg.is_none()))
+    };
     view! {
         <figure class="chart chart-force" data-pinned=move || pinned.force.with(Option::is_some).then_some("1")>
             <figcaption>"Tip force against θ at the current V (work curve)"</figcaption>
@@ -727,6 +732,10 @@ pub fn ForceChart() -> impl IntoView {
             <p class="note">
                 "Blue: the force that holds each θ at this V. Ring: the current load F_tip and its θ. "
                 "Dashed, when a design is pinned: A's work curve at A's V."
+            </p>
+            <p class="note warn" data-testid="force-no-free" hidden=move || !no_free()>
+                "No free angle at this V: without a tip load the actuator has no equilibrium (past pull-in), "
+                "so the work curve has only its blocked-force end. Lower V to see the curve."
             </p>
         </figure>
     }

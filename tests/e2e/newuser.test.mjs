@@ -260,3 +260,14 @@ test('skip links: off screen until focused, then fully shown', async () => {
     assert.ok(shown.some((b) => b.top >= 0 && b.bottom > 0), 'the focused skip link is on screen');
   }
 });
+
+test('gripper past pull-in: the force chart says why its work curve is only the blocked force', async () => {
+  // Steps: ?scene=gripper&V=25. Seen: an empty work-curve chart (a 0–0.08°
+  // axis, only "blocked 29.86 mN") and nothing saying why. Expected: a note.
+  const past = await open('?scene=gripper&V=25');
+  const note = past.byId('force-no-free');
+  assert.ok(await note.isVisible(), 'the note is shown past pull-in');
+  assert.match(await note.textContent(), /past pull-in/);
+  const ok = await open('?scene=gripper');
+  assert.ok(!(await ok.byId('force-no-free').isVisible()), 'no note while the free angle exists');
+});
