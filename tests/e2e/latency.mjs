@@ -41,6 +41,7 @@
 import { loadavg } from 'node:os';
 import { basename, resolve } from 'node:path';
 import { serve, launch, Designer, DIST } from './harness.mjs';
+import { LONGTASKS, stats } from './drag.mjs';
 
 const MOVES = Number(process.env.MOVES ?? 240);
 const WARMUP = Number(process.env.WARMUP ?? 0);
@@ -78,21 +79,6 @@ const CANVAS_COUNTER = () => {
 // target for material sliders; no long task anywhere.
 const TARGETS = { drive: { work: 4, frame: 16.7 }, geometry: { work: 12 }, material: {} };
 const FAMILY = { V: 'drive', l_opp: 'geometry', h_p0: 'geometry', h_c0: 'geometry', h_a0: 'geometry', w_c0: 'geometry', w_m0: 'geometry' };
-
-function stats(xs) {
-  const s = [...xs].sort((a, b) => a - b);
-  const q = (p) => s[Math.min(s.length - 1, Math.ceil(p * s.length) - 1)];
-  return { median: q(0.5), p95: q(0.95), max: s[s.length - 1] };
-}
-
-const LONGTASKS = () => {
-  window.__longTasks = [];
-  try {
-    new PerformanceObserver((l) => {
-      for (const e of l.getEntries()) window.__longTasks.push({ start: e.startTime, duration: e.duration });
-    }).observe({ type: 'longtask', buffered: true });
-  } catch {}
-};
 
 // Per move: thread time (ms) of the task holding mark lat-s<i> (a work
 // move), or of every main-thread task from the one holding lat-s<i> to
