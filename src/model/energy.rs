@@ -175,13 +175,12 @@ impl Model {
     fn find_rest(&self) -> (f64, crate::solver::Stop) {
         use crate::solver::{find_root, Options, Probe, Stop};
         let f = |theta: f64| {
-            let ev = self.evaluate(Dual2_64::from_re(theta).derivative());
             let mut p = Probe::root(0.0, 0.0, 0.0);
-            for t in ev.terms.iter().flatten() {
+            self.each_term(Dual2_64::from_re(theta).derivative(), |_, t| {
                 p.f += t.fixed.v1;
                 p.df += t.fixed.v2;
                 p.scale += t.fixed.v1.abs();
-            }
+            });
             p
         };
         let f0 = f(0.0);
@@ -225,20 +224,53 @@ impl Model {
 
     /// Evaluates every enabled effect at θ (any number type).
     pub fn evaluate<D: DualNum<f64> + Copy>(&self, theta: D) -> Evaluation<D> {
-        let kinematics = Kinematics::at(&self.design.geometry, theta);
         let mut terms = [None; N_EFFECTS];
+        let kinematics = self.each_term(theta, |e, t| terms[e as usize] = Some(t));
+        Evaluation { kinematics, terms }
+    }
+
+    /// Evaluates every enabled energy at θ, in effect order, handing each
+    /// term to `f` (counted as [`Model::evaluate`] counts): the loop of
+    /// [`Model::evaluate`] without building the [`Evaluation`], whose
+    /// array of dual-number terms (~0.5 KB for `Dual3`) was copied out per
+    /// call. Sums over `f`'s terms in this order are the sums over
+    /// `Evaluation::terms` bit for bit.
+    #[inline]
+    fn each_term<D: DualNum<f64> + Copy>(
+        &self,
+        theta: D,
+        mut f: impl FnMut(Effect, Term<D>),
+    ) -> Kinematics<D> {
+        let kinematics = Kinematics::at(&self.design.geometry, theta);
         COUNTS.with(|c| {
             for e in self.scene.energies() {
                 c[e as usize].set(c[e as usize].get() + 1);
-                terms[e as usize] = Some(e.energy(&self.design, &kinematics));
+                f(e, e.energy(&self.design, &kinematics));
             }
         });
-        Evaluation { kinematics, terms }
+        kinematics
+    }
+
+    /// Σ fixed and Σ per-V² parts of the enabled terms at θ: what
+    /// `self.evaluate(theta).split()` returns, bit for bit, without the
+    /// [`Evaluation`].
+    pub fn split_at<D: DualNum<f64> + Copy>(&self, theta: D) -> Term<D> {
+        let zero = D::from(0.0);
+        let mut acc = Term {
+            fixed: zero,
+            per_v2: zero,
+        };
+        self.each_term(theta, |_, t| {
+            acc = Term {
+                fixed: acc.fixed + t.fixed,
+                per_v2: acc.per_v2 + t.per_v2,
+            }
+        });
+        acc
     }
 
     /// First and second θ-derivatives of the energy at θ.
     pub fn slope(&self, theta: f64) -> Slope {
-        let ev = self.evaluate(Dual2_64::from_re(theta).derivative());
         let mut out = Slope {
             fixed_d1: 0.0,
             fixed_d2: 0.0,
@@ -249,7 +281,8 @@ impl Model {
             fixed_u: 0.0,
             per_v2_u: 0.0,
         };
-        for t in ev.terms.iter().flatten() {
+        // Summed in effect order, as over `evaluate(..).terms`.
+        self.each_term(Dual2_64::from_re(theta).derivative(), |_, t| {
             out.fixed_d1 += t.fixed.v1;
             out.fixed_d2 += t.fixed.v2;
             out.per_v2_d1 += t.per_v2.v1;
@@ -258,7 +291,7 @@ impl Model {
             out.scale_per_v2 += t.per_v2.v1.abs();
             out.fixed_u += t.fixed.re;
             out.per_v2_u += t.per_v2.re;
-        }
+        });
         out
     }
 }

@@ -244,7 +244,7 @@ impl Model {
         if self.scene.has(Effect::Stability) {
             count(Effect::Stability, 1);
         }
-        let t = self.evaluate(Dual3_64::from_re(theta).derivative()).split();
+        let t = self.split_at(Dual3_64::from_re(theta).derivative());
         let (f1, f2, f3) = (t.fixed.v1, t.fixed.v2, t.fixed.v3);
         let (p1, p2, p3) = (t.per_v2.v1, t.per_v2.v2, t.per_v2.v3);
         let psi = f2 * p1 - f1 * p2;
@@ -381,8 +381,7 @@ impl Model {
         cost: &mut Cost,
     ) -> (BranchEnd, LoadPoint) {
         let psi = |theta: f64| -> Probe {
-            let ev = self.evaluate(Dual3_64::from_re(theta).derivative());
-            let t = ev.split();
+            let t = self.split_at(Dual3_64::from_re(theta).derivative());
             let (f1, f2, f3) = (t.fixed.v1, t.fixed.v2, t.fixed.v3);
             let (p1, p2, p3) = (t.per_v2.v1, t.per_v2.v2, t.per_v2.v3);
             Probe {

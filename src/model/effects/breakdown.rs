@@ -99,6 +99,12 @@ fn strength(d: &Design) -> (f64, f64) {
 }
 
 /// E / E_b(λ1) at stretch λ1 and voltage v (V).
+///
+/// Not inlined: inlined into `Model::state`'s loop over the effects, its
+/// `powf` (an LLVM intrinsic, free to speculate) was hoisted out of the
+/// `breakdown` branch and called for every state of every scene (~3 % of
+/// a `dea sweep` row).
+#[inline(never)]
 pub fn ratio(d: &Design, lambda1: f64, v: f64) -> f64 {
     let (eb, n) = strength(d);
     v * lambda1.powf(1.0 - n) / (d.geometry.h_a0 * eb)
