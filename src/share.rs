@@ -31,6 +31,7 @@
 //! the number of pairs, ignores unknown keys with a notice, and reports
 //! each bad value by name while keeping the default for it.
 
+use std::borrow::Cow;
 use std::fmt;
 
 use crate::model::materials::{material, MATERIALS};
@@ -239,8 +240,14 @@ pub fn query_of(input: &str) -> &str {
 }
 
 /// Decodes `%XX` escapes and `+` as space. Invalid escapes stay literal;
-/// invalid UTF-8 becomes U+FFFD.
-fn percent_decode(s: &str) -> String {
+/// invalid UTF-8 becomes U+FFFD. Text with neither (nearly every key and
+/// value) comes back borrowed: decoding a query allocated a `String` per
+/// key and value, and more per pair while sorting them (~10 % of
+/// `dea batch`).
+fn percent_decode(s: &str) -> Cow<'_, str> {
+    if !s.bytes().any(|c| c == b'+' || c == b'%') {
+        return Cow::Borrowed(s);
+    }
     let b = s.as_bytes();
     let mut out = Vec::with_capacity(b.len());
     let mut i = 0;
@@ -265,7 +272,7 @@ fn percent_decode(s: &str) -> String {
         }
         i += 1;
     }
-    String::from_utf8_lossy(&out).into_owned()
+    Cow::Owned(String::from_utf8_lossy(&out).into_owned())
 }
 
 /// Escapes what must not appear raw in a query value. Keys and the values
@@ -312,7 +319,7 @@ pub fn decode(input: &str) -> Decoded {
         });
         return Decoded { state, notices };
     }
-    let mut seen: Vec<String> = Vec::new();
+    let mut seen: Vec<Cow<str>> = Vec::new();
     let mut no_key = 0;
     // `scene` first: a link's `effects=` then makes it custom, whatever
     // the order of the two.
@@ -321,7 +328,7 @@ pub fn decode(input: &str) -> Decoded {
     let mut pairs = pairs;
     // (A's `a.scene` and `a.material` likewise, before A's other keys.)
     pairs.sort_by_key(|p| {
-        let k = p.split('=').next().map(percent_decode).unwrap_or_default();
+        let k = percent_decode(p.split('=').next().unwrap_or_default());
         match k.strip_prefix(PIN_PREFIX).unwrap_or(&k) {
             "scene" => 0,
             "material" => 1,
