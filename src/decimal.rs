@@ -53,6 +53,34 @@ pub fn push_f64_bytes(out: &mut Vec<u8>, x: f64) {
     }
 }
 
+/// Appends `s` as [`Vec::extend_from_slice`] would, with fixed-size copies
+/// for texts up to 32 bytes (the keys, numbers and words of `dea batch`'s
+/// JSON): a 32-byte run is appended, `s` laid over it, the rest cut off.
+/// A variable-length copy was a call to `memmove` per field (~9 % of
+/// `dea batch`).
+#[inline]
+pub fn push_short(out: &mut Vec<u8>, s: &[u8]) {
+    if s.len() > 32 {
+        out.extend_from_slice(s);
+        return;
+    }
+    let len = out.len();
+    out.extend_from_slice(&[0u8; 32]);
+    // Cannot fail: the slice has 32 bytes and s at most 32.
+    let _ = copy_small(&mut out[len..], 0, s);
+    out.truncate(len + s.len());
+}
+
+/// Appends a finite `x` in zmij's (and serde_json's) shortest round-trip
+/// form, `41.0`, `1e-7`, `5.571143920845958e-6`, with [`push_short`]:
+/// what `dea batch` writes for a JSON number. (Its longest text,
+/// `-2.2250738585072014e-308`, is 24 bytes.)
+#[inline]
+pub fn push_shortest(out: &mut Vec<u8>, x: f64) {
+    let mut buf = zmij::Buffer::new();
+    push_short(out, buf.format_finite(x).as_bytes());
+}
+
 /// Where text can be appended: a `String` (the browser's CSV) or a byte
 /// buffer (the CLI's streamed CSV). Numbers go through [`push_f64`] or
 /// [`push_f64_bytes`], so both write the same bytes.
@@ -155,7 +183,7 @@ fn small(x: f64, b: &mut [u8; SMALL]) -> Option<usize> {
 /// overlapping ones), which compile to a few vector stores instead of a
 /// call to `memcpy`; None if it does not fit.
 #[inline(always)]
-fn copy_small(b: &mut [u8; SMALL], at: usize, src: &[u8]) -> Option<()> {
+fn copy_small(b: &mut [u8], at: usize, src: &[u8]) -> Option<()> {
     let n = src.len();
     let dst = b.get_mut(at..at + n)?;
     if n >= 16 {
@@ -368,12 +396,32 @@ mod tests {
         push_f64_bytes(&mut v, x);
         assert_eq!(&v[7..], s.as_bytes(), "bytes, bits {:#018x}", x.to_bits());
         if x.is_finite() {
+            let mut z = b"[".to_vec();
+            push_shortest(&mut z, x);
+            let mut buf = zmij::Buffer::new();
+            assert_eq!(&z[1..], buf.format_finite(x).as_bytes());
             // The general path (taken only where a tie is possible) must
             // be right everywhere.
             let mut g = String::new();
             let mut buf = zmij::Buffer::new();
             push_general(&mut g, x, buf.format_finite(x));
             assert_eq!(g, s, "general, bits {:#018x}", x.to_bits());
+        }
+    }
+
+    /// Short texts of every length up to 32 and longer ones append as
+    /// `extend_from_slice` appends them, onto buffers of any length.
+    #[test]
+    fn short_pushes_append_exactly() {
+        let src: Vec<u8> = (0..80u8).map(|i| b'a' + i % 26).collect();
+        for pre in [0usize, 1, 7, 31, 100] {
+            for n in 0..=src.len() {
+                let mut v = vec![b'x'; pre];
+                push_short(&mut v, &src[..n]);
+                let mut want = vec![b'x'; pre];
+                want.extend_from_slice(&src[..n]);
+                assert_eq!(v, want, "{pre} + {n}");
+            }
         }
     }
 

@@ -74,6 +74,43 @@ where
     })
 }
 
+/// Buffers handed back for reuse: the sink of [`ordered_map`] gives each
+/// result's buffer back once written, and the next item's work takes it,
+/// so a long stream reuses a handful of buffers instead of allocating
+/// (and the kernel zeroing) fresh ones per item. At most [`Pool::KEEP`]
+/// are kept; a poisoned lock just means no reuse.
+pub struct Pool<T> {
+    free: std::sync::Mutex<Vec<T>>,
+}
+
+impl<T> Default for Pool<T> {
+    fn default() -> Self {
+        Pool {
+            free: std::sync::Mutex::new(Vec::new()),
+        }
+    }
+}
+
+impl<T> Pool<T> {
+    /// Most buffers kept: more than [`ordered_map`] has in flight (about
+    /// 3 per worker) for any sensible job count.
+    pub const KEEP: usize = 64;
+
+    /// A buffer given back earlier, if any.
+    pub fn take(&self) -> Option<T> {
+        self.free.lock().ok().and_then(|mut f| f.pop())
+    }
+
+    /// Gives `t` back for reuse.
+    pub fn give(&self, t: T) {
+        if let Ok(mut f) = self.free.lock() {
+            if f.len() < Self::KEEP {
+                f.push(t);
+            }
+        }
+    }
+}
+
 /// The number of threads to use by default: the cores this process may
 /// run on (1 if unknown).
 pub fn available_jobs() -> usize {
@@ -107,6 +144,29 @@ mod tests {
             let want: Vec<_> = (0..1000u64).map(|x| (x as usize, x * x)).collect();
             assert_eq!(got, want, "jobs = {jobs}");
         }
+    }
+
+    /// A buffer given back is the one taken next; past KEEP they are
+    /// dropped.
+    #[test]
+    fn a_pool_hands_back_what_it_was_given() {
+        let p: Pool<Vec<u8>> = Pool::default();
+        assert!(p.take().is_none());
+        let mut v = Vec::with_capacity(1000);
+        v.push(1u8);
+        let ptr = v.as_ptr();
+        p.give(v);
+        let w = p.take().unwrap();
+        assert_eq!((w.as_ptr(), w.capacity(), &w[..]), (ptr, 1000, &[1u8][..]));
+        assert!(p.take().is_none());
+        for _ in 0..Pool::<Vec<u8>>::KEEP + 5 {
+            p.give(Vec::new());
+        }
+        let mut n = 0;
+        while p.take().is_some() {
+            n += 1;
+        }
+        assert_eq!(n, Pool::<Vec<u8>>::KEEP);
     }
 
     /// A failing sink stops the run: the error comes back and the feeder

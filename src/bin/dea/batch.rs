@@ -32,6 +32,7 @@ use super::{
     decode_query, emit_invalid, finish_output, invalid, jobs_flag, solve_into, solve_value, Flags,
     Wanted, LIMIT_KEYS,
 };
+use dea::parallel::Pool;
 
 /// Longest input line read, bytes. Links are capped at 4096 characters
 /// (`share`), so a longer line is invalid anyway; past this much of it the
@@ -48,8 +49,15 @@ const CHUNK_LINES: usize = 512;
 /// Warnings shown on stderr before the rest are only counted.
 const MAX_WARNINGS: usize = 20;
 
-/// One input line: its number and its text, or why it cannot be a query.
-type Line = (u64, Result<String, String>);
+/// A chunk of input lines: their bytes back to back in `text`, and per
+/// line its number and its span of `text`, or why it cannot be a query
+/// (too long). One buffer per chunk, reused through a [`Pool`]: the
+/// reader allocated a `Vec` and a `String` per line.
+#[derive(Default)]
+struct Lines {
+    text: Vec<u8>,
+    lines: Vec<(u64, Result<std::ops::Range<usize>, String>)>,
+}
 
 /// What one chunk produced: the JSON lines, the warnings, how many lines
 /// and how many of them were invalid.
@@ -70,13 +78,20 @@ pub fn run(args: &[String]) -> ExitCode {
         n: 0,
         error: None,
     };
-    let chunks = std::iter::from_fn(|| reader.next_chunk());
+    // Input chunks go back to the reader, output buffers to the workers.
+    let inputs: Pool<Lines> = Pool::default();
+    let outputs: Pool<Vec<u8>> = Pool::default();
+    let chunks = std::iter::from_fn(|| reader.next_chunk(inputs.take().unwrap_or_default()));
     let mut out = io::stdout().lock();
     let (mut lines, mut bad, mut shown, mut hidden) = (0u64, 0u64, 0usize, 0usize);
     let written = dea::parallel::ordered_map(
         chunks,
         jobs,
-        |_, chunk: Vec<Line>| solve_chunk(chunk, &wanted),
+        |_, chunk: Lines| {
+            let c = solve_chunk(&chunk, &wanted, outputs.take().unwrap_or_default());
+            inputs.give(chunk);
+            c
+        },
         |c: Chunk| {
             lines += c.lines;
             bad += c.invalid;
@@ -89,6 +104,7 @@ pub fn run(args: &[String]) -> ExitCode {
                 }
             }
             out.write_all(&c.json)?;
+            outputs.give(c.json);
             out.flush()
         },
     );
@@ -172,19 +188,27 @@ fn known_fields() -> BTreeSet<String> {
     known
 }
 
-/// Solves a chunk of lines on this thread.
-fn solve_chunk(chunk: Vec<Line>, wanted: &Wanted) -> Chunk {
+/// Solves a chunk of lines on this thread, writing the objects into
+/// `json` (emptied first; a buffer given back by an earlier chunk).
+fn solve_chunk(chunk: &Lines, wanted: &Wanted, mut json: Vec<u8>) -> Chunk {
+    json.clear();
+    // A full object is ~0.9 KB.
+    json.reserve(chunk.lines.len() * 1024);
     let mut c = Chunk {
-        json: Vec::with_capacity(chunk.len() * 700),
+        json,
         warnings: Vec::new(),
-        lines: chunk.len() as u64,
+        lines: chunk.lines.len() as u64,
         invalid: 0,
     };
     let mut orders = Orders::default();
     // One object, emptied per line: its memory is reused.
     let mut obj = Fast::default();
-    for (no, text) in chunk {
+    for (no, span) in &chunk.lines {
+        let no = *no;
         obj.clear();
+        let text = span.clone().and_then(|r| {
+            std::str::from_utf8(&chunk.text[r]).map_err(|_| format!("line {no}: not valid UTF-8"))
+        });
         let result = text.map_err(|why| invalid("query", &why)).and_then(|q| {
             let state = decode_query(q.trim(), |n| {
                 c.warnings.push(format!("dea: line {no}: warning: {n}"))
@@ -237,24 +261,27 @@ struct LineReader<R> {
 }
 
 impl<R: Read> LineReader<R> {
-    /// Up to [`CHUNK_LINES`] lines, fewer where no more input is buffered
-    /// (an interactive producer is answered at once); None at the end.
-    fn next_chunk(&mut self) -> Option<Vec<Line>> {
-        let mut chunk = Vec::new();
-        while chunk.len() < CHUNK_LINES {
-            match self.next_line() {
-                Some(l) => chunk.push(l),
-                None => break,
+    /// Up to [`CHUNK_LINES`] lines into `chunk` (emptied first; a chunk
+    /// given back for reuse), fewer where no more input is buffered (an
+    /// interactive producer is answered at once); None at the end.
+    fn next_chunk(&mut self, mut chunk: Lines) -> Option<Lines> {
+        chunk.text.clear();
+        chunk.lines.clear();
+        while chunk.lines.len() < CHUNK_LINES {
+            if !self.next_line(&mut chunk) {
+                break;
             }
             if self.r.buffer().is_empty() {
                 break;
             }
         }
-        (!chunk.is_empty()).then_some(chunk)
+        (!chunk.lines.is_empty()).then_some(chunk)
     }
 
-    fn next_line(&mut self) -> Option<Line> {
-        let mut buf = Vec::new();
+    /// Appends the next line to `chunk`; false at the end of the input.
+    fn next_line(&mut self, chunk: &mut Lines) -> bool {
+        let buf = &mut chunk.text;
+        let start = buf.len();
         let mut too_long = false;
         let mut any = false;
         loop {
@@ -263,12 +290,13 @@ impl<R: Read> LineReader<R> {
                 Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
                 Err(e) => {
                     self.error = Some(e);
-                    return None;
+                    buf.truncate(start);
+                    return false;
                 }
             };
             if avail.is_empty() {
                 if !any {
-                    return None;
+                    return false;
                 }
                 break;
             }
@@ -277,7 +305,7 @@ impl<R: Read> LineReader<R> {
                 Some(i) => (&avail[..i], i + 1, true),
                 None => (avail, avail.len(), false),
             };
-            if buf.len() + part.len() <= MAX_LINE {
+            if buf.len() - start + part.len() <= MAX_LINE {
                 buf.extend_from_slice(part);
             } else {
                 too_long = true;
@@ -288,12 +316,15 @@ impl<R: Read> LineReader<R> {
             }
         }
         self.n += 1;
-        let text = if too_long {
+        let span = if too_long {
+            buf.truncate(start);
             Err(format!("line {}: longer than {MAX_LINE} bytes", self.n))
         } else {
-            String::from_utf8(buf).map_err(|_| format!("line {}: not valid UTF-8", self.n))
+            // UTF-8 is checked by the worker that solves the line.
+            Ok(start..buf.len())
         };
-        Some((self.n, text))
+        chunk.lines.push((self.n, span));
+        true
     }
 }
 

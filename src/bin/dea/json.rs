@@ -158,7 +158,7 @@ impl Fast {
             return;
         }
         for (i, prefix) in orders.plan(&self.fields) {
-            out.extend_from_slice(prefix);
+            dea::decimal::push_short(out, prefix);
             self.fields[*i].1.write(out);
         }
         out.push(b'}');
@@ -252,8 +252,7 @@ fn write_object(out: &mut Vec<u8>, fields: &[(&'static str, Val)], order: &[usiz
 /// (`1e-7`, `41.0`), `null` when not finite.
 pub(crate) fn push_number(out: &mut Vec<u8>, x: f64) {
     if x.is_finite() {
-        let mut b = zmij::Buffer::new();
-        out.extend_from_slice(b.format_finite(x).as_bytes());
+        dea::decimal::push_shortest(out, x);
     } else {
         out.extend_from_slice(b"null");
     }
@@ -303,7 +302,7 @@ pub(crate) fn push_string(out: &mut Vec<u8>, s: &str) {
         }
         start = i + 1;
     }
-    out.extend_from_slice(&bytes[start..]);
+    dea::decimal::push_short(out, &bytes[start..]);
     out.push(b'"');
 }
 
