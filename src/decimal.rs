@@ -39,6 +39,23 @@ pub fn push_f64(out: &mut String, x: f64) {
 /// ```
 #[inline]
 pub fn push_f64_bytes(out: &mut Vec<u8>, x: f64) {
+    // Most numbers: zmij already writes them positionally, as `{}` does
+    // but for the `.0` it puts after an integer (an integral double prints
+    // with no fractional digits, and a fractional one never as an integer,
+    // so the value says which, without reading zmij's text back).
+    if x.is_finite() && !may_tie(x) && is_positional(x) {
+        let mut buf = zmij::Buffer::new();
+        let t = buf.format_finite(x).as_bytes();
+        // |x| < 1e16 here, so the i64 round trip is exact and inline
+        // (`trunc` is a libm call on baseline x86-64).
+        let n = if x == (x as i64) as f64 {
+            t.len() - 2
+        } else {
+            t.len()
+        };
+        push_short(out, t.get(..n).unwrap_or(t));
+        return;
+    }
     let len = out.len();
     out.extend_from_slice(&[b'0'; SMALL]);
     let tail: &mut [u8; SMALL] = (&mut out[len..]).try_into().expect("SMALL bytes");
@@ -130,9 +147,7 @@ fn small(x: f64, b: &mut [u8; SMALL]) -> Option<usize> {
     // integers' ".0"; others as d[.ddd]e±k, never with trailing zeros.
     // Deciding by the value (with a margin for the rounding of the digits)
     // saves scanning every number for an `e`.
-    let a = x.abs();
-    let positional = a == 0.0 || (1.0001e-5..9.999e15).contains(&a);
-    let e_at = if positional {
+    let e_at = if is_positional(x) {
         debug_assert!(!text.contains(&b'e'), "{x:e}");
         None
     } else {
@@ -177,6 +192,16 @@ fn small(x: f64, b: &mut [u8; SMALL]) -> Option<usize> {
         copy_small(b, at + 1, rest)?;
         Some(n)
     }
+}
+
+/// Whether zmij prints `x` positionally: 1e-5 ≤ |x| < 1e16 or 0 (as std,
+/// except integers' `.0`; others as d[.ddd]e±k, never with trailing
+/// zeros). Deciding by the value, with a margin for the rounding of the
+/// digits, saves scanning every number for an `e`.
+#[inline]
+fn is_positional(x: f64) -> bool {
+    let a = x.abs();
+    a == 0.0 || (1.0001e-5..9.999e15).contains(&a)
 }
 
 /// Copies `src` (at most 32 bytes) to `b[at..]` with fixed-size moves (two

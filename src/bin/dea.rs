@@ -565,12 +565,17 @@ fn sweep(args: &[String]) -> ExitCode {
     let mut total = SweepCost::default();
     let mut header = dea::export::sweep_header(&model.scene);
     header.push('\n');
+    // Written chunks' buffers, for the next chunks to reuse (a fresh
+    // 0.8 MB buffer per chunk was page-faulted and zeroed by the kernel).
+    let buffers: dea::parallel::Pool<Vec<u8>> = Default::default();
     let written = w.write_all(header.as_bytes()).and_then(|_| {
         dea::parallel::ordered_map(
             (0..a.steps.div_ceil(SWEEP_CHUNK)).map(|c| c * SWEEP_CHUNK),
             a.jobs,
             |_, first| {
-                let mut csv = Vec::with_capacity(SWEEP_CHUNK * 200);
+                let mut csv = buffers.take().unwrap_or_default();
+                csv.clear();
+                csv.reserve(SWEEP_CHUNK * 200);
                 let range = first..(first + SWEEP_CHUNK).min(a.steps);
                 let cost = model.sweep_each(grid, range, end, &opts, |v, st| {
                     dea::export::sweep_row(&mut csv, &model.scene, v, st);
@@ -580,7 +585,9 @@ fn sweep(args: &[String]) -> ExitCode {
             },
             |(csv, cost)| {
                 total.add(cost);
-                w.write_all(&csv)
+                w.write_all(&csv)?;
+                buffers.give(csv);
+                Ok::<(), io::Error>(())
             },
         )?;
         w.flush()
