@@ -11,7 +11,9 @@
 //!
 //! A canvas remembers the last picture replayed onto it; replaying the same
 //! picture again on an untouched canvas does nothing ([`replay`] returns
-//! false): a chart whose drawing did not change is not repainted.
+//! false): a chart whose drawing did not change is not repainted. A page
+//! canvas is drawn by a worker off the main thread (see [`dea_replay`]'s
+//! notes); an export's detached canvas is drawn here.
 
 use std::cell::RefCell;
 
@@ -25,11 +27,20 @@ use crate::plot::record::{Align, Baseline, Font, Op, Picture, Rgba};
 /// chart that left the page drops out as new ones come).
 const REMEMBERED: usize = 16;
 
+/// Where a canvas's pictures go.
+#[derive(Clone)]
+enum Target {
+    /// Drawn on this thread, on its 2D context (asking the element for it
+    /// is a call into the browser, so it is kept).
+    Here(CanvasRenderingContext2d),
+    /// Drawn by the worker, canvas id.
+    Worker(u32),
+}
+
 thread_local! {
-    /// The last picture replayed on each canvas and the canvas's 2D
-    /// context (asking the element for it is a call into the browser),
+    /// The last picture replayed on each canvas and where it is drawn,
     /// newest last.
-    static LAST: RefCell<Vec<(HtmlCanvasElement, Picture, CanvasRenderingContext2d)>> =
+    static LAST: RefCell<Vec<(HtmlCanvasElement, Picture, Target)>> =
         const { RefCell::new(Vec::new()) };
 }
 
@@ -44,39 +55,57 @@ pub fn replay(canvas: &HtmlCanvasElement, pic: Picture) -> bool {
             .iter()
             .rev()
             .find(|(c, _, _)| c == canvas)
-            .map(|(_, p, ctx)| (p.size, *p == pic, ctx.clone()))
+            .map(|(_, p, t)| (p.size, *p == pic, t.clone()))
     });
-    let ctx = match last {
-        Some((_, true, _)) => return false,
-        Some((size, false, ctx)) if size == pic.size => ctx,
-        other => {
-            let (w, h) = pic.size;
-            if canvas.width() != w {
-                canvas.set_width(w);
-            }
-            if canvas.height() != h {
-                canvas.set_height(h);
-            }
-            match other.map(|(_, _, ctx)| ctx).or_else(|| context(canvas)) {
-                Some(ctx) => ctx,
-                None => return false,
-            }
+    let (w, h) = pic.size;
+    let resize = || {
+        if canvas.width() != w {
+            canvas.set_width(w);
+        }
+        if canvas.height() != h {
+            canvas.set_height(h);
         }
     };
-    draw(&ctx, &pic);
+    let target = match last {
+        Some((_, true, _)) => return false,
+        Some((size, false, t)) => {
+            if matches!(t, Target::Here(_)) && size != pic.size {
+                resize();
+            }
+            t
+        }
+        // First seen (or forgotten): hand it to the worker if it can be.
+        None => match dea_adopt(canvas) {
+            0 => {
+                resize();
+                match context(canvas) {
+                    Some(ctx) => Target::Here(ctx),
+                    None => return false,
+                }
+            }
+            id => Target::Worker(id),
+        },
+    };
+    match &target {
+        Target::Here(ctx) => draw(ctx, &pic),
+        Target::Worker(id) => {
+            let e = encode(&pic);
+            dea_post(*id, w, h, &e.c, &e.text);
+        }
+    }
     LAST.with(|l| {
         let mut l = l.borrow_mut();
         l.retain(|(c, _, _)| c != canvas);
         if l.len() >= REMEMBERED {
             l.remove(0);
         }
-        l.push((canvas.clone(), pic, ctx));
+        l.push((canvas.clone(), pic, target));
     });
     true
 }
 
 /// Paints `pic` on `canvas` whatever it showed (a detached canvas, e.g.
-/// for a PNG export).
+/// for a PNG export), on this thread.
 pub fn draw_on(canvas: &HtmlCanvasElement, pic: &Picture) {
     canvas.set_width(pic.size.0);
     canvas.set_height(pic.size.1);
@@ -90,13 +119,24 @@ fn context(canvas: &HtmlCanvasElement) -> Option<CanvasRenderingContext2d> {
 }
 
 /// The replayer: one call into JavaScript per picture. The picture is
-/// encoded ([`encode`]) as numbers (a `Float64Array` view of wasm memory,
-/// not copied) and one string of texts and fonts (decoded once), and this
-/// loop makes the 2D context calls from JavaScript, where a call into the
-/// canvas costs a few tens of nanoseconds; from wasm each call crosses the
+/// encoded ([`encode`]) as numbers (a `Float64Array` view of wasm memory)
+/// and one string of texts and fonts (decoded once), and this loop makes
+/// the 2D context calls from JavaScript, where a call into the canvas
+/// costs a few tens of nanoseconds; from wasm each call crosses the
 /// boundary, and a path went through a string the browser parsed.
+///
+/// A page canvas is drawn off the main thread: at its first picture its
+/// drawing is handed to a worker (`transferControlToOffscreen`), and each
+/// picture after that is posted there, a copy of the commands and the
+/// texts (`dea_post`). The worker runs the same replay function (its
+/// source is built from it) and its frames reach the page on their own,
+/// so the main thread no longer spends the replay's calls nor the
+/// canvas's rasterisation (together ~2 ms of a V move). Where workers or
+/// offscreen canvases are missing the canvas is drawn here as before.
+/// `window.deaCanvasIdle()` resolves once every posted picture is drawn
+/// and shown (the browser tests wait for it before reading pixels).
 #[wasm_bindgen(inline_js = r#"
-export function dea_replay(ctx, c, text) {
+function replay(ctx, c, text) {
   const t = text.split('\u0000');
   const rgba = (i) => `rgba(${c[i]},${c[i + 1]},${c[i + 2]},${c[i + 3]})`;
   const n = c.length;
@@ -134,11 +174,101 @@ export function dea_replay(ctx, c, text) {
   }
   return -1;
 }
+export function dea_replay(ctx, c, text) { return replay(ctx, c, text); }
+
+// The worker: canvases by id; messages in order: 0 adopt, 1 draw, 2 drop,
+// 3 ping (answered after everything before it is drawn).
+const WORKER = `${replay.toString()}
+const canvases = new Map();
+onmessage = (e) => {
+  const m = e.data;
+  if (m.t === 0) { canvases.set(m.id, { c: m.canvas, x: m.canvas.getContext('2d') }); return; }
+  if (m.t === 2) { canvases.delete(m.id); return; }
+  if (m.t === 3) { postMessage({ pong: m.seq }); return; }
+  const k = canvases.get(m.id);
+  if (!k) return;
+  if (k.c.width !== m.w) k.c.width = m.w;
+  if (k.c.height !== m.h) k.c.height = m.h;
+  const stopped = replay(k.x, m.c, m.text);
+  if (stopped >= 0) postMessage({ stopped });
+};`;
+let worker = null;
+let broken = false;
+let nextId = 1;
+let posted = 0;
+let pings = 0;
+const waiting = new Map();
+const adopted = new Map();
+// Canvases gone from the page are dropped from the worker once many are
+// held (panels that open and close make new canvases).
+const KEEP = 32;
+
+function start() {
+  if (worker || broken) return worker;
+  try {
+    if (typeof OffscreenCanvas === 'undefined' || !HTMLCanvasElement.prototype.transferControlToOffscreen) throw 0;
+    worker = new Worker(URL.createObjectURL(new Blob([WORKER], { type: 'text/javascript' })));
+    worker.onmessage = (e) => {
+      const m = e.data;
+      if (m.stopped !== undefined) { console.error(`canvas replay stopped at command ${m.stopped}`); return; }
+      const ok = waiting.get(m.pong);
+      waiting.delete(m.pong);
+      // The worker's frame reaches the page's canvas a frame or so later.
+      if (ok) requestAnimationFrame(() => requestAnimationFrame(() => requestAnimationFrame(ok)));
+    };
+    window.deaCanvasIdle = () => new Promise((ok) => {
+      if (posted === 0) return ok();
+      posted = 0;
+      waiting.set(++pings, ok);
+      worker.postMessage({ t: 3, seq: pings });
+    });
+  } catch (_) {
+    broken = true;
+    worker = null;
+  }
+  return worker;
+}
+
+// The canvas's id in the worker (handing it over the first time), or 0:
+// draw it on this thread.
+export function dea_adopt(canvas) {
+  if (canvas.__deaOffscreen !== undefined) return canvas.__deaOffscreen;
+  let id = 0;
+  if (start()) {
+    try {
+      const off = canvas.transferControlToOffscreen();
+      id = nextId++;
+      if (adopted.size >= KEEP) {
+        for (const [k, el] of adopted) {
+          if (!el.isConnected) { adopted.delete(k); worker.postMessage({ t: 2, id: k }); }
+        }
+      }
+      adopted.set(id, canvas);
+      worker.postMessage({ t: 0, id, canvas: off }, [off]);
+    } catch (_) {
+      id = 0;
+    }
+  }
+  canvas.__deaOffscreen = id;
+  return id;
+}
+
+export function dea_post(id, w, h, c, text) {
+  const copy = c.slice();
+  posted++;
+  worker.postMessage({ t: 1, id, w, h, c: copy, text }, [copy.buffer]);
+}
 "#)]
 extern "C" {
     /// Replays encoded commands on `ctx`; −1 when all were understood,
     /// else the index of the first one that was not (a bug in [`encode`]).
     fn dea_replay(ctx: &CanvasRenderingContext2d, commands: &[f64], text: &str) -> f64;
+    /// The canvas's id in the drawing worker, handing it over at the first
+    /// call; 0 if it is drawn on this thread.
+    fn dea_adopt(canvas: &HtmlCanvasElement) -> u32;
+    /// Posts a picture (backing store `w`×`h` device px) to the worker's
+    /// canvas `id`.
+    fn dea_post(id: u32, w: u32, h: u32, commands: &[f64], text: &str);
 }
 
 /// The command codes [`dea_replay`] understands.

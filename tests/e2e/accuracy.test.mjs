@@ -28,14 +28,7 @@ async function openPanel() {
 }
 
 /** Fraction of the canvas's pixels that are not white. */
-async function inked(id) {
-  return app.byId(id).evaluate((c) => {
-    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
-    let n = 0;
-    for (let i = 0; i < d.length; i += 4) if (d[i] < 250 || d[i + 1] < 250 || d[i + 2] < 250) n++;
-    return n / (d.length / 4);
-  });
-}
+const inked = (id) => app.inked(id);
 
 test('closed: nothing is measured; opening draws the chart with 35 points and the reference', async () => {
   assert.equal(await panel().evaluate((d) => d.open), false, 'closed by default');

@@ -118,6 +118,7 @@ test('a pasted CSV fits like `dea fit`, Apply moves the design, the residuals dr
   // The residual chart draws: one point per line, not a blank canvas.
   const chart = app.byId('chart-residuals');
   await app.page.waitForFunction(() => document.querySelector('[data-testid="chart-residuals"]').width > 0);
+  await app.settle();
   assert.equal(await chart.getAttribute('data-points'), '8');
   const blank = await chart.evaluate((c) => {
     const d = document.createElement('canvas');

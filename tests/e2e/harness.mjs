@@ -106,10 +106,13 @@ export class Designer {
     return (await this.byId(id).textContent()).trim();
   }
 
-  /** Waits for effects (microtasks) and one painted frame. */
+  /** Waits for effects (microtasks) and one painted frame, then for the
+   *  canvas worker to draw and show every picture posted to it
+   *  (`deaCanvasIdle`, src/ui/canvas.rs; immediate if none was posted). */
   async settle() {
     await this.page.evaluate(
-      () => new Promise((ok) => setTimeout(() => requestAnimationFrame(() => setTimeout(ok, 0)), 0)),
+      () => new Promise((ok) => setTimeout(() => requestAnimationFrame(() => setTimeout(ok, 0)), 0))
+        .then(() => window.deaCanvasIdle?.()),
     );
   }
 
@@ -152,6 +155,27 @@ export class Designer {
   async pixels(id) {
     await this.inView(id);
     return this.byId(id).evaluate((c) => c.toDataURL());
+  }
+
+  /** Share of the canvas's pixels that are inked: opaque and darker than
+   *  `level` in a channel (0 for a blank canvas). The canvas is read
+   *  through a copy: a page canvas is drawn by a worker, and its element
+   *  has no 2D context of its own. */
+  async inked(id, level = 250) {
+    return this.byId(id).evaluate((c, level) => {
+      if (!c.width || !c.height) return 0;
+      const t = document.createElement('canvas');
+      t.width = c.width;
+      t.height = c.height;
+      const x = t.getContext('2d');
+      x.drawImage(c, 0, 0);
+      const d = x.getImageData(0, 0, c.width, c.height).data;
+      let n = 0;
+      for (let i = 0; i < d.length; i += 4) {
+        if (d[i + 3] > 0 && (d[i] < level || d[i + 1] < level || d[i + 2] < level)) n++;
+      }
+      return n / (c.width * c.height);
+    }, level);
   }
 
   async allPixels() {

@@ -34,15 +34,8 @@ async function waitDone(timeout = 90000) {
   await app.settle();
 }
 
-/** Fraction of the canvas's pixels that are not white. */
-async function inked() {
-  return app.byId('chart-map').evaluate((c) => {
-    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
-    let n = 0;
-    for (let i = 0; i < d.length; i += 4) if (d[i] < 250 || d[i + 1] < 250 || d[i + 2] < 250) n++;
-    return n / (d.length / 4);
-  });
-}
+/** Fraction of the map's pixels that are not white. */
+const inked = () => app.inked('chart-map');
 
 test('closed by default; opening computes the 100 × 100 map, draws it and its boundary lines', async () => {
   // At 8 kV with h_a0 = 0.3 mm (map h_a0 0.1–0.9 mm) both lines cross the map.

@@ -29,17 +29,7 @@ function linkQuery(app) {
 }
 
 /** Share of a canvas's pixels that are not white (0 for a blank canvas). */
-async function inked(app, id) {
-  return app.byId(id).evaluate((c) => {
-    if (!c.width || !c.height) return 0;
-    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
-    let n = 0;
-    for (let i = 0; i < d.length; i += 4) {
-      if (d[i + 3] > 0 && (d[i] < 235 || d[i + 1] < 235 || d[i + 2] < 235)) n++;
-    }
-    return n / (c.width * c.height);
-  });
-}
+const inked = (app, id) => app.inked(id, 235);
 
 /** Opens the tornado and Table 1 sections (closed by default: they
  *  compute nothing until opened) and waits for the frame. */
