@@ -134,3 +134,29 @@ fn bad_jobs_values_name_the_flag() {
             .starts_with(&format!("--jobs = {bad}")));
     }
 }
+
+/// `dea sweep` fills only what a row prints (`Fill::Row`: no tip, no
+/// capacitance): a sweep of one chunk is, byte for byte, the page's CSV
+/// export of `Model::sweep` (every field filled), in the SI scene and in
+/// scenes with a check column and more energies, up to past the fold.
+#[test]
+fn cli_rows_are_the_page_export_of_the_same_sweep() {
+    for q in [
+        "",
+        "scene=limits&h_a0=0.4",
+        "scene=gripper&V=3",
+        "bend_len=opp",
+    ] {
+        let out = dea(&["sweep", q, "--from", "0", "--to", "30", "--steps", "4000"]);
+        assert_eq!(out.status.code(), Some(0), "{q}");
+        let st = dea::share::decode(q).state;
+        let m = st.params.model(st.scene).unwrap();
+        let page = dea::export::sweep_csv(&m.sweep(0.0, 30.0, 4000, &st.solver_options()));
+        // The SI design folds at 20.05 kV: rows past it are compared too.
+        assert!(!q.is_empty() || page.contains("no_equilibrium"));
+        assert!(
+            String::from_utf8(out.stdout).unwrap() == page,
+            "{q}: the CLI's CSV differs from the page's"
+        );
+    }
+}

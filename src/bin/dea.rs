@@ -46,7 +46,7 @@ use dea::model::effects::Effect;
 use dea::model::energy::{counts, reset_counts};
 use dea::model::params::{fmt_num, SPECS};
 use dea::model::scene::SCENES;
-use dea::model::{Grid, Limits, Model, Solution, State, SweepCost};
+use dea::model::{Fill, Grid, Limits, Model, Solution, State, SweepCost};
 use dea::share::{decode, Decoded, LinkState, Notice};
 use json::{Obj, Val};
 use serde_json::{json, Map, Value};
@@ -577,7 +577,8 @@ fn sweep(args: &[String]) -> ExitCode {
                 csv.clear();
                 csv.reserve(SWEEP_CHUNK * 200);
                 let range = first..(first + SWEEP_CHUNK).min(a.steps);
-                let cost = model.sweep_each(grid, range, end, &opts, |v, st| {
+                // Only what a row prints (no tip, no capacitance).
+                let cost = model.sweep_each_filled(grid, range, end, &opts, Fill::Row, |v, st| {
                     dea::export::sweep_row(&mut csv, &model.scene, v, st);
                     csv.push(b'\n');
                 });

@@ -31,7 +31,7 @@ use serde::Serialize;
 
 use super::effects::{Check, Effect, N_EFFECTS};
 use super::energy::{count, Model, Slope};
-use super::kinematics::{theta_at_stretch, tip};
+use super::kinematics::{theta_at_stretch, tip, Kinematics};
 use crate::solver::{self, find_root, Probe};
 
 /// Largest stretch the arc kinematics are followed to: a numerical guard,
@@ -478,7 +478,22 @@ impl Model {
         hi: f64,
         x0: f64,
         opts: &solver::Options,
+        cost: Cost,
+    ) -> (Solution, Option<Slope>) {
+        self.root_in_filled(v, lo, hi, x0, opts, cost, Fill::All)
+    }
+
+    /// [`Model::root_in`], the state filled as `fill` says.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn root_in_filled(
+        &self,
+        v: f64,
+        lo: f64,
+        hi: f64,
+        x0: f64,
+        opts: &solver::Options,
         mut cost: Cost,
+        fill: Fill,
     ) -> (Solution, Option<Slope>) {
         let s = v * v;
         let mut last = None;
@@ -520,7 +535,7 @@ impl Model {
             return (sol, None);
         }
         (
-            Solution::Ok(self.state(v, r.x, &sl, cost, r.stop)),
+            Solution::Ok(self.state_filled(v, r.x, &sl, cost, r.stop, fill)),
             Some(sl),
         )
     }
@@ -534,6 +549,30 @@ impl Model {
         cost: Cost,
         stop: solver::Stop,
     ) -> State {
+        self.state_filled(v, theta, sl, cost, stop, Fill::All)
+    }
+
+    /// The tip (x, y, displacement; m) and the capacitance (F) at θ.
+    /// Not inlined: inlined, LLVM hoisted the sines (intrinsics, free to
+    /// speculate) out of [`Fill::All`]'s branch of [`Model::state_filled`].
+    #[inline(never)]
+    fn tip_and_capacitance(&self, theta: f64, k: &Kinematics<f64>) -> (f64, f64, f64, f64) {
+        let (x, y, d) = tip(&self.design.geometry, theta);
+        (x, y, d, super::effects::capacitance(&self.design, k))
+    }
+
+    /// [`Model::state`], the fields filled as `fill` says (the same bits
+    /// in every field filled).
+    #[inline]
+    pub(crate) fn state_filled(
+        &self,
+        v: f64,
+        theta: f64,
+        sl: &Slope,
+        cost: Cost,
+        stop: solver::Stop,
+        fill: Fill,
+    ) -> State {
         let s = v * v;
         let ev = self.evaluate(theta);
         let g = &self.design.geometry;
@@ -544,8 +583,10 @@ impl Model {
             energies[e as usize] = ev.term(e, s);
             checks[e as usize] = e.check(&self.design, &k, v);
         }
-        let (tip_x, tip_y, tip_d) = tip(g, theta);
-        let capacitance = super::effects::capacitance(&self.design, &k);
+        let (tip_x, tip_y, tip_d, capacitance) = match fill {
+            Fill::All => self.tip_and_capacitance(theta, &k),
+            Fill::Row => (f64::NAN, f64::NAN, f64::NAN, f64::NAN),
+        };
         State {
             v_kv: v * 1e-3,
             theta_rad: theta,
@@ -571,6 +612,19 @@ impl Model {
             stop,
         }
     }
+}
+
+/// Which fields of a [`State`] a solve fills.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Fill {
+    /// Every field: what a solve reports.
+    All,
+    /// What a sweep's CSV row prints ([`crate::export::sweep_row`]: V, θ,
+    /// λ1, the energies, the field, the checks) and what continuation
+    /// needs (θ, the stiffness); the tip position and displacement and
+    /// the capacitance are NaN. Their sines and `hypot` were ~9 % of a
+    /// `dea sweep` row, which never prints them.
+    Row,
 }
 
 /// Fritsch–Carlson test: the cubic Hermite through (a, b) with these end

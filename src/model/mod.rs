@@ -30,7 +30,7 @@ pub mod table1;
 
 pub use effects::Effect;
 pub use energy::Model;
-pub use equilibrium::{BranchEnd, Solution, State, Sweep};
+pub use equilibrium::{BranchEnd, Fill, Solution, State, Sweep};
 pub use limits::{LimitedBy, Limits};
 pub use params::{BendLength, Design, ParamError, Params};
 pub use scene::{Scene, SceneKind};

@@ -12,7 +12,7 @@
 use std::ops::Range;
 
 use super::energy::Model;
-use super::equilibrium::{BranchEnd, Cost, Solution, State};
+use super::equilibrium::{BranchEnd, Cost, Fill, Solution, State};
 use crate::solver;
 
 /// The voltages of a sweep: `steps` points from `from_kv` to `to_kv` (kV),
@@ -207,6 +207,23 @@ impl Model {
         range: Range<usize>,
         end: BranchEnd,
         opts: &solver::Options,
+        each: impl FnMut(f64, Option<&State>),
+    ) -> SweepCost {
+        self.sweep_each_filled(grid, range, end, opts, Fill::All, each)
+    }
+
+    /// [`Model::sweep_each`] with the warm points' states filled as `fill`
+    /// says: [`Fill::Row`] for a CSV of the sweep (`dea sweep`), which
+    /// prints neither the tip nor the capacitance; every field it fills
+    /// has the bits [`Model::sweep_each`] gives. (A range's cold-started
+    /// first point is filled whole.)
+    pub fn sweep_each_filled(
+        &self,
+        grid: Grid,
+        range: Range<usize>,
+        end: BranchEnd,
+        opts: &solver::Options,
+        fill: Fill,
         mut each: impl FnMut(f64, Option<&State>),
     ) -> SweepCost {
         let mut cost = SweepCost::default();
@@ -240,29 +257,31 @@ impl Model {
                     Some((t, sp, dtds)) if t > theta0 || s > sp => {
                         let (lo, hi) = if s > sp { (t, end_theta) } else { (theta0, t) };
                         let x0 = t + dtds * (s - sp);
-                        self.root_in(v, lo, hi, x0, opts, Cost::default())
+                        self.root_in_filled(v, lo, hi, x0, opts, Cost::default(), fill)
                     }
                     _ => (self.solve(v_kv, opts), None),
                 }
             };
-            match sol {
+            // Matched by reference: a State is ~0.5 KB, and moving it out
+            // of the Solution was a memcpy per point.
+            match &sol {
                 Solution::Ok(st) => {
                     cost.iterations += u64::from(st.iterations);
                     cost.evaluations += u64::from(st.evaluations);
                     let sl = slope.unwrap_or_else(|| self.slope(st.theta_rad));
                     let dtds = -sl.per_v2_d1 / st.stiffness;
                     prev = Some((st.theta_rad, s, dtds));
-                    // By reference: a State is ~0.5 KB, and moving it
-                    // into the callback was a memcpy per point.
-                    each(v_kv, Some(&st));
+                    // By reference: moving it into the callback was
+                    // another memcpy per point.
+                    each(v_kv, Some(st));
                 }
                 Solution::NoEquilibrium {
                     iterations,
                     evaluations,
                     ..
                 } => {
-                    cost.iterations += u64::from(iterations);
-                    cost.evaluations += u64::from(evaluations);
+                    cost.iterations += u64::from(*iterations);
+                    cost.evaluations += u64::from(*evaluations);
                     each(v_kv, None);
                 }
             }
