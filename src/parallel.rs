@@ -1,17 +1,40 @@
 //! An ordered parallel map over a stream, in bounded memory, with std
 //! threads only: what `dea sweep --jobs` and `dea batch` run on.
 //!
-//! Item k goes to worker k mod J; each worker hands its results back
-//! through its own one-slot channel, and the sink takes them from workers
-//! 0, 1, …, J−1, 0, 1, … in turn, so results arrive in input order without
-//! a reorder buffer. At most about 3 items per worker are alive at once
-//! (one queued, one being worked on, one done and waiting), whatever the
-//! length of the stream. When the sink fails (a closed pipe), it drops its
-//! channels; the workers' next send fails and they stop, and so does the
-//! feeder.
+//! Each worker takes the next item as soon as it is free (so a worker
+//! that is slow, or descheduled by another process, holds up only its own
+//! item, not every item dealt to it), and the sink puts the results back
+//! in input order. A worker may take item k only while k is within
+//! [`WINDOW_PER_JOB`]·J items of the next one the sink needs, so at most
+//! that many results wait, whatever the length of the stream. When the
+//! sink fails (a closed pipe), the workers are told to stop and take no
+//! more items, so no more input is read.
 
-use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
+use std::collections::BTreeMap;
+use std::sync::mpsc::channel;
+use std::sync::{Condvar, Mutex, PoisonError};
 use std::thread;
+
+/// Items per worker that may be taken ahead of the sink: one being worked
+/// on, two done and waiting to be written (the earlier design's bound).
+pub const WINDOW_PER_JOB: usize = 3;
+
+/// The items and how many were taken (the workers' side).
+struct Feed<It> {
+    items: It,
+    taken: usize,
+    /// The items ran out.
+    done: bool,
+}
+
+/// The next index the sink needs, and whether to stop (the sink's side:
+/// a lock apart from the items', so that the sink never waits for a
+/// worker that is blocked reading input, e.g. from an interactive
+/// producer waiting for the previous answer).
+struct Progress {
+    next: usize,
+    stop: bool,
+}
 
 /// Maps `work` over `items` on `jobs` threads (1 = on this thread, no
 /// threads started) and passes the results to `sink` in input order.
@@ -34,43 +57,81 @@ where
         }
         return Ok(());
     }
+    let window = WINDOW_PER_JOB * jobs;
+    let feed = Mutex::new(Feed {
+        items,
+        taken: 0,
+        done: false,
+    });
+    let progress = Mutex::new(Progress {
+        next: 0,
+        stop: false,
+    });
+    let turn = Condvar::new();
+    // A poisoned lock (a thread panicked holding it) still holds valid
+    // counters; the panic itself reaches the caller when the scope ends.
+    let progressed = || progress.lock().unwrap_or_else(PoisonError::into_inner);
+    let (tx, rx) = channel::<(usize, O)>();
     thread::scope(|scope| {
-        let mut to_workers: Vec<SyncSender<(usize, I)>> = Vec::with_capacity(jobs);
-        let mut from_workers: Vec<Receiver<O>> = Vec::with_capacity(jobs);
-        let work = &work;
         for _ in 0..jobs {
-            let (tx_in, rx_in) = sync_channel::<(usize, I)>(1);
-            let (tx_out, rx_out) = sync_channel::<O>(1);
-            to_workers.push(tx_in);
-            from_workers.push(rx_out);
-            scope.spawn(move || {
-                for (k, item) in rx_in {
-                    if tx_out.send(work(k, item)).is_err() {
+            let tx = tx.clone();
+            let (work, feed, turn, progressed) = (&work, &feed, &turn, &progressed);
+            scope.spawn(move || loop {
+                let (k, item) = {
+                    let mut f = feed.lock().unwrap_or_else(PoisonError::into_inner);
+                    if f.done {
                         return;
                     }
+                    let k = f.taken;
+                    // Item k may be taken once it is within the window.
+                    let mut p = progressed();
+                    while !p.stop && k >= p.next + window {
+                        p = turn.wait(p).unwrap_or_else(PoisonError::into_inner);
+                    }
+                    if p.stop {
+                        return;
+                    }
+                    drop(p);
+                    match f.items.next() {
+                        Some(item) => {
+                            f.taken += 1;
+                            (k, item)
+                        }
+                        None => {
+                            f.done = true;
+                            return;
+                        }
+                    }
+                };
+                if tx.send((k, work(k, item))).is_err() {
+                    return;
                 }
             });
         }
-        // The feeder owns the iterator (it may block reading input).
-        scope.spawn(move || {
-            for (k, item) in items.enumerate() {
-                if to_workers[k % jobs].send((k, item)).is_err() {
-                    return;
+        // The workers hold the only senders: recv fails once all are done.
+        drop(tx);
+        let mut waiting: BTreeMap<usize, O> = BTreeMap::new();
+        let mut next = 0;
+        let result = loop {
+            let Some(out) = waiting.remove(&next) else {
+                match rx.recv() {
+                    Ok((k, out)) => {
+                        waiting.insert(k, out);
+                        continue;
+                    }
+                    Err(_) => break Ok(()),
                 }
-            }
-            // Dropping `to_workers` ends each worker's loop.
-        });
-        // A closed channel at k means there is no item k: the stream is
-        // done. Returning (either way) drops `from_workers`: workers
-        // blocked in send wake with an error and stop, then the feeder's
-        // sends fail.
-        for k in 0.. {
-            let Ok(out) = from_workers[k % jobs].recv() else {
-                break;
             };
-            sink(out)?;
-        }
-        Ok(())
+            if let Err(e) = sink(out) {
+                break Err(e);
+            }
+            next += 1;
+            progressed().next = next;
+            turn.notify_all();
+        };
+        progressed().stop = true;
+        turn.notify_all();
+        result
     })
 }
 
@@ -146,6 +207,36 @@ mod tests {
         }
     }
 
+    /// A producer that sends the next item only once it has the answer to
+    /// the last (an interactive `dea batch` user) gets each answer: the
+    /// sink never waits for a worker blocked reading the input. (If it
+    /// did, the next item would never come; the 5 s timeout then ends the
+    /// stream after the first item and the test fails instead of hanging.)
+    #[test]
+    fn a_producer_waiting_for_each_answer_gets_it() {
+        let (ask, asked) = std::sync::mpsc::channel::<u64>();
+        ask.send(0).unwrap();
+        let asked = Mutex::new(asked);
+        let items = std::iter::from_fn(|| {
+            let rx = asked.lock().unwrap();
+            rx.recv_timeout(std::time::Duration::from_secs(5)).ok()
+        })
+        .take(5);
+        let mut got = Vec::new();
+        let r: Result<(), ()> = ordered_map(
+            items,
+            2,
+            |_, x| x * 10,
+            |x| {
+                got.push(x);
+                let _ = ask.send(x / 10 + 1);
+                Ok(())
+            },
+        );
+        assert!(r.is_ok());
+        assert_eq!(got, [0, 10, 20, 30, 40]);
+    }
+
     /// A buffer given back is the one taken next; past KEEP they are
     /// dropped.
     #[test]
@@ -192,7 +283,7 @@ mod tests {
             },
         );
         assert_eq!(r, Err("closed"));
-        // 10 taken + at most 3 per worker in flight + one in the feeder.
-        assert!(read.load(std::sync::atomic::Ordering::Relaxed) <= 10 + 3 * 2 + 1);
+        // 10 written + at most the window ahead of the sink.
+        assert!(read.load(std::sync::atomic::Ordering::Relaxed) <= 10 + WINDOW_PER_JOB * 2);
     }
 }
