@@ -230,12 +230,28 @@ impl Decoded {
 /// (`#…`) is dropped.
 pub fn query_of(input: &str) -> &str {
     let s = input.trim();
-    let s = s.split('#').next().unwrap_or("");
-    match s.find('?') {
-        Some(i) => &s[i + 1..],
+    // One pass over the bytes for the `#`, the first `?` and a "://"
+    // (`dea batch` reads a query per line, and the three searches of
+    // `split`, `find` and `contains` were ~5 % of it). All three are
+    // ASCII, so every cut is at a char boundary.
+    let b = s.as_bytes();
+    let (mut end, mut question, mut scheme) = (b.len(), None, false);
+    for (i, &c) in b.iter().enumerate() {
+        match c {
+            b'#' => {
+                end = i;
+                break;
+            }
+            b'?' if question.is_none() => question = Some(i),
+            b':' if question.is_none() && b[i + 1..].starts_with(b"//") => scheme = true,
+            _ => {}
+        }
+    }
+    match question {
+        Some(i) => &s[i + 1..end],
         // A bare URL without a query has no state; a bare query has no '/'.
-        None if s.contains("://") => "",
-        None => s,
+        None if scheme => "",
+        None => &s[..end],
     }
 }
 
@@ -311,7 +327,10 @@ pub fn decode(input: &str) -> Decoded {
         });
         return Decoded { state, notices };
     }
-    let pairs: Vec<&str> = query.split('&').filter(|p| !p.is_empty()).collect();
+    let pairs: Vec<&str> = query
+        .split(|c: char| c == '&')
+        .filter(|p| !p.is_empty())
+        .collect();
     if pairs.len() > MAX_PAIRS {
         notices.push(Notice::TooLong {
             len: pairs.len(),
@@ -328,7 +347,7 @@ pub fn decode(input: &str) -> Decoded {
     let mut pairs = pairs;
     // (A's `a.scene` and `a.material` likewise, before A's other keys.)
     pairs.sort_by_key(|p| {
-        let k = percent_decode(p.split('=').next().unwrap_or_default());
+        let k = percent_decode(p.split(|c: char| c == '=').next().unwrap_or_default());
         match k.strip_prefix(PIN_PREFIX).unwrap_or(&k) {
             "scene" => 0,
             "material" => 1,
@@ -336,7 +355,7 @@ pub fn decode(input: &str) -> Decoded {
         }
     });
     for pair in pairs {
-        let (k, v) = pair.split_once('=').unwrap_or((pair, ""));
+        let (k, v) = pair.split_once(|c: char| c == '=').unwrap_or((pair, ""));
         let key = percent_decode(k);
         let value = percent_decode(v);
         // `=` or `==x`: nothing to name in a notice; counted once below.
@@ -690,6 +709,47 @@ mod tests {
         assert_eq!(a.state.params.v_kv, 6.5);
         assert_eq!(a.state.params.bend_len, BendLength::Opp);
         assert_eq!(decode("https://example.org/").state, V1_DEFAULTS);
+    }
+
+    /// The one-pass `query_of` cuts where `split('#')`, `find('?')` and
+    /// `contains("://")` did.
+    #[test]
+    fn query_of_cuts_as_the_three_searches_did() {
+        fn old(input: &str) -> &str {
+            let s = input.trim();
+            let s = s.split('#').next().unwrap_or("");
+            match s.find('?') {
+                Some(i) => &s[i + 1..],
+                None if s.contains("://") => "",
+                None => s,
+            }
+        }
+        for q in [
+            "",
+            " ",
+            "#",
+            "?",
+            "V=5",
+            " V=5&h_a0=0.4 ",
+            "a#b?c",
+            "a?b#c",
+            "x://y",
+            "x:/y",
+            "x:",
+            "x:/",
+            "?a=1#f",
+            "https://h/?q=1?x=2#z",
+            "https://h/#?V=1",
+            "https://h/",
+            "a?b://c",
+            "a://b?c=1",
+            "é?V=5#ü",
+            "V=5#://",
+            ":",
+            "::///",
+        ] {
+            assert_eq!(query_of(q), old(q), "{q:?}");
+        }
     }
 
     #[test]
