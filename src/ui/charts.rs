@@ -114,12 +114,66 @@ fn paint<R>(
     Some(r)
 }
 
+/// Labels (`data-labels` JSON) waiting to be written, and whether a
+/// write is due.
+#[derive(Default)]
+struct PendingLabels {
+    charts: Vec<(HtmlCanvasElement, String)>,
+    armed: bool,
+    hooked: bool,
+}
+
+thread_local! {
+    static LABELS: std::cell::RefCell<PendingLabels> = std::cell::RefCell::default();
+}
+
+/// How often pending labels are written while a control is dragged, ms.
+const LABELS_EVERY_MS: i32 = 100;
+
 /// Publishes where a chart's text went (`data-labels`, device px), for
-/// the browser tests that measure the real text; the attribute is
-/// written only when it changes.
+/// the browser tests that measure the real text. The attribute is
+/// written off the input's task, at most every [`LABELS_EVERY_MS`]
+/// (reading and writing a long attribute per paint was ~1 ms of a V
+/// move), and at once by `window.deaFlushLabels()`, which the tests call
+/// before they read it.
 fn publish(canvas: &HtmlCanvasElement, layout: Option<Layout>) {
-    if let Some(l) = layout {
-        let json = l.to_json();
+    use wasm_bindgen::closure::Closure;
+    use wasm_bindgen::JsCast;
+    let Some(l) = layout else { return };
+    let json = l.to_json();
+    let (arm, hook) = LABELS.with(|p| {
+        let mut p = p.borrow_mut();
+        p.charts.retain(|(c, _)| c != canvas);
+        p.charts.push((canvas.clone(), json));
+        let arm = !p.armed;
+        p.armed = true;
+        let hook = !p.hooked;
+        p.hooked = true;
+        (arm, hook)
+    });
+    let Some(w) = web_sys::window() else { return };
+    if hook {
+        let flush = Closure::<dyn Fn()>::new(flush_labels);
+        let _ = js_sys::Reflect::set(&w, &"deaFlushLabels".into(), flush.as_ref());
+        // Lives as long as the page.
+        flush.forget();
+    }
+    if arm {
+        let _ = w.set_timeout_with_callback_and_timeout_and_arguments_0(
+            Closure::once_into_js(flush_labels).unchecked_ref(),
+            LABELS_EVERY_MS,
+        );
+    }
+}
+
+/// Writes every pending `data-labels` that changed.
+fn flush_labels() {
+    let charts = LABELS.with(|p| {
+        let mut p = p.borrow_mut();
+        p.armed = false;
+        std::mem::take(&mut p.charts)
+    });
+    for (canvas, json) in charts {
         if canvas.get_attribute("data-labels").as_deref() != Some(json.as_str()) {
             let _ = canvas.set_attribute("data-labels", &json);
         }

@@ -108,11 +108,14 @@ export class Designer {
 
   /** Waits for effects (microtasks) and one painted frame, then for the
    *  canvas worker to draw and show every picture posted to it
-   *  (`deaCanvasIdle`, src/ui/canvas.rs; immediate if none was posted). */
+   *  (`deaCanvasIdle`, src/ui/canvas.rs; immediate if none was posted),
+   *  and writes the charts' pending `data-labels` (`deaFlushLabels`,
+   *  src/ui/charts.rs). */
   async settle() {
     await this.page.evaluate(
       () => new Promise((ok) => setTimeout(() => requestAnimationFrame(() => setTimeout(ok, 0)), 0))
-        .then(() => window.deaCanvasIdle?.()),
+        .then(() => window.deaCanvasIdle?.())
+        .then(() => window.deaFlushLabels?.()),
     );
   }
 
