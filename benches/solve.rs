@@ -12,7 +12,7 @@
 
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
 use dea::model::accuracy::TOLS;
-use dea::model::{Effect, Params, Scene};
+use dea::model::{Effect, Fill, Params, Scene};
 use dea::solver::{Method, Options};
 use std::time::Duration;
 
@@ -24,8 +24,8 @@ fn benches(c: &mut Criterion) {
         b.iter(|| black_box(&m).sweep(0.0, 20.0, 1000, &o))
     });
     // One chunk of `dea sweep --steps 1000000` (4096 warm points from a
-    // cold start near 10 kV), without formatting: the model's share of a
-    // CSV row.
+    // cold start near 10 kV), without formatting, filled as `dea sweep`
+    // fills it (`Fill::Row`): the model's share of a CSV row.
     let grid = dea::model::Grid {
         from_kv: 0.0,
         to_kv: 20.0,
@@ -34,7 +34,7 @@ fn benches(c: &mut Criterion) {
     let end = m.branch_end(&o);
     c.bench_function("sweep_chunk_4096", |b| {
         b.iter(|| {
-            black_box(&m).sweep_each(grid, 500_000..504_096, end, &o, |_, s| {
+            black_box(&m).sweep_each_filled(grid, 500_000..504_096, end, &o, Fill::Row, |_, s| {
                 black_box(s);
             })
         })

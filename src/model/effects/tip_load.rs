@@ -37,6 +37,11 @@ pub struct TipLoad;
 const F_TIP: usize = slot_index("F_tip");
 
 /// (1 − cos θ)/θ, exact near θ = 0 (series) and generic over duals.
+///
+/// Not inlined: inlined into the f64 evaluation of `Model::state`, its
+/// `sin` (an LLVM intrinsic, free to speculate) was hoisted out of this
+/// effect's branch and called for every state of every scene.
+#[inline(never)]
 pub fn one_minus_cos_over<D: DualNum<f64> + Copy>(theta: D) -> D {
     if theta.re().abs() < 0.25 {
         // θ/2 − θ³/24 + θ⁵/720 − θ⁷/40320 + θ⁹/3628800 − θ¹¹/479001600:

@@ -39,6 +39,11 @@ const H_OPP: usize = slot_index("h_opp");
 const MEDIUM: usize = choice_index("medium");
 
 /// (θ − sin θ)/θ², exact near θ = 0 (series) and generic over duals.
+///
+/// Not inlined: inlined into the f64 evaluation of `Model::state`, its
+/// `sin` (an LLVM intrinsic, free to speculate) was hoisted out of this
+/// effect's branch and called for every state of every scene.
+#[inline(never)]
 pub fn theta_minus_sin_over_sq<D: DualNum<f64> + Copy>(theta: D) -> D {
     if theta.re().abs() < 0.5 {
         // Σ (−1)^k θ^(2k+1)/(2k+3)!, k = 0..8: the next term is below
