@@ -75,7 +75,7 @@ pub fn push_f64_bytes(out: &mut Vec<u8>, x: f64) {
 /// JSON): a 32-byte run is appended, `s` laid over it, the rest cut off.
 /// A variable-length copy was a call to `memmove` per field (~9 % of
 /// `dea batch`).
-#[inline]
+#[inline(always)]
 pub fn push_short(out: &mut Vec<u8>, s: &[u8]) {
     if s.len() > 32 {
         out.extend_from_slice(s);
