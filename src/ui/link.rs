@@ -205,9 +205,22 @@ pub fn sync_url(link: LinkSignals) -> UndoHistory {
         if settled.get_value() {
             settled.set_value(false);
             let i = hist.index.get_untracked() + 1;
-            push_url(&state, i);
             hist.index.set(i);
             hist.top.set(i);
+            // After the edit's frame is painted, in a task of its own: a
+            // history entry costs the browser 2-70 ms (measured in headless
+            // Chromium), which made the first move of every drag a long
+            // task. Skipped if Back or Forward came first.
+            request_animation_frame(move || {
+                set_timeout(
+                    move || {
+                        if hist.index.get_untracked() == i {
+                            push_url(&state, i);
+                        }
+                    },
+                    std::time::Duration::ZERO,
+                )
+            });
         } else {
             debounce.call(move || write_url(&state, hist.index.get_untracked()));
         }
