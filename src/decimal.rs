@@ -27,10 +27,11 @@ pub fn push_f64(out: &mut String, x: f64) {
 }
 
 /// [`push_f64`] into bytes: the same text, appended to a byte buffer (what
-/// `dea sweep` writes). The buffer is first extended by a constant-length
-/// run of `0`s, the number laid out over it (its padding zeros are already
-/// there) with fixed-size copies only, and the rest cut off: no calls to
-/// `memcpy` and no re-reading of just-written bytes on the common path.
+/// `dea sweep` writes). A number zmij prints positionally (1e-5 ≤ |x| <
+/// 10¹⁶, nearly all) is its text, minus an integer's `.0`, appended with
+/// [`push_short`]; others are laid out over a constant-length run of `0`s
+/// (their padding zeros are already there) with fixed-size copies, and
+/// the rest cut off. No calls to `memcpy` on either path.
 ///
 /// ```
 /// let mut v = Vec::new();

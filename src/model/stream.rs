@@ -5,9 +5,11 @@
 //! several threads and still give the same numbers whatever the thread
 //! count.
 //!
-//! [`Model::sweep_each`] is the one continuation loop: [`Model::sweep`]
-//! collects it over the whole grid (so the two are the same states, bit
-//! for bit; the golden sweeps in tests/golden pin them).
+//! [`Model::sweep_each_filled`] is the one continuation loop:
+//! [`Model::sweep_each`] is it with every field filled, and
+//! [`Model::sweep`] collects that over the whole grid (so the two are the
+//! same states, bit for bit; the golden sweeps in tests/golden pin them).
+//! `dea sweep` runs it with [`Fill::Row`], the fields a CSV row prints.
 
 use std::ops::Range;
 
