@@ -568,7 +568,15 @@ pub fn MapPanel() -> impl IntoView {
             design.set(p);
         }
     };
-    let keys = move || map_keys(&design.get(), effects.get());
+    // The keys offered, as a memo: the options are rebuilt only when the
+    // list changes, not on every change of the design (dragging V rebuilt
+    // both selects' 18 options per input).
+    let keys = Memo::new(move |_| {
+        map_keys(&design.get(), effects.get())
+            .into_iter()
+            .map(|s| s.key)
+            .collect::<Vec<&'static str>>()
+    });
     let key_select = move |which: RwSignal<AxisSel>, id: &'static str, label: &'static str| {
         let on_change = move |ev: leptos::ev::Event| {
             let v = event_target_value(&ev);
@@ -583,9 +591,10 @@ pub fn MapPanel() -> impl IntoView {
                 {label}
                 <select data-testid=id prop:value=move || which.get().key on:change=on_change>
                     {move || {
-                        keys()
+                        keys
+                            .get()
                             .into_iter()
-                            .map(|s| view! { <option value=s.key>{s.key}</option> })
+                            .map(|k| view! { <option value=k>{k}</option> })
                             .collect_view()
                     }}
                 </select>

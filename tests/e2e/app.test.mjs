@@ -243,3 +243,36 @@ test('on a 2× screen the charts are drawn at device resolution', async () => {
     await hi.close();
   }
 });
+
+test('dragging V rewrites only what depends on V: no control elsewhere is rebuilt', async () => {
+  // Every DOM change while V moves, by the element it lands on. The map
+  // panel's two key selects rebuilt their 18 options on every V input
+  // (they tracked the whole design) before their keys became a memo.
+  const seen = await app.page.evaluate(async () => {
+    const el = document.querySelector('[data-testid="slider-V"]');
+    const frame = () => new Promise((ok) => requestAnimationFrame(() => ok()));
+    const where = (n) => {
+      const e = n.nodeType === 1 ? n : n.parentElement;
+      return { tag: e.tagName, id: e.closest('[data-testid]')?.dataset.testid ?? '' };
+    };
+    const out = [];
+    const mo = new MutationObserver((l) => { for (const m of l) out.push({ type: m.type, ...where(m.target) }); });
+    mo.observe(document.body, { subtree: true, childList: true, attributes: true, characterData: true });
+    for (let i = 0; i < 20; i++) {
+      el.value = String(3 + 0.4 * i);
+      el.dispatchEvent(new Event('input', { bubbles: true }));
+      await frame();
+    }
+    await new Promise((ok) => setTimeout(ok, 0));
+    mo.disconnect();
+    return out;
+  });
+  // The test can see changes: θ's readout changed with every move.
+  assert.ok(seen.filter((m) => m.id === 'theta-deg').length >= 20, 'θ readout updated');
+  const options = seen.filter((m) => m.tag === 'OPTION' || m.tag === 'SELECT');
+  assert.deepEqual(options, [], 'no select or option touched while V moves');
+  // No element is added or removed except in the charts' legends and
+  // the status line (their text is rebuilt when the state's kind changes).
+  const built = seen.filter((m) => m.type === 'childList' && !/^(chart-|legend|status)/.test(m.id));
+  assert.deepEqual(built, [], 'nothing rebuilt outside the charts');
+});
