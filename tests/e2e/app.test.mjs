@@ -276,3 +276,22 @@ test('dragging V rewrites only what depends on V: no control elsewhere is rebuil
   const built = seen.filter((m) => m.type === 'childList' && !/^(chart-|legend|status)/.test(m.id));
   assert.deepEqual(built, [], 'nothing rebuilt outside the charts');
 });
+
+test('charts drawn by the worker and, without OffscreenCanvas, on the main thread are the same pixels', async () => {
+  // The page hands each canvas to a worker (src/ui/canvas.rs); a browser
+  // without transferControlToOffscreen draws on the main thread instead.
+  const links = ['?ver=1', '?ver=1&V=12&loglog=1', '?ver=1&bend_len=opp&vmax=100&V=100'];
+  for (const q of links) {
+    const worker = await open(q);
+    const here = await open(q, undefined, {
+      init: () => { delete HTMLCanvasElement.prototype.transferControlToOffscreen; },
+    });
+    assert.equal(await worker.page.evaluate(() => typeof window.deaCanvasIdle), 'function', 'worker path taken');
+    assert.equal(await here.page.evaluate(() => typeof window.deaCanvasIdle), 'undefined', 'fallback path taken');
+    for (const id of ['chart-theta-v', 'chart-energy', 'chart-shape']) {
+      const a = await worker.pixels(id);
+      assert.ok((await worker.inked(id)) > 0.01, `${q} ${id}: the worker drew it`);
+      assert.equal(a, await here.pixels(id), `${q} ${id}: same pixels on both paths`);
+    }
+  }
+});
