@@ -207,10 +207,11 @@ pub fn sync_url(link: LinkSignals) -> UndoHistory {
             let i = hist.index.get_untracked() + 1;
             hist.index.set(i);
             hist.top.set(i);
-            // After the edit's frame is painted, in a task of its own: a
-            // history entry costs the browser 2-70 ms (measured in headless
-            // Chromium), which made the first move of every drag a long
-            // task. Skipped if Back or Forward came first.
+            // After the edit's frame is painted, in a task of its own:
+            // inside the input's task pushState took 28-67 ms of wall time
+            // in headless Chromium (2-3 ms after the frame), which made the
+            // first move of every drag a long task. Skipped if Back or
+            // Forward came first.
             request_animation_frame(move || {
                 set_timeout(
                     move || {
