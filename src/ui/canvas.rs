@@ -208,6 +208,9 @@ function start() {
   try {
     if (typeof OffscreenCanvas === 'undefined' || !HTMLCanvasElement.prototype.transferControlToOffscreen) throw 0;
     worker = new Worker(URL.createObjectURL(new Blob([WORKER], { type: 'text/javascript' })));
+    // A worker that cannot run (e.g. a host's CSP without blob: workers)
+    // leaves its canvases blank: say so where the tests and users look.
+    worker.onerror = (e) => console.error(`chart worker failed: ${e.message ?? 'no message'}`);
     worker.onmessage = (e) => {
       const m = e.data;
       if (m.stopped !== undefined) { console.error(`canvas replay stopped at command ${m.stopped}`); return; }
