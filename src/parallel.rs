@@ -73,38 +73,56 @@ where
     let progressed = || progress.lock().unwrap_or_else(PoisonError::into_inner);
     let (tx, rx) = channel::<(usize, O)>();
     thread::scope(|scope| {
+        // However the sink's side ends (done, failed, panicking), the
+        // workers are told to stop, so the scope can join them.
+        let _stop = StopOnDrop {
+            progress: &progress,
+            turn: &turn,
+            only_if_panicking: false,
+        };
         for _ in 0..jobs {
             let tx = tx.clone();
             let (work, feed, turn, progressed) = (&work, &feed, &turn, &progressed);
-            scope.spawn(move || loop {
-                let (k, item) = {
-                    let mut f = feed.lock().unwrap_or_else(PoisonError::into_inner);
-                    if f.done {
-                        return;
-                    }
-                    let k = f.taken;
-                    // Item k may be taken once it is within the window.
-                    let mut p = progressed();
-                    while !p.stop && k >= p.next + window {
-                        p = turn.wait(p).unwrap_or_else(PoisonError::into_inner);
-                    }
-                    if p.stop {
-                        return;
-                    }
-                    drop(p);
-                    match f.items.next() {
-                        Some(item) => {
-                            f.taken += 1;
-                            (k, item)
-                        }
-                        None => {
-                            f.done = true;
+            let progress = &progress;
+            scope.spawn(move || {
+                // A worker that panics stops the others too: its item
+                // never comes, so the sink waits until all have left
+                // (then the scope re-raises the panic) instead of for ever.
+                let _stop = StopOnDrop {
+                    progress,
+                    turn,
+                    only_if_panicking: true,
+                };
+                loop {
+                    let (k, item) = {
+                        let mut f = feed.lock().unwrap_or_else(PoisonError::into_inner);
+                        if f.done {
                             return;
                         }
+                        let k = f.taken;
+                        // Item k may be taken once it is within the window.
+                        let mut p = progressed();
+                        while !p.stop && k >= p.next + window {
+                            p = turn.wait(p).unwrap_or_else(PoisonError::into_inner);
+                        }
+                        if p.stop {
+                            return;
+                        }
+                        drop(p);
+                        match f.items.next() {
+                            Some(item) => {
+                                f.taken += 1;
+                                (k, item)
+                            }
+                            None => {
+                                f.done = true;
+                                return;
+                            }
+                        }
+                    };
+                    if tx.send((k, work(k, item))).is_err() {
+                        return;
                     }
-                };
-                if tx.send((k, work(k, item))).is_err() {
-                    return;
                 }
             });
         }
@@ -129,10 +147,29 @@ where
             progressed().next = next;
             turn.notify_all();
         };
-        progressed().stop = true;
-        turn.notify_all();
         result
     })
+}
+
+/// Sets [`Progress::stop`] and wakes the waiting workers when dropped
+/// (with `only_if_panicking`: only when dropped by a panic).
+struct StopOnDrop<'a> {
+    progress: &'a Mutex<Progress>,
+    turn: &'a Condvar,
+    only_if_panicking: bool,
+}
+
+impl Drop for StopOnDrop<'_> {
+    fn drop(&mut self) {
+        if self.only_if_panicking && !thread::panicking() {
+            return;
+        }
+        self.progress
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner)
+            .stop = true;
+        self.turn.notify_all();
+    }
 }
 
 /// Buffers handed back for reuse: the sink of [`ordered_map`] gives each
@@ -235,6 +272,37 @@ mod tests {
         );
         assert!(r.is_ok());
         assert_eq!(got, [0, 10, 20, 30, 40]);
+    }
+
+    /// A panic in a worker or in the sink reaches the caller; the run
+    /// does not hang waiting for the item that never came. (Run on a
+    /// thread with a 20 s limit, so a hang fails the test.)
+    #[test]
+    fn a_panic_in_a_worker_or_the_sink_reaches_the_caller() {
+        for in_sink in [false, true] {
+            let (done, finished) = std::sync::mpsc::channel();
+            std::thread::spawn(move || {
+                let r = std::panic::catch_unwind(|| {
+                    let _: Result<(), ()> = ordered_map(
+                        0..1000u64,
+                        2,
+                        |_, x| {
+                            assert!(in_sink || x != 5, "worker panics at 5");
+                            x
+                        },
+                        |x| {
+                            assert!(!in_sink || x != 5, "sink panics at 5");
+                            Ok(())
+                        },
+                    );
+                });
+                let _ = done.send(r.is_err());
+            });
+            let panicked = finished
+                .recv_timeout(std::time::Duration::from_secs(20))
+                .expect("ordered_map hung after a panic");
+            assert!(panicked, "in_sink = {in_sink}: the panic was lost");
+        }
     }
 
     /// A buffer given back is the one taken next; past KEEP they are
