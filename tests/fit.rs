@@ -188,7 +188,7 @@ fn bad_lines_are_named() {
         &FitOptions::default(),
     )
     .unwrap_err();
-    assert!(e.message.contains("1 points for 2 parameters"), "{e}");
+    assert!(e.message.contains("1 point for 2 parameters"), "{e}");
 }
 
 #[test]

@@ -572,10 +572,11 @@ impl Fitter {
         }
         let (n, k) = (data.len(), specs.len());
         if n < k {
+            let points = if n == 1 { "point" } else { "points" };
             return Err(FitError::key(
                 "data",
                 format!(
-                    "{n} points for {k} parameters: need at least as many points as parameters"
+                    "{n} {points} for {k} parameters: need at least as many points as parameters"
                 ),
             ));
         }

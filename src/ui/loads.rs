@@ -55,9 +55,14 @@ pub fn WeightLesson() -> impl IntoView {
     let exact = |t: Option<f64>| t.map(|t| format!("{t}"));
     let diff = move || {
         match (water(), air()) {
+        // Said in words, not as a signed difference ("changes by -158°").
+        (Some(w), Some(a)) if deg(a) == deg(w) => {
+            "In air θ is the same as underwater at the shown precision.".to_string()
+        }
         (Some(w), Some(a)) => format!(
-            "In air the actuator's weight is not carried by the water around it: θ changes by {} against underwater.",
-            deg(a - w)
+            "In air the actuator's weight is not carried by the water around it: θ is {} {} than underwater.",
+            deg((a - w).abs()),
+            if a < w { "smaller" } else { "larger" }
         ),
         _ => String::new(),
     }

@@ -858,7 +858,7 @@ pub fn MapPanel() -> impl IntoView {
                 on:click=on_click
             ></canvas>
             <p class="note">
-                "Vermilion: pull-in = V; white: breakdown = V (both traced by continuation of the fold "
+                "Vermilion: pull-in = V; white, edged in black: breakdown = V (both traced by continuation of the fold "
                 "and of the breakdown point, not contoured). Grey: no value (past pull-in, or no limit). "
                 "Ring: this design. Click a cell to move the design there. "
                 {move || {

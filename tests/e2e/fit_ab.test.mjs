@@ -223,7 +223,7 @@ test('bad data and bad keys are named', async () => {
   await runFit(app, 'V_kV,theta_deg\n1,0.5\n-2,2\n', ['c1']);
   assert.match(await app.text('fit-error'), /line 3/);
   await runFit(app, 'V_kV,theta_deg\n1,0.5\n', ['c1', 'Y']);
-  assert.match(await app.text('fit-error'), /1 points for 2 parameters/);
+  assert.match(await app.text('fit-error'), /1 point for 2 parameters/);
   // E_b without the breakdown effect: θ does not depend on it.
   await runFit(app, 'V_kV,theta_deg\n1,0.5\n2,2\n3,4.4\n', ['E_b']);
   assert.equal(await app.byId('fit-error').getAttribute('data-key'), 'E_b');

@@ -94,6 +94,8 @@ test('gripper: F_tip, the force chart and the blocked force (= dea solve = close
   const water = await value(g, 'theta-water');
   const air = await value(g, 'theta-air');
   assert.ok(air < water, `in air ${air}° < underwater ${water}°`);
+  // Said in words, with the size of the change (not "changes by -158°").
+  assert.match(await g.text('teach-weight-diff'), /θ is [\d.]+° smaller than underwater\.$/);
   assert.ok(Math.abs((await value(g, 'theta-deg')) - water) < 1e-9, 'the scene is underwater');
   // Outside the gripper scene none of it shows.
   await g.byId('scene').selectOption('si');
