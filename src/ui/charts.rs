@@ -424,7 +424,18 @@ pub fn ThetaVChart() -> impl IntoView {
         }
     };
     let on_up = move |_| drag.set_value(None);
-    let reset_view = move || zoomed.set(None);
+    // Back to the automatic window: no zoom or pan, and no typed θ range.
+    let reset_view = move || {
+        zoomed.set(None);
+        theta_max.set(None);
+        theta_text.set(String::new());
+        theta_error.set(None);
+    };
+    let at_auto = move || {
+        zoomed.with(Option::is_none)
+            && theta_max.with(Option::is_none)
+            && theta_text.with(String::is_empty)
+    };
     let on_theta = move |ev: leptos::ev::Event| {
         let t = event_target_value(&ev);
         match parse_theta_max(&t) {
@@ -482,7 +493,7 @@ pub fn ThetaVChart() -> impl IntoView {
                 <button
                     type="button"
                     data-testid="theta-v-reset-view"
-                    disabled=move || zoomed.with(Option::is_none)
+                    disabled=at_auto
                     on:click=move |_| reset_view()
                 >
                     "Reset view"

@@ -342,6 +342,18 @@ test('θ–V zoom, pan, double-click reset and θ range', async () => {
   assert.equal(await app.pixels('chart-theta-v'), base, 'double click resets');
   await app.byId('theta-max').fill('-3');
   assert.equal(await app.byId('theta-max').getAttribute('aria-invalid'), 'true');
+  // Reset view returns to the automatic window from a typed θ range too
+  // (it stayed disabled while only the field was set).
+  const reset = app.byId('theta-v-reset-view');
+  await app.byId('theta-max').fill('100');
+  await app.settle();
+  assert.equal(await reset.isEnabled(), true, 'a typed θ range can be reset');
+  await reset.click();
+  await app.settle();
+  assert.equal(await app.byId('theta-max').inputValue(), '', 'the field is cleared');
+  assert.equal(await app.byId('theta-max').getAttribute('aria-invalid'), 'false');
+  assert.equal(await app.pixels('chart-theta-v'), base, 'automatic window again');
+  assert.equal(await reset.isEnabled(), false, 'nothing left to reset');
 });
 
 test('defect 3: with a limit in the scene, the θ axis is chosen from it', async () => {
