@@ -145,7 +145,7 @@ pub fn ThetaPChart() -> impl IntoView {
         })
     };
     view! {
-        <figure class="chart chart-theta-p" data-testid="theta-p">
+        <figure class="chart chart-theta-p" data-testid="theta-p" data-open=move || shown.get().then_some("1")>
             <figcaption class="chart-head">
                 <span>"θ against a design parameter at the current V"</span>
                 <label class="check">
@@ -158,6 +158,13 @@ pub fn ThetaPChart() -> impl IntoView {
                     "show"
                 </label>
             </figcaption>
+            <Show when=move || !shown.get()>
+                <p class="note" data-testid="theta-p-hint">
+                    {format!(
+                        "θ at {POINTS} values of one design parameter, the others held; solved again on every change while shown."
+                    )}
+                </p>
+            </Show>
             <Show when=move || shown.get()>
                 <label class="theta-p-pick">
                     "Parameter "

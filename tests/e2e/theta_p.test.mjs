@@ -90,3 +90,31 @@ test('another parameter: a linear range in exact decimals; the limits scene show
   const reasons = await lim.byId('theta-p-gaps').locator('li').evaluateAll((ls) => ls.map((l) => l.dataset.reason));
   assert.ok(reasons.includes('breakdown'), reasons.join());
 });
+
+test('closed, the θ–p panel is one line across below the charts row, not an empty box beside the θ–V chart', async () => {
+  const app = await open('?ver=1', { width: 1280, height: 900 });
+  const box = (id) => app.byId(id).evaluate((e) => {
+    const r = e.getBoundingClientRect();
+    return { top: r.top, bottom: r.bottom, left: r.left, right: r.right, height: r.height };
+  });
+  const thetaV = await box('chart-theta-v');
+  const energy = await box('chart-energy');
+  const panel = await box('theta-p');
+  // The energy chart sits beside the θ–V chart (the same row).
+  assert.ok(Math.abs(energy.top - thetaV.top) < 80 && energy.left > thetaV.right, `energy beside θ–V: ${JSON.stringify({ thetaV, energy })}`);
+  // The closed panel: below them, and a line or two tall.
+  assert.ok(panel.top > energy.bottom, `closed θ–p below the row: ${JSON.stringify(panel)}`);
+  assert.ok(panel.height < 120, `closed θ–p is ${panel.height} px tall`);
+  assert.match(await app.text('theta-p-hint'), /81 values/);
+  // Open, it takes its place beside the θ–V chart with its chart.
+  await show(app);
+  await app.inView('chart-theta-p');
+  const open_ = await box('theta-p');
+  // The θ–V chart's figure (its canvas carries the test id).
+  const tv = await app.page.locator('#chart-theta-v').evaluate((e) => {
+    const r = e.getBoundingClientRect();
+    return { top: r.top, right: r.right };
+  });
+  assert.ok(open_.height > 250, `open θ–p is ${open_.height} px tall`);
+  assert.ok(Math.abs(open_.top - tv.top) < 2 && open_.left > tv.right, `open θ–p beside θ–V: ${JSON.stringify({ open_, tv })}`);
+});
