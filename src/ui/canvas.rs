@@ -177,7 +177,7 @@ function replay(ctx, c, text) {
 export function dea_replay(ctx, c, text) { return replay(ctx, c, text); }
 
 // The worker: canvases by id; messages in order: 0 adopt, 1 draw, 2 drop,
-// 3 ping (answered after everything before it is drawn).
+// 3 ping (answered after everything before it is drawn), 4 several draws.
 const WORKER = `${replay.toString()}
 const canvases = new Map();
 onmessage = (e) => {
@@ -185,13 +185,17 @@ onmessage = (e) => {
   if (m.t === 0) { canvases.set(m.id, { c: m.canvas, x: m.canvas.getContext('2d') }); return; }
   if (m.t === 2) { canvases.delete(m.id); return; }
   if (m.t === 3) { postMessage({ pong: m.seq }); return; }
+  if (m.t === 4) { m.all.forEach(draw); return; }
+  draw(m);
+};
+function draw(m) {
   const k = canvases.get(m.id);
   if (!k) return;
   if (k.c.width !== m.w) k.c.width = m.w;
   if (k.c.height !== m.h) k.c.height = m.h;
   const stopped = replay(k.x, m.c, m.text);
   if (stopped >= 0) postMessage({ stopped });
-};`;
+}`;
 let worker = null;
 let broken = false;
 let nextId = 1;
@@ -222,6 +226,7 @@ function start() {
     window.deaCanvasIdle = () => new Promise((ok) => {
       if (posted === 0) return ok();
       posted = 0;
+      if (batch.length) flush();
       waiting.set(++pings, ok);
       worker.postMessage({ t: 3, seq: pings });
     });
@@ -256,10 +261,19 @@ export function dea_adopt(canvas) {
   return id;
 }
 
+// The pictures of one task's effects go in one message: waking the
+// worker's thread is most of a post's cost.
+let batch = [];
+function flush() {
+  const all = batch;
+  batch = [];
+  if (all.length === 1) worker.postMessage(all[0], [all[0].c.buffer]);
+  else worker.postMessage({ t: 4, all }, all.map((m) => m.c.buffer));
+}
 export function dea_post(id, w, h, c, text) {
-  const copy = c.slice();
+  if (batch.length === 0) queueMicrotask(flush);
   posted++;
-  worker.postMessage({ t: 1, id, w, h, c: copy, text }, [copy.buffer]);
+  batch.push({ t: 1, id, w, h, c: c.slice(), text });
 }
 "#)]
 extern "C" {

@@ -93,9 +93,13 @@ test('V-slider latency while the map computes stays within budget, with no long 
   const closed = await dragV(MOVES);
   // limit_kV cells do not depend on V: the map keeps computing while V is
   // dragged (only the boundary lines restart).
+  // The largest grid (200×200), so the map is still computing while V
+  // is dragged: with the charts drawn off the main thread a 100×100
+  // limit_kV map finished before the drag began (158k cells/s).
   await openMap();
   await app.byId('map-out').selectOption('limit_kV');
-  await new Promise((ok) => setTimeout(ok, 300));
+  await app.byId('map-n').selectOption('200');
+  await new Promise((ok) => setTimeout(ok, 100));
   const p0 = await progress();
   const r = await dragV(MOVES);
   const p1 = await progress();
