@@ -110,11 +110,14 @@ impl Shape {
     /// Samples along the length: one per 5° of arc (the chord strays from
     /// the arc by R(1 − cos 2.5°) < 0.1 % of R, under a pixel at any scale
     /// this view uses), at least 32, at most 720, so drawing stays fast.
-    /// A coil gets 72 per turn (its turns are small circles: at 5 per
-    /// turn, as a 720 cap gave 130 turns, it drew a star), up to 12 000.
+    /// A coil keeps one per 5°, 72 per turn (its turns are small circles:
+    /// at 5 per turn, as a 720 cap gave 130 turns, it drew a star), up to
+    /// 12 000. (It had at least 720: a coil just past one turn drew ten
+    /// times the points of the arc just before it, and the few-turn coils
+    /// of 13–20 kV were the page's slowest V moves.)
     fn samples(&self) -> usize {
         if self.coiled() {
-            ((self.turns() * 72.0).ceil() as usize).clamp(720, 12_000)
+            ((self.turns() * 72.0).ceil() as usize).clamp(72, 12_000)
         } else {
             ((self.theta_rad.abs().to_degrees() / 5.0) as usize).clamp(32, 720)
         }
@@ -447,6 +450,18 @@ mod tests {
         );
         let pts = many.band(0.0, 0.1);
         assert_eq!(pts.len(), 2 * many.samples() + 2);
+        // One per 5° on both sides of one turn: no jump in cost (or look)
+        // where the arc becomes a coil.
+        let before = Shape::new(&g, 359f64.to_radians(), 1.5);
+        let after = Shape::new(&g, 361f64.to_radians(), 1.5);
+        assert!(!before.coiled() && after.coiled());
+        assert!(
+            after.samples() <= before.samples() + 2,
+            "{} vs {}",
+            after.samples(),
+            before.samples()
+        );
+        assert_eq!(s.samples(), (8.611f64 * 72.0).ceil() as usize);
         let out = svg(640, 360, |a| draw(a, &s).unwrap());
         assert!(out.contains("self-contact") && out.contains("<polygon"));
         assert!(!out.contains("NaN"));

@@ -159,10 +159,13 @@ pub struct Timed<T> {
 
 /// Milliseconds from the page's clock (`performance.now()`).
 pub fn now_ms() -> f64 {
-    web_sys::window()
-        .and_then(|w| w.performance())
-        .map(|p| p.now())
-        .unwrap_or(0.0)
+    thread_local! {
+        // Asked for once: window() and performance() are each a call into
+        // the browser, and the page reads the clock several times per input.
+        static PERF: Option<web_sys::Performance> =
+            web_sys::window().and_then(|w| w.performance());
+    }
+    PERF.with(|p| p.as_ref().map_or(0.0, |p| p.now()))
 }
 
 /// A trailing-edge debounce that leaves the browser's timers alone while
