@@ -51,12 +51,17 @@ async function slices(app, id) {
   return s;
 }
 
-/** Slices stay short: the 95th percentile always, the longest on a quiet
+/** Slices stay short. A fit is a few dozen 4 ms slices at most, so its
+ *  95th percentile is one of its two longest: one preemption on a loaded
+ *  2-core machine decides it (a 301-point fit at load 3.5 had one 19.7 ms
+ *  step). So: no slice is a long task (the page's 50 ms freeze budget)
+ *  always, and the p95 and the longest within CHUNK_BOUND_MS on a quiet
  *  machine (drag.mjs). */
 function checkSlices(s) {
   assert.ok(s.steps > 0 && s.p95 > 0, s.text);
-  assert.ok(s.p95 <= CHUNK_BOUND_MS, `95th-percentile slice ${s.p95} ms ≤ ${CHUNK_BOUND_MS} ms`);
+  assert.ok(s.longest < 50, `longest slice ${s.longest} ms is not a long task (${s.text})`);
   if (quiet(s.load)) {
+    assert.ok(s.p95 <= CHUNK_BOUND_MS, `95th-percentile slice ${s.p95} ms ≤ ${CHUNK_BOUND_MS} ms`);
     assert.ok(s.longest <= CHUNK_BOUND_MS, `longest slice ${s.longest} ms ≤ ${CHUNK_BOUND_MS} ms (${s.text})`);
   }
 }
