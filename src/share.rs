@@ -35,7 +35,9 @@ use std::borrow::Cow;
 use std::fmt;
 
 use crate::model::materials::{material, MATERIALS};
-use crate::model::params::{choice, fmt_num, spec, BendLength, Params, CHOICES, SPECS, TABLE2};
+use crate::model::params::{
+    choice, clip_echo as clip, fmt_num, spec, BendLength, Params, CHOICES, SPECS, TABLE2,
+};
 use crate::model::{Scene, SceneKind};
 use crate::solver::{self, Method};
 
@@ -303,16 +305,6 @@ fn percent_encode(s: &str) -> String {
         }
     }
     out
-}
-
-/// A value shortened for a notice, so a huge value cannot flood the page.
-fn clip(s: &str) -> String {
-    const MAX: usize = 40;
-    if s.chars().count() <= MAX {
-        s.to_string()
-    } else {
-        format!("{}…", s.chars().take(MAX).collect::<String>())
-    }
 }
 
 /// Parses a link, a `?query` or a bare query into a state and notices.

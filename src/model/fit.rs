@@ -63,21 +63,9 @@ use nalgebra::{DMatrix, DVector, SymmetricEigen};
 
 use super::energy::Model;
 use super::equilibrium::Solution;
-use super::params::{fmt_num, spec, ParamSpec, Params};
+use super::params::{clip_echo as clip, fmt_num, spec, ParamSpec, Params};
 use super::scene::Scene;
 use crate::solver;
-
-/// Text from the CSV shortened for a message, so a huge cell cannot
-/// flood the page (numbers are printed by [`fmt_num`], never as a
-/// 309-digit decimal).
-fn clip(s: &str) -> String {
-    const MAX: usize = 40;
-    if s.chars().count() <= MAX {
-        s.to_string()
-    } else {
-        format!("{}…", s.chars().take(MAX).collect::<String>())
-    }
-}
 
 /// One measured point.
 #[derive(Clone, Copy, Debug, PartialEq)]

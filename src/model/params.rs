@@ -316,6 +316,18 @@ impl ParamSpec {
     }
 }
 
+/// Text a user gave, shortened for a message (40 characters and "…"), so
+/// a huge value or cell cannot flood the page; numbers the program prints
+/// go through [`fmt_num`] instead.
+pub fn clip_echo(s: &str) -> String {
+    const MAX: usize = 40;
+    if s.chars().count() <= MAX {
+        s.to_string()
+    } else {
+        format!("{}…", s.chars().take(MAX).collect::<String>())
+    }
+}
+
 /// Shortest text that parses back to the same f64.
 pub fn fmt_num(v: f64) -> String {
     if v.is_nan() {

@@ -11,7 +11,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::format::sig;
-use super::layout::{place, text_height, text_width, y_label_area, Label, Layout, Rect};
+use super::layout::{place, plot_rect, text_height, text_width, y_label_area, Label, Layout, Rect};
 use super::palette::{BLACK, BLUE, BLUISH_GREEN, VERMILLION};
 use super::{energy_unit, legend, tick, Scale, FONT, GRID, INK};
 use crate::model::{BranchEnd, Effect, Model, State};
@@ -358,13 +358,7 @@ pub fn draw_compare<DB: DrawingBackend>(
             .y_desc(format!("ΔU_total ({t_unit}), right axis"))
             .draw()?;
     }
-    let (xr, yr) = chart.plotting_area().get_pixel_range();
-    let plot = Rect {
-        x0: xr.start,
-        y0: yr.start,
-        x1: xr.end,
-        y1: yr.end,
-    };
+    let plot = plot_rect(&chart);
     let mut layout = Layout {
         plot: Some(plot),
         y_area: sc.i(yw.max(50)),

@@ -8,7 +8,7 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::layout::{place, text_height, text_width, Label, Layout, Rect};
+use super::layout::{place, plot_rect, text_height, text_width, Label, Layout, Rect};
 use super::palette::{BLUE, VERMILLION};
 use super::{tick, DrawResult, Scale, FONT, GRID, INK};
 use crate::model::Model;
@@ -163,13 +163,7 @@ pub fn draw_ab<DB: DrawingBackend>(
         sc.u(4),
         BLUE.filled(),
     )))?;
-    let (xr, yr) = chart.plotting_area().get_pixel_range();
-    let plot = Rect {
-        x0: xr.start,
-        y0: yr.start,
-        x1: xr.end,
-        y1: yr.end,
-    };
+    let plot = plot_rect(&chart);
     let font_px = sc.font(13.0);
     let (th, gap) = (text_height(font_px), sc.i(8));
     let mut layout = Layout {

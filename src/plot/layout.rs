@@ -26,6 +26,11 @@ pub fn text_height(font_px: f64) -> i32 {
     (LINE_EM * font_px).ceil() as i32
 }
 
+use plotters::chart::ChartContext;
+use plotters::coord::cartesian::Cartesian2d;
+use plotters::coord::ranged1d::Ranged;
+use plotters::prelude::DrawingBackend;
+
 /// A pixel rectangle, x0 ≤ x1, y0 ≤ y1 (y down).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Rect {
@@ -33,6 +38,22 @@ pub struct Rect {
     pub y0: i32,
     pub x1: i32,
     pub y1: i32,
+}
+
+/// The plotting area of a chart, px.
+pub fn plot_rect<DB, X, Y>(chart: &ChartContext<'_, DB, Cartesian2d<X, Y>>) -> Rect
+where
+    DB: DrawingBackend,
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    let (xr, yr) = chart.plotting_area().get_pixel_range();
+    Rect {
+        x0: xr.start,
+        y0: yr.start,
+        x1: xr.end,
+        y1: yr.end,
+    }
 }
 
 impl Rect {

@@ -9,7 +9,7 @@
 
 use plotters::prelude::*;
 
-use super::layout::Rect;
+use super::layout::{self, Rect};
 use super::theta_v::{self, Axes, Window};
 use super::Scale;
 
@@ -103,7 +103,7 @@ where
     X: Ranged<ValueType = f64>,
     Y: Ranged<ValueType = f64>,
 {
-    let plot = theta_v::plot_rect(chart);
+    let plot = layout::plot_rect(chart);
     let breakdown = marks
         .breakdown
         .filter(|(v, _)| v.is_finite() && w.has_v(*v))
@@ -166,7 +166,7 @@ pub fn polyline_px(
                 .filter(ok)
                 .map(|p| chart.backend_coord(p))
                 .collect();
-            (px, theta_v::plot_rect(&chart))
+            (px, layout::plot_rect(&chart))
         }
         Axes::LogLog => {
             let chart = theta_v::log_frame(&area, window, sc).ok()?;
@@ -175,7 +175,7 @@ pub fn polyline_px(
                 .filter(ok)
                 .map(|p| chart.backend_coord(p))
                 .collect();
-            (px, theta_v::plot_rect(&chart))
+            (px, layout::plot_rect(&chart))
         }
     })
 }

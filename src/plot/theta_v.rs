@@ -13,7 +13,7 @@ use plotters::prelude::*;
 
 use super::format::sig;
 use super::layout::{
-    clip_polyline, place, text_height, text_width, y_label_area, Label, Layout, Rect,
+    clip_polyline, place, plot_rect, text_height, text_width, y_label_area, Label, Layout, Rect,
 };
 use super::palette::{BLUE, VERMILLION};
 use super::{nice_ceil, tick, DrawResult, Scale, FONT, GRID, INK};
@@ -410,22 +410,6 @@ pub(crate) fn log_frame<'a, DB: DrawingBackend>(
         (w.v.0..w.v.1).log_scale(),
         (w.theta.0..w.theta.1).log_scale(),
     )
-}
-
-/// The plotting area of a chart, px.
-pub(crate) fn plot_rect<DB, X, Y>(chart: &ChartContext<'_, DB, Cartesian2d<X, Y>>) -> Rect
-where
-    DB: DrawingBackend,
-    X: Ranged<ValueType = f64>,
-    Y: Ranged<ValueType = f64>,
-{
-    let (xr, yr) = chart.plotting_area().get_pixel_range();
-    Rect {
-        x0: xr.start,
-        y0: yr.start,
-        x1: xr.end,
-        y1: yr.end,
-    }
 }
 
 /// What the chart shows besides the curve: a faded copy of another curve

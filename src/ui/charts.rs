@@ -128,7 +128,7 @@ thread_local! {
 }
 
 /// How often pending labels are written while a control is dragged, ms.
-const LABELS_EVERY_MS: i32 = 100;
+const LABELS_EVERY_MS: u64 = 100;
 
 /// Publishes where a chart's text went (`data-labels`, device px), for
 /// the browser tests that measure the real text. The attribute is
@@ -138,7 +138,6 @@ const LABELS_EVERY_MS: i32 = 100;
 /// before they read it.
 fn publish(canvas: &HtmlCanvasElement, layout: Option<Layout>) {
     use wasm_bindgen::closure::Closure;
-    use wasm_bindgen::JsCast;
     let Some(l) = layout else { return };
     let json = l.to_json();
     let (arm, hook) = LABELS.with(|p| {
@@ -159,9 +158,9 @@ fn publish(canvas: &HtmlCanvasElement, layout: Option<Layout>) {
         flush.forget();
     }
     if arm {
-        let _ = w.set_timeout_with_callback_and_timeout_and_arguments_0(
-            Closure::once_into_js(flush_labels).unchecked_ref(),
-            LABELS_EVERY_MS,
+        set_timeout(
+            flush_labels,
+            std::time::Duration::from_millis(LABELS_EVERY_MS),
         );
     }
 }

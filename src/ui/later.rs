@@ -18,6 +18,12 @@ thread_local! {
 }
 
 /// How many `Later` blocks have been built so far, in context.
+/// Runs `f` in a task of its own after the next frame is painted (a
+/// timer set from the frame's animation callback).
+pub fn after_paint(f: impl FnOnce() + 'static) {
+    request_animation_frame(move || set_timeout(f, Duration::ZERO));
+}
+
 #[derive(Clone, Copy)]
 pub struct Stage(RwSignal<u32>);
 
@@ -33,7 +39,7 @@ impl Stage {
     /// Builds the waiting blocks one per task, starting after the first
     /// painted frame; marks `<body>` ready after the last.
     pub fn start(self) {
-        request_animation_frame(move || set_timeout(move || self.step(), Duration::ZERO));
+        after_paint(move || self.step());
     }
 
     fn step(self) {

@@ -212,15 +212,10 @@ pub fn sync_url(link: LinkSignals) -> UndoHistory {
             // in headless Chromium (2-3 ms after the frame), which made the
             // first move of every drag a long task. Skipped if Back or
             // Forward came first.
-            request_animation_frame(move || {
-                set_timeout(
-                    move || {
-                        if hist.index.get_untracked() == i {
-                            push_url(&state, i);
-                        }
-                    },
-                    std::time::Duration::ZERO,
-                )
+            super::later::after_paint(move || {
+                if hist.index.get_untracked() == i {
+                    push_url(&state, i);
+                }
             });
         } else {
             debounce.call(move || write_url(&state, hist.index.get_untracked()));
