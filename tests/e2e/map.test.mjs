@@ -99,7 +99,8 @@ test('V-slider latency while the map computes stays within budget, with no long 
   await openMap();
   await app.byId('map-out').selectOption('limit_kV');
   await app.byId('map-n').selectOption('200');
-  await new Promise((ok) => setTimeout(ok, 100));
+  // No pause here: on a fast machine the 200×200 cells are done in
+  // ~0.15 s (245k cells/s in CI) and only the boundary lines are left.
   const p0 = await progress();
   const r = await dragV(MOVES);
   const p1 = await progress();
@@ -114,7 +115,11 @@ test('V-slider latency while the map computes stays within budget, with no long 
   const f = fmt;
   console.log(`load average ${load.toFixed(1)} (2 cores). V input, map closed: work ${f(wc)}; long tasks ${closed.long.join(', ') || 'none'}`);
   console.log(`V input while the map computes: work ${f(w)}; frame ${f(fr)}; map ${p0} → ${p1} %, running before ${during} of ${MOVES} inputs; slices p95 ${p95} ms, longest ${longest} ms; longest step ${step} ms; long tasks ${r.long.join(', ') || 'none'}`);
-  assert.ok(p1 > p0, `the map computed between inputs (${p0} → ${p1} %)`);
+  // The cells may already be done when the drag starts (p0 = 100 with the
+  // boundary lines still being traced), so what is asserted is that the
+  // map was running during the drag (below) and that V did not restart
+  // it: its progress never went back.
+  assert.ok(p1 >= p0 && p1 > 0, `a V drag does not restart a limit_kV map (${p0} → ${p1} %)`);
   // What this test holds the map to is its own cost: the same drag with
   // the map closed is the baseline (the page's absolute latency is a
   // benchmark, tests/e2e/latency.mjs and README "Latency", not a timed
