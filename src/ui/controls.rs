@@ -5,7 +5,7 @@ use leptos::prelude::*;
 
 use super::ghost::Ghost;
 use super::presets::PRESETS;
-use super::state::{Design, Effects, LinkSignals, VMax};
+use super::state::{Design, Effects, FieldValues, LinkSignals, VMax};
 use crate::model::materials::MATERIALS;
 use crate::model::params::{fmt_num, BendLength, ChoiceSpec, Group, ParamSpec, CHOICES, SPECS};
 use crate::model::Effect as PhysEffect;
@@ -123,7 +123,7 @@ pub fn ParamField(
     spec: &'static ParamSpec,
 ) -> impl IntoView {
     let Design(design) = expect_context::<Design>();
-    let value = Memo::new(move |_| design.with(|p| spec.value(p)));
+    let value = expect_context::<FieldValues>().value(spec);
     let text = RwSignal::new(fmt_num(value.get_untracked()));
     let error = RwSignal::new(None::<String>);
     // A message held back while the text may still become valid.
@@ -325,9 +325,9 @@ pub fn ParamGroup(
     // and, of those, only the ones the current choices use (`mu` only
     // for neo_hookean and gent).
     let Effects(scene) = expect_context::<Effects>();
-    let Design(design) = expect_context::<Design>();
+    let fields = expect_context::<FieldValues>();
     let enabled = move |s: &ParamSpec| {
-        scene.with(|sc| s.owner.is_none_or(|e| sc.has(e))) && design.with(|p| p.uses(s))
+        scene.with(|sc| s.owner.is_none_or(|e| sc.has(e))) && fields.used(s).get()
     };
     let fields = SPECS
         .iter()

@@ -5,6 +5,7 @@
 use leptos::prelude::*;
 
 use crate::model::kinematics::Kinematics;
+use crate::model::params::ParamSpec;
 use crate::model::scene::Chart;
 use crate::model::{Effect as PhysEffect, Limits, Model, Params, Scene, Solution, State};
 
@@ -97,6 +98,7 @@ impl LinkSignals {
         provide_context(self.nth);
         provide_context(self.loglog);
         provide_context(self.pinned);
+        provide_context(FieldValues::new(self.design));
     }
 
     /// The current state (tracked: an effect calling this reruns on any
@@ -147,6 +149,69 @@ impl LinkSignals {
         put(self.nth.0, s.view.nth);
         put(self.loglog.0, s.view.loglog);
         put(self.pinned.0, s.pinned);
+    }
+}
+
+/// Each schema parameter's value and whether the design uses it, one
+/// signal per key, set from [`Design`] by one effect and only where they
+/// changed. The parameter fields and their groups read these instead of
+/// the whole design: with a memo of its own per field (and per field's
+/// `Show`), each of the ~80 subscribers of `Design` was marked, rerun and
+/// compared on every V input, although only V's field had changed
+/// (README "Latency"). This is the one place a derived value is copied by
+/// hand; it is a projection of `Design`, never written from elsewhere.
+#[derive(Clone, Copy)]
+pub struct FieldValues(StoredValue<Vec<(RwSignal<f64>, RwSignal<bool>)>>);
+
+impl FieldValues {
+    /// Signals holding `design`'s current values, kept up to date.
+    pub fn new(design: Design) -> Self {
+        use crate::model::params::SPECS;
+        let sigs = design.0.with_untracked(|p| {
+            SPECS
+                .iter()
+                .map(|s| (RwSignal::new(s.value(p)), RwSignal::new(p.uses(s))))
+                .collect::<Vec<_>>()
+        });
+        let me = FieldValues(StoredValue::new(sigs));
+        Effect::new(move |_| {
+            design.0.with(|p| {
+                me.0.with_value(|v| {
+                    for (s, (value, used)) in SPECS.iter().zip(v) {
+                        let x = s.value(p);
+                        // Bits, not ==: -0.0 and 0.0 print differently.
+                        if value.get_untracked().to_bits() != x.to_bits() {
+                            value.set(x);
+                        }
+                        let u = p.uses(s);
+                        if used.get_untracked() != u {
+                            used.set(u);
+                        }
+                    }
+                })
+            })
+        });
+        me
+    }
+
+    fn index(spec: &ParamSpec) -> usize {
+        use crate::model::params::SPECS;
+        SPECS
+            .iter()
+            .position(|s| s.key == spec.key)
+            .expect("a spec of the schema")
+    }
+
+    /// The value of `spec` in the design (tracked).
+    pub fn value(&self, spec: &ParamSpec) -> ReadSignal<f64> {
+        let i = Self::index(spec);
+        self.0.with_value(|v| v[i].0.read_only())
+    }
+
+    /// Whether the design uses `spec` (its choices select it; tracked).
+    pub fn used(&self, spec: &ParamSpec) -> ReadSignal<bool> {
+        let i = Self::index(spec);
+        self.0.with_value(|v| v[i].1.read_only())
     }
 }
 
