@@ -118,7 +118,9 @@ fn paint<R>(
 /// write is due.
 #[derive(Default)]
 struct PendingLabels {
-    charts: Vec<(HtmlCanvasElement, String)>,
+    /// Kept as laid out: serialised only when written (a V drag lays a
+    /// chart out per input, ~0.15 ms of JSON each).
+    charts: Vec<(HtmlCanvasElement, Layout)>,
     armed: bool,
     hooked: bool,
 }
@@ -139,11 +141,10 @@ const LABELS_EVERY_MS: u64 = 100;
 fn publish(canvas: &HtmlCanvasElement, layout: Option<Layout>) {
     use wasm_bindgen::closure::Closure;
     let Some(l) = layout else { return };
-    let json = l.to_json();
     let (arm, hook) = LABELS.with(|p| {
         let mut p = p.borrow_mut();
         p.charts.retain(|(c, _)| c != canvas);
-        p.charts.push((canvas.clone(), json));
+        p.charts.push((canvas.clone(), l));
         let arm = !p.armed;
         p.armed = true;
         let hook = !p.hooked;
@@ -172,7 +173,8 @@ fn flush_labels() {
         p.armed = false;
         std::mem::take(&mut p.charts)
     });
-    for (canvas, json) in charts {
+    for (canvas, layout) in charts {
+        let json = layout.to_json();
         if canvas.get_attribute("data-labels").as_deref() != Some(json.as_str()) {
             let _ = canvas.set_attribute("data-labels", &json);
         }

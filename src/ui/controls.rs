@@ -5,7 +5,7 @@ use leptos::prelude::*;
 
 use super::ghost::Ghost;
 use super::presets::PRESETS;
-use super::state::{Design, Effects, FieldValues, LinkSignals, VMax};
+use super::state::{Design, DesignNoV, Effects, FieldValues, LinkSignals, VMax};
 use crate::model::materials::MATERIALS;
 use crate::model::params::{fmt_num, BendLength, ChoiceSpec, Group, ParamSpec, CHOICES, SPECS};
 use crate::model::Effect as PhysEffect;
@@ -364,7 +364,8 @@ pub fn ChoiceFields() -> impl IntoView {
 #[component]
 fn ChoiceField(spec: &'static ChoiceSpec) -> impl IntoView {
     let Design(design) = expect_context::<Design>();
-    let current = Memo::new(move |_| design.with(|p| spec.value(p)));
+    let DesignNoV(no_v) = expect_context::<DesignNoV>();
+    let current = Memo::new(move |_| no_v.with(|p| spec.value(p)));
     let on_change = move |ev: leptos::ev::Event| {
         let t = event_target_value(&ev);
         if design.with_untracked(|p| p.choice(spec.key)) != Some(t.as_str()) {
@@ -407,8 +408,9 @@ fn ChoiceField(spec: &'static ChoiceSpec) -> impl IntoView {
 #[component]
 pub fn MaterialPicker() -> impl IntoView {
     let Design(design) = expect_context::<Design>();
-    let chosen = Memo::new(move |_| design.with(|p| p.material as usize));
-    let modified = Memo::new(move |_| design.with(|p| p.material().modified(p)));
+    let DesignNoV(no_v) = expect_context::<DesignNoV>();
+    let chosen = Memo::new(move |_| no_v.with(|p| p.material as usize));
+    let modified = Memo::new(move |_| no_v.with(|p| p.material().modified(p)));
     let on_change = move |ev: leptos::ev::Event| {
         let Ok(i) = event_target_value(&ev).parse::<usize>() else {
             return;
@@ -477,7 +479,8 @@ pub fn BendLenField() -> impl IntoView {
     let Design(design) = expect_context::<Design>();
     // A memo: the select and its options are written only when bend_len
     // changes, not on every change of the design.
-    let current = Memo::new(move |_| design.with(|p| p.bend_len.key()));
+    let DesignNoV(no_v) = expect_context::<DesignNoV>();
+    let current = Memo::new(move |_| no_v.with(|p| p.bend_len.key()));
     let current = move || current.get();
     let on_change = move |ev: leptos::ev::Event| {
         if let Ok(b) = BendLength::parse(&event_target_value(&ev)) {

@@ -44,7 +44,7 @@ use leptos::prelude::*;
 
 use super::charts::keep_painted;
 use super::slices::{drive, ChunkStats, CHUNK_MS};
-use super::state::{now_ms, Accuracy, Derived, Design, Effects, Viewport};
+use super::state::{now_ms, Accuracy, Derived, Design, DesignNoV, Effects, Viewport};
 use crate::model::boundary::{BoundaryTracer, Curve, MapBoundaries};
 use crate::model::map::{cell, Axis, MapOut};
 use crate::model::optimize::{check_keys, OptProgress, OptimizeOptions, Optimizer};
@@ -571,8 +571,9 @@ pub fn MapPanel() -> impl IntoView {
     // The keys offered, as a memo: the options are rebuilt only when the
     // list changes, not on every change of the design (dragging V rebuilt
     // both selects' 18 options per input).
+    let DesignNoV(no_v) = expect_context::<DesignNoV>();
     let keys = Memo::new(move |_| {
-        map_keys(&design.get(), effects.get())
+        map_keys(&no_v.get(), effects.get())
             .into_iter()
             .map(|s| s.key)
             .collect::<Vec<&'static str>>()
@@ -616,7 +617,7 @@ pub fn MapPanel() -> impl IntoView {
     // The optimiser over the map's two parameters.
     let can_optimise = move || {
         let (a, b) = (x.get().key, y.get().key);
-        check_keys(&design.get(), &[a, b]).is_ok()
+        check_keys(&no_v.get(), &[a, b]).is_ok()
     };
     let busy = RwSignal::new(false);
     // The running optimisation: its generation (a newer start makes older

@@ -24,6 +24,12 @@ use crate::solver::Options;
 #[derive(Clone, Copy)]
 pub struct Design(pub RwSignal<Params>);
 
+/// The design with V set to 0: what depends on the design but not on V
+/// reads this, so a V drag reruns one memo for all of them (it compares
+/// equal) instead of each.
+#[derive(Clone, Copy)]
+pub struct DesignNoV(pub Memo<Params>);
+
 /// Which physical effects are simulated.
 #[derive(Clone, Copy)]
 pub struct Effects(pub RwSignal<Scene>);
@@ -99,6 +105,10 @@ impl LinkSignals {
         provide_context(self.loglog);
         provide_context(self.pinned);
         provide_context(FieldValues::new(self.design));
+        let design = self.design.0;
+        provide_context(DesignNoV(Memo::new(move |_| {
+            design.with(|p| Params { v_kv: 0.0, ..*p })
+        })));
     }
 
     /// The current state (tracked: an effect calling this reruns on any
@@ -385,9 +395,9 @@ impl Derived {
         let axes = Memo::new(move |_| Axes::from_loglog(loglog.0.get()));
         // The model holds no voltage, so it is equal (and nothing derived
         // from it reruns) while only V changes.
+        let DesignNoV(design_no_v) = expect_context::<DesignNoV>();
         let model = Memo::new(move |_| {
-            design
-                .0
+            design_no_v
                 .with(|p| p.model(effects.0.get()))
                 .map_err(|e| e.to_string())
         });
@@ -493,8 +503,6 @@ impl Derived {
                 Some((in_medium("water"), in_medium("air")))
             })
         });
-        // The design without V: the overlay depends on this, not on V.
-        let design_no_v = Memo::new(move |_| design.0.with(|p| Params { v_kv: 0.0, ..*p }));
         let overlay = Memo::new(move |_| {
             let scene = effects.0.get();
             if !scene.shows(Chart::MaterialsOverlay) {

@@ -21,7 +21,7 @@ use leptos::prelude::*;
 
 use super::charts::keep_painted;
 use super::controls::FieldError;
-use super::state::{now_ms, Accuracy, Derived, Design, Effects, Timed, VMax};
+use super::state::{now_ms, Accuracy, Derived, Design, DesignNoV, Effects, Timed, VMax};
 use crate::model::inverse::{Inverse, Refusal, Target};
 use crate::model::optimize::{objective, scene_for};
 use crate::model::params::SPECS;
@@ -73,7 +73,6 @@ fn bump(c: &std::sync::atomic::AtomicU32) {
 
 /// Builds the tools' state and puts it in context (call once in `App`).
 pub fn provide(d: Derived) {
-    let Design(design) = expect_context::<Design>();
     let Accuracy(acc) = expect_context::<Accuracy>();
     let VMax(v_max) = expect_context::<VMax>();
     let theta_target = RwSignal::new(None::<f64>);
@@ -88,7 +87,7 @@ pub fn provide(d: Derived) {
     let theta_inverse = Memo::new(move |_| inverse(theta_target.get().map(Target::ThetaDeg)));
     let tip_inverse = Memo::new(move |_| inverse(tip_target.get().map(Target::TipMm)));
     // The design without V: the band depends on this, never on V.
-    let design_no_v = Memo::new(move |_| design.with(|p| Params { v_kv: 0.0, ..*p }));
+    let DesignNoV(design_no_v) = expect_context::<DesignNoV>();
     let band = Memo::new(move |_| {
         if !band_on.get() {
             return None;
@@ -345,7 +344,7 @@ pub fn ToolsPanel() -> impl IntoView {
     // Table 1: once per design (not V), only while the section is open.
     let t1_details = NodeRef::<Details>::new();
     let t1_open = RwSignal::new(false);
-    let design_no_v = Memo::new(move |_| design.with(|p| Params { v_kv: 0.0, ..*p }));
+    let DesignNoV(design_no_v) = expect_context::<DesignNoV>();
     let table1 = Memo::new(move |_| {
         if !t1_open.get() {
             return None;
