@@ -27,6 +27,9 @@ use crate::solver::Options;
 #[derive(Clone, Debug, PartialEq)]
 struct Row {
     key: String,
+    /// What the key means, in words (the schema's label), shown under it:
+    /// a teacher or reviewer reading the table need not know the keys.
+    label: &'static str,
     unit: &'static str,
     a: Value,
     b: Value,
@@ -70,6 +73,7 @@ fn param_rows(a: &Pinned, b: &Pinned) -> Vec<Row> {
     if pa.material != pb.material {
         rows.push(Row {
             key: "material".into(),
+            label: "Material preset",
             unit: "",
             a: Value::Text(pa.material().key.into()),
             b: Value::Text(pb.material().key.into()),
@@ -79,6 +83,7 @@ fn param_rows(a: &Pinned, b: &Pinned) -> Vec<Row> {
         if c.value(pa) != c.value(pb) {
             rows.push(Row {
                 key: c.key.into(),
+                label: c.label,
                 unit: "",
                 a: Value::Text(c.value(pa).into()),
                 b: Value::Text(c.value(pb).into()),
@@ -91,6 +96,7 @@ fn param_rows(a: &Pinned, b: &Pinned) -> Vec<Row> {
         if x.to_bits() != y.to_bits() && (pa.uses(sp) || pb.uses(sp)) {
             rows.push(Row {
                 key: sp.key.into(),
+                label: sp.label,
                 unit: sp.unit,
                 a: Value::Num(x),
                 b: Value::Num(y),
@@ -100,6 +106,7 @@ fn param_rows(a: &Pinned, b: &Pinned) -> Vec<Row> {
     if pa.bend_len != pb.bend_len {
         rows.push(Row {
             key: "bend_len".into(),
+            label: "Length in K = Y·I_U / L (Eq. 16)",
             unit: "",
             a: Value::Text(pa.bend_len.key().into()),
             b: Value::Text(pb.bend_len.key().into()),
@@ -112,6 +119,7 @@ fn param_rows(a: &Pinned, b: &Pinned) -> Vec<Row> {
         };
         rows.push(Row {
             key: "scene".into(),
+            label: "Scene (effects simulated)",
             unit: "",
             a: Value::Text(name(&a.scene)),
             b: Value::Text(name(&b.scene)),
@@ -153,24 +161,28 @@ fn output_rows(a: Option<Outputs>, b: Option<Outputs>) -> Vec<Row> {
     vec![
         Row {
             key: "theta_deg".into(),
+            label: "Bending angle, each at its own V",
             unit: "°",
             a: pick(a, |o| o.theta_deg),
             b: pick(b, |o| o.theta_deg),
         },
         Row {
             key: "limit_kV".into(),
+            label: "Limit voltage: the lower of breakdown and pull-in",
             unit: "kV",
             a: pick(a, |o| o.limit_kv),
             b: pick(b, |o| o.limit_kv),
         },
         Row {
             key: "V_breakdown_kV".into(),
+            label: "Breakdown voltage",
             unit: "kV",
             a: pick(a, |o| o.breakdown_kv),
             b: pick(b, |o| o.breakdown_kv),
         },
         Row {
             key: "pull_in_kV".into(),
+            label: "Pull-in voltage",
             unit: "kV",
             a: pick(a, |o| o.pull_in_kv),
             b: pick(b, |o| o.pull_in_kv),
@@ -201,7 +213,7 @@ fn row_view(r: Row, prefix: &'static str) -> impl IntoView {
     };
     view! {
         <tr data-testid=format!("{prefix}-{k}")>
-            <th scope="row">{key_text}</th>
+            <th scope="row">{key_text}<span class="row-label">{r.label}</span></th>
             <td data-testid=format!("{prefix}-a-{k}") data-value=r.a.data()>{r.a.shown()}</td>
             <td data-testid=format!("{prefix}-b-{k}") data-value=r.b.data()>{r.b.shown()}</td>
             <td data-testid=format!("{prefix}-d-{k}") data-value=delta.map(fmt_num)>

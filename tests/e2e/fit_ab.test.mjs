@@ -254,6 +254,14 @@ test('Pin as A: A on every chart, the difference table, the link round-trips, Un
   assert.ok(Math.abs((await value(app, 'ab-row-d-h_a0')) + 0.1) < 1e-12);
   assert.ok(Math.abs((await value(app, 'ab-row-p-h_a0')) + 20) < 1e-9);
   assert.equal(await value(app, 'ab-row-b-Y'), 0.3);
+  // Each row names its key with the unit and says in words what it is
+  // (the schema's label, as `dea params` prints it).
+  const params = new Map(dea(['params']).trim().split('\n').slice(1).map((l) => l.split('\t')).map((c) => [c[0], c[5]]));
+  for (const [row, key, unit] of [['ab-row-h_a0', 'h_a0', 'mm'], ['ab-row-Y', 'Y', 'MPa']]) {
+    const th = await app.byId(row).locator('th').evaluate((e) => [e.firstChild.textContent, e.querySelector('.row-label').textContent]);
+    assert.deepEqual(th, [`${key} (${unit})`, params.get(key)], `${row} header`);
+  }
+  assert.equal(await app.byId('ab-out-theta_deg').locator('th .row-label').textContent(), 'Bending angle, each at its own V');
   // Outputs equal the CLI's for each design.
   // θ in each design's own scene (si); the limits as the `limits` scene.
   const a = JSON.parse(dea(['solve', 'ver=1&scene=limits']));
