@@ -56,16 +56,16 @@ async function slices(app, id) {
  *  fewer than 40 its 95th percentile is its longest slice, and one
  *  preemption on a 2-core machine decides that, even at a load average
  *  under 2.5 (a 301-point fit, ~15 slices, had one 19.7 ms step at load
- *  3.5; at load 1.9-2.4 its longest step ranged 2.1-6.0 ms over six runs,
- *  all within one 4 ms slice of work). So the p95 and the longest
- *  are held to CHUNK_BOUND_MS (drag.mjs) on a quiet machine only for fits
- *  of at least 40 slices; smaller ones log them. */
+ *  3.5; at load 1.9-2.4 its longest step ranged 2.1-6.0 ms over six runs).
+ *  So the p95 is held to CHUNK_BOUND_MS (drag.mjs) on a quiet machine only
+ *  for fits of at least 40 slices; smaller ones log it. The longest slice
+ *  of any fit is the one that met the worst preemption (a map's was 20.1
+ *  ms at load 1.9), so it is held to the freeze budget only. */
 function checkSlices(s, ms) {
   assert.ok(s.steps > 0 && s.p95 > 0, s.text);
   assert.ok(s.longest < 50, `longest slice ${s.longest} ms is not a long task (${s.text})`);
   if (quiet(s.load) && ms / 4 >= 40) {
     assert.ok(s.p95 <= CHUNK_BOUND_MS, `95th-percentile slice ${s.p95} ms ≤ ${CHUNK_BOUND_MS} ms`);
-    assert.ok(s.longest <= CHUNK_BOUND_MS, `longest slice ${s.longest} ms ≤ ${CHUNK_BOUND_MS} ms (${s.text})`);
   }
 }
 
