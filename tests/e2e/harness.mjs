@@ -52,13 +52,18 @@ export const CHROMIUM_ARGS = [
   '--disable-sync',
 ];
 
-/** Starts chromium with a throw-away profile. Resolves to { context, close }. */
+/** Starts chromium with a throw-away profile (no caches). Resolves to
+ *  { context, close }. EXTRA_ARGS (env,
+ *  space-separated) adds flags for experiments, e.g.
+ *  EXTRA_ARGS=--js-flags=--no-wasm-dynamic-tiering (TurboFan from the
+ *  start: a V drag's first 30 moves were no faster, so their extra cost
+ *  is not the wasm's baseline code). */
 export async function launch({ width = 1280, height = 900, deviceScaleFactor = 1 } = {}) {
   const dir = await mkdtemp(join(tmpdir(), 'dea-e2e-'));
   const context = await chromium.launchPersistentContext(dir, {
     executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
     headless: true,
-    args: CHROMIUM_ARGS,
+    args: [...CHROMIUM_ARGS, ...(process.env.EXTRA_ARGS ? process.env.EXTRA_ARGS.split(' ') : [])],
     viewport: { width, height },
     deviceScaleFactor,
   });
