@@ -13,7 +13,9 @@
 //!   have always meant this: `effects=` without `scene` is `custom`);
 //! * view settings: `vmax` (kV, θ–V plot range), `npts` (sweep points),
 //!   `nth` (energy-plot θ points), `tol` and `method` (solver), `loglog`
-//!   (`1`: the θ–V chart on log–log axes; `0`, the default: linear).
+//!   (`1`: the θ–V chart on log–log axes; `0`, the default: linear),
+//!   `theta_max` (degrees, the top of the θ–V chart's θ axis, as typed in
+//!   its "θ axis to" field; absent or `auto`, the default: automatic).
 //!
 //! * A/B comparison: `ab=1` says a design is pinned as **A**; A's design
 //!   keys (the design keys above plus `scene`/`effects` and `material`) are
@@ -64,6 +66,8 @@ pub struct View {
     pub method: Method,
     /// The θ–V chart on log–log axes (false: linear).
     pub loglog: bool,
+    /// Top of the θ–V chart's θ axis, degrees (None: automatic).
+    pub theta_max: Option<f64>,
 }
 
 /// Ranges of the view settings. Caps keep a hostile link from asking for
@@ -71,6 +75,21 @@ pub struct View {
 pub const VMAX_RANGE: (f64, f64) = (1.0, 100.0);
 pub const NPTS_RANGE: (usize, usize) = (2, 5000);
 pub const NTH_RANGE: (usize, usize) = (10, 5000);
+/// Range of `theta_max`, degrees (the "θ axis to" field's).
+pub const THETA_MAX_RANGE: (f64, f64) = (0.01, 1e7);
+
+/// Reads a `theta_max`: empty or `auto` is automatic (None); else degrees
+/// in [`THETA_MAX_RANGE`]. The error says the range (the caller names the
+/// key).
+pub fn parse_theta_max(text: &str) -> Result<Option<f64>, String> {
+    let t = text.trim();
+    if t.is_empty() || t.eq_ignore_ascii_case("auto") {
+        return Ok(None);
+    }
+    parse_f64_in(t, THETA_MAX_RANGE, "degrees")
+        .map(Some)
+        .map_err(|m| format!("{m}, or `auto`"))
+}
 
 impl Default for View {
     fn default() -> Self {
@@ -145,6 +164,7 @@ pub const V1_DEFAULTS: LinkState = LinkState {
         tol: 1e-12,
         method: Method::Newton,
         loglog: false,
+        theta_max: None,
     },
     pinned: None,
 };
@@ -499,6 +519,10 @@ fn apply(state: &mut LinkState, key: &str, value: &str) -> Result<(), Notice> {
                 _ => return Err(invalid("must be `0` or `1`".into(), kept)),
             };
         }
+        "theta_max" => {
+            let kept = state.view.theta_max.map_or("auto".into(), fmt_num);
+            state.view.theta_max = parse_theta_max(value).map_err(|m| invalid(m, kept))?;
+        }
         _ => return Err(Notice::UnknownKey { key: clip(key) }),
     }
     Ok(())
@@ -552,6 +576,9 @@ pub fn encode(state: &LinkState) -> String {
     }
     if v.loglog != d.view.loglog {
         out.push(format!("loglog={}", u8::from(v.loglog)));
+    }
+    if let Some(t) = v.theta_max {
+        out.push(format!("theta_max={}", fmt_num(t)));
     }
     if let Some(pin) = &state.pinned {
         out.push(format!("{PIN_KEY}=1"));
@@ -617,6 +644,10 @@ pub fn to_json(state: &LinkState) -> String {
     m.insert("tol".into(), v.tol.into());
     m.insert("method".into(), v.method.key().into());
     m.insert("loglog".into(), v.loglog.into());
+    m.insert(
+        "theta_max".into(),
+        v.theta_max.map_or_else(|| "auto".into(), Into::into),
+    );
     serde_json::to_string_pretty(&serde_json::Value::Object(m)).unwrap_or_default()
 }
 
@@ -662,6 +693,15 @@ pub fn from_json_over(text: &str, base: &LinkState) -> Result<Decoded, String> {
                 .join(","),
             other => other.to_string(),
         };
+        // The export writes a built-in scene's effects too (to be read):
+        // the same effects as the scene the file names keep that scene,
+        // instead of making it a custom one.
+        if k == "effects"
+            && obj.contains_key("scene")
+            && Scene::parse(&text).is_ok_and(|e| e.keys() == state.scene.keys())
+        {
+            continue;
+        }
         if let Err(n) = apply(&mut state, k, &text) {
             notices.push(n);
         }
@@ -809,6 +849,21 @@ mod tests {
         let d = from_json(&to_json(&s)).unwrap();
         assert!(d.notices.is_empty(), "{:?}", d.notices);
         assert_eq!(d.state, s);
+        // An export of a built-in scene (which lists its effects too)
+        // reads back as that scene, not as a custom one.
+        for sc in [Scene::SI, Scene::from_key("limits").unwrap()] {
+            let t = LinkState {
+                scene: sc,
+                ..V1_DEFAULTS
+            };
+            assert_eq!(from_json(&to_json(&t)).unwrap().state.scene, sc);
+        }
+        // Other effects than the named scene's make a custom one, as in links.
+        let d = from_json(r#"{"scene": "si", "effects": "strain,electric"}"#).unwrap();
+        assert_eq!(
+            d.state.scene,
+            Scene::of(&[crate::model::Effect::Strain, crate::model::Effect::Electric])
+        );
         let d = from_json(r#"{"V": -2, "Y": "0.5", "x": 1}"#).unwrap();
         assert_eq!(d.state.params.y, 0.5);
         assert_eq!(d.state.params.v_kv, 5.0);
@@ -816,6 +871,59 @@ mod tests {
         assert_eq!(d.notices[1], Notice::UnknownKey { key: "x".into() });
         assert!(from_json("[1,2]").is_err());
         assert!(from_json("{").is_err());
+    }
+
+    #[test]
+    fn theta_max_is_written_only_when_set_and_read_back() {
+        // Automatic (the ver=1 meaning of every link without the key): not
+        // written; `auto` reads as automatic too.
+        assert!(!encode(&V1_DEFAULTS).contains("theta_max"));
+        let d = decode("theta_max=auto&V=6");
+        assert!(d.notices.is_empty(), "{:?}", d.notices);
+        assert_eq!(d.state.view.theta_max, None);
+        let mut s = V1_DEFAULTS;
+        for t in [90.0, 0.01, 1e7, 123.456789012345] {
+            s.view.theta_max = Some(t);
+            let q = encode(&s);
+            assert!(q.contains(&format!("theta_max={}", fmt_num(t))), "{q}");
+            let d = decode(&q);
+            assert!(d.notices.is_empty(), "{:?}", d.notices);
+            assert_eq!(d.state, s);
+            let j = from_json(&to_json(&s)).unwrap();
+            assert!(j.notices.is_empty(), "{:?}", j.notices);
+            assert_eq!(j.state, s);
+        }
+        s.view.theta_max = None;
+        assert!(to_json(&s).contains("\"theta_max\": \"auto\""));
+        assert_eq!(from_json(&to_json(&s)).unwrap().state, s);
+    }
+
+    #[test]
+    fn bad_theta_max_is_named_and_kept() {
+        for bad in ["-5", "0", "1e308", "NaN", "inf", "ninety", "0.009"] {
+            let d = decode(&format!("V=6&theta_max={bad}&theta_max_x=1"));
+            assert_eq!(d.state.view.theta_max, None, "{bad}");
+            assert_eq!(d.state.params.v_kv, 6.0, "the rest applies ({bad})");
+            let n = d
+                .notices
+                .iter()
+                .find(|n| n.key() == Some("theta_max"))
+                .unwrap();
+            let text = n.to_string();
+            assert!(text.starts_with("theta_max = "), "{text}");
+            assert!(
+                text.contains("must be ≥ 0.01 and ≤ 1e7 degrees, or `auto`; kept auto"),
+                "{text}"
+            );
+        }
+        // A good value then a bad one: the notice keeps the good one.
+        let d = decode("theta_max=45&theta_max=-1");
+        assert_eq!(d.state.view.theta_max, Some(45.0));
+        assert!(
+            d.notices.iter().any(|n| n.to_string().ends_with("kept 45")),
+            "{:?}",
+            d.notices
+        );
     }
 
     #[test]

@@ -51,6 +51,8 @@ const TOKENS: &[&str] = &[
     "V",
     "h_a0",
     "bend_len",
+    "theta_max",
+    "auto",
     "effects",
     "ver",
     "NaN",

@@ -214,8 +214,9 @@ proptest! {
     /// Links: encode → decode restores the state bit for bit.
     #[test]
     fn link_round_trip(p in params(), sc in scene(), vmax in 1.0f64..100.0, npts in 2usize..5000,
-                       nth in 10usize..5000, o in options(), loglog in any::<bool>()) {
-        let state = LinkState { params: p, scene: sc, view: View { vmax, npts, nth, tol: o.tol, method: o.method, loglog }, pinned: None };
+                       nth in 10usize..5000, o in options(), loglog in any::<bool>(),
+                       theta_max in proptest::option::of(0.01f64..1e7)) {
+        let state = LinkState { params: p, scene: sc, view: View { vmax, npts, nth, tol: o.tol, method: o.method, loglog, theta_max }, pinned: None };
         let link = format!("https://example.org/app/?{}", encode(&state));
         let d = decode(&link);
         prop_assert!(d.notices.is_empty(), "{:?}", d.notices);

@@ -11,7 +11,8 @@ use web_sys::HtmlCanvasElement;
 use super::controls::FieldError;
 use super::ghost::{GhostCurves, PinnedCurves};
 use super::scenes::{LimitsNote, LimitsOverlay};
-use super::state::{Derived, Design, Effects, ThetaLogLog, Viewport};
+use super::state::{Derived, Design, Effects, ThetaLogLog, ThetaMax, Viewport};
+use crate::model::params::fmt_num;
 use crate::model::Solution;
 use crate::plot;
 use crate::plot::format::clip;
@@ -19,6 +20,7 @@ use crate::plot::layout::{Layout, Rect};
 use crate::plot::record::{self, Recorder};
 use crate::plot::theta_v::{Axes, Extras, Window};
 use crate::plot::Scale;
+use crate::share;
 
 /// A canvas's CSS box, the screen's density and how large its text is:
 /// the canvas holds css × dpr device pixels (sharp on a high-density
@@ -247,21 +249,6 @@ pub(crate) fn keep_painted<T: Send + Sync + 'static>(
 #[derive(Clone, Copy)]
 pub struct Presentation(pub RwSignal<bool>);
 
-/// Reads the θ-range field: empty is automatic; else degrees > 0.
-fn parse_theta_max(t: &str) -> Result<Option<f64>, String> {
-    let t = t.trim();
-    if t.is_empty() || t.eq_ignore_ascii_case("auto") {
-        return Ok(None);
-    }
-    match t.parse::<f64>() {
-        Ok(v) if v.is_finite() && v >= 0.01 && v <= 1e7 => Ok(Some(v)),
-        _ => Err(format!(
-            "θ max = {}: must be ≥ 0.01 and ≤ 1e7 degrees, or empty for automatic",
-            clip(t, 24)
-        )),
-    }
-}
-
 /// θ against V, from 0 to V_max, with the fold and the current V. The
 /// curve is a canvas redrawn only when the curve or the view changes;
 /// the marker is an SVG overlay placed with the chart's own pixel
@@ -279,9 +266,20 @@ pub fn ThetaVChart() -> impl IntoView {
     let surface = canvas_surface(base);
     // The user's zoom/pan (None: the automatic window) and θ range.
     let zoomed = RwSignal::new(None::<Window>);
-    let theta_max = RwSignal::new(None::<f64>);
-    let theta_text = RwSignal::new(String::new());
+    // In the link (`theta_max`), so a shared link shows the same θ axis.
+    let ThetaMax(theta_max) = expect_context::<ThetaMax>();
+    let shown = |t: Option<f64>| t.map(fmt_num).unwrap_or_default();
+    let theta_text = RwSignal::new(shown(theta_max.get_untracked()));
     let theta_error = RwSignal::new(None::<String>);
+    // A change from elsewhere (a link, Back, an import) rewrites the
+    // field, unless it already reads as that value (the user is typing).
+    Effect::new(move |_| {
+        let t = theta_max.get();
+        if theta_text.with_untracked(|x| share::parse_theta_max(x).ok()) != Some(t) {
+            theta_text.set(shown(t));
+            theta_error.set(None);
+        }
+    });
     // Another axis type makes an old window meaningless.
     Effect::new(move |_| {
         d.axes.track();
@@ -439,13 +437,13 @@ pub fn ThetaVChart() -> impl IntoView {
     };
     let on_theta = move |ev: leptos::ev::Event| {
         let t = event_target_value(&ev);
-        match parse_theta_max(&t) {
+        match share::parse_theta_max(&t) {
             Ok(v) => {
                 theta_error.set(None);
                 theta_max.set(v);
                 zoomed.set(None);
             }
-            Err(e) => theta_error.set(Some(e)),
+            Err(e) => theta_error.set(Some(format!("theta_max = {}: {e}", clip(t.trim(), 24)))),
         }
         theta_text.set(t);
     };

@@ -55,6 +55,11 @@ pub struct EnergyPoints(pub RwSignal<usize>);
 #[derive(Clone, Copy)]
 pub struct ThetaLogLog(pub RwSignal<bool>);
 
+/// Top of the θ–V chart's θ axis, degrees (the link's `theta_max`; None:
+/// automatic).
+#[derive(Clone, Copy)]
+pub struct ThetaMax(pub RwSignal<Option<f64>>);
+
 /// The design pinned as A for an A/B comparison (the link's `ab=1` and
 /// `a.` keys; None: nothing pinned). See [`super::compare`].
 #[derive(Clone, Copy)]
@@ -75,6 +80,7 @@ pub struct LinkSignals {
     pub npts: SweepPoints,
     pub nth: EnergyPoints,
     pub loglog: ThetaLogLog,
+    pub theta_max: ThetaMax,
     pub pinned: PinnedDesign,
 }
 
@@ -89,6 +95,7 @@ impl LinkSignals {
             npts: SweepPoints(RwSignal::new(s.view.npts)),
             nth: EnergyPoints(RwSignal::new(s.view.nth)),
             loglog: ThetaLogLog(RwSignal::new(s.view.loglog)),
+            theta_max: ThetaMax(RwSignal::new(s.view.theta_max)),
             pinned: PinnedDesign(RwSignal::new(s.pinned)),
         }
     }
@@ -103,6 +110,7 @@ impl LinkSignals {
         provide_context(self.npts);
         provide_context(self.nth);
         provide_context(self.loglog);
+        provide_context(self.theta_max);
         provide_context(self.pinned);
         provide_context(FieldValues::new(self.design));
         let design = self.design.0;
@@ -125,6 +133,7 @@ impl LinkSignals {
                 tol: opts.tol,
                 method: opts.method,
                 loglog: self.loglog.0.get(),
+                theta_max: self.theta_max.0.get(),
             },
             pinned: self.pinned.0.get(),
         }
@@ -158,6 +167,7 @@ impl LinkSignals {
         put(self.npts.0, s.view.npts);
         put(self.nth.0, s.view.nth);
         put(self.loglog.0, s.view.loglog);
+        put(self.theta_max.0, s.view.theta_max);
         put(self.pinned.0, s.pinned);
     }
 }

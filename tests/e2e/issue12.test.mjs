@@ -356,6 +356,32 @@ test('θ–V zoom, pan, double-click reset and θ range', async () => {
   assert.equal(await reset.isEnabled(), false, 'nothing left to reset');
 });
 
+test('the θ range is in the link (theta_max): typed, shared, reset, and a bad value named', async () => {
+  const app = await open();
+  const query = () => app.page.evaluate(() => location.search);
+  await app.byId('theta-max').fill('100');
+  await app.settle();
+  const typed = await app.pixels('chart-theta-v');
+  // The link is written after its debounce.
+  await app.page.waitForFunction(() => new URLSearchParams(location.search).get('theta_max') === '100');
+  const link = await query();
+  // The shared link opens with the same field and the same chart.
+  const shared = await open(link);
+  assert.equal(await shared.byId('theta-max').inputValue(), '100');
+  assert.equal(await shared.pixels('chart-theta-v'), typed, 'the same θ axis');
+  assert.equal(await shared.byId('theta-v-reset-view').isEnabled(), true);
+  // Reset view takes it out of the link again.
+  await shared.byId('theta-v-reset-view').click();
+  await shared.settle();
+  await shared.page.waitForFunction(() => !new URLSearchParams(location.search).has('theta_max'));
+  // A bad value: a notice names the key, the axis stays automatic.
+  const bad = await open('?ver=1&theta_max=-5');
+  const notices = (await bad.page.getByTestId('link-notice').allTextContents()).join(' ');
+  assert.match(notices, /theta_max = -5: must be ≥ 0\.01 and ≤ 1e7 degrees, or `auto`; kept auto/);
+  assert.equal(await bad.byId('theta-max').inputValue(), '');
+  assert.equal(await bad.pixels('chart-theta-v'), await (await open('?ver=1')).pixels('chart-theta-v'));
+});
+
 test('defect 3: with a limit in the scene, the θ axis is chosen from it', async () => {
   /** The chart's window, and the ring's height above the x axis in CSS px. */
   async function look(app) {
