@@ -33,7 +33,7 @@ use wasm_bindgen_futures::JsFuture;
 
 use super::charts::keep_painted;
 use super::slices::{drive, Slice};
-use super::state::{now_ms, Accuracy, Design, Effects, Viewport};
+use super::state::{now_ms, Accuracy, Design, DesignNoV, Effects, Viewport};
 use crate::model::fit::{parse_csv, Data, Fit, FitOptions, FitProgress, Fitter};
 use crate::model::params::{fmt_num, Group, Params, SPECS};
 use crate::model::Scene;
@@ -95,20 +95,20 @@ pub fn FitPanel() -> impl IntoView {
     // still that one (at any V): an Undo or an edit afterwards left it
     // claiming "the fitted design is now the current design".
     let applied = RwSignal::new(None::<Params>);
+    // What ignores V reads the design without it (one memo for all).
+    let DesignNoV(no_v) = expect_context::<DesignNoV>();
     let still_applied = Memo::new(move |_| {
         applied.with(|a| {
             (*a).is_some_and(|mut a| {
-                design.with(|d| {
-                    a.v_kv = d.v_kv;
-                    a == *d
-                })
+                a.v_kv = 0.0;
+                no_v.with(|d| a == *d)
             })
         })
     });
     // The keys offered: every numeric design key the current model uses,
     // except V (the load of each point) and the geometry's.
     let offered = Memo::new(move |_| {
-        design.with(|p| {
+        no_v.with(|p| {
             SPECS
                 .iter()
                 .filter(|sp| matches!(sp.group, Group::Material | Group::Limits | Group::Geometry))
@@ -245,7 +245,7 @@ pub fn FitPanel() -> impl IntoView {
     // A new design (not V alone), scene or accuracy while a fit runs:
     // restart it from there.
     Effect::new(move |_| {
-        let key = fit_key(&design.get(), scene.get(), acc.get());
+        let key = fit_key(&no_v.get(), scene.get(), acc.get());
         if let Some(j) = job.get_value() {
             if j.key != key {
                 error.set(None);

@@ -17,7 +17,7 @@ use leptos::html::Canvas;
 use leptos::prelude::*;
 
 use super::charts::keep_painted;
-use super::state::{now_ms, Accuracy, Derived, Design, Effects, Timed};
+use super::state::{now_ms, Accuracy, Derived, Design, DesignNoV, Effects, Timed};
 use crate::model::param_sweep::theta_over;
 use crate::model::params::{spec, Group, SPECS};
 use crate::plot;
@@ -43,9 +43,10 @@ pub fn ThetaPChart() -> impl IntoView {
     let key = RwSignal::new("h_a0");
     let node = NodeRef::<Canvas>::new();
     // Numeric parameters the scene and its choices use, V excepted.
+    let DesignNoV(no_v) = expect_context::<DesignNoV>();
     let keys = Memo::new(move |_| {
         let scene = effects.get();
-        design.with(|p| {
+        no_v.with(|p| {
             SPECS
                 .iter()
                 .filter(|s| s.key != "V" && !matches!(s.group, Group::Drive))

@@ -268,6 +268,7 @@ pub fn ToolsPanel() -> impl IntoView {
     let d = expect_context::<Derived>();
     let tools = expect_context::<Tools>();
     let Design(design) = expect_context::<Design>();
+    let DesignNoV(no_v) = expect_context::<DesignNoV>();
     let Effects(scene) = expect_context::<Effects>();
     let Accuracy(acc) = expect_context::<Accuracy>();
 
@@ -336,7 +337,7 @@ pub fn ToolsPanel() -> impl IntoView {
         d.model.with(|m| {
             m.as_ref()
                 .ok()
-                .map(|m| design.with(|p| uncertainty_statement(p, m)))
+                .map(|m| no_v.with(|p| uncertainty_statement(p, m)))
                 .unwrap_or_default()
         })
     };
