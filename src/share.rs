@@ -15,7 +15,9 @@
 //!   `nth` (energy-plot θ points), `tol` and `method` (solver), `loglog`
 //!   (`1`: the θ–V chart on log–log axes; `0`, the default: linear),
 //!   `theta_max` (degrees, the top of the θ–V chart's θ axis, as typed in
-//!   its "θ axis to" field; absent or `auto`, the default: automatic).
+//!   its "θ axis to" field; absent or `auto`, the default: automatic),
+//!   `theta_p` (a design key: the "θ against a design parameter" chart is
+//!   shown against it; absent or `off`, the default: hidden).
 //!
 //! * A/B comparison: `ab=1` says a design is pinned as **A**; A's design
 //!   keys (the design keys above plus `scene`/`effects` and `material`) are
@@ -38,7 +40,7 @@ use std::fmt;
 
 use crate::model::materials::{material, MATERIALS};
 use crate::model::params::{
-    choice, clip_echo as clip, fmt_num, spec, BendLength, Params, CHOICES, SPECS, TABLE2,
+    choice, clip_echo as clip, fmt_num, spec, BendLength, Group, Params, CHOICES, SPECS, TABLE2,
 };
 use crate::model::{Scene, SceneKind};
 use crate::solver::{self, Method};
@@ -68,6 +70,8 @@ pub struct View {
     pub loglog: bool,
     /// Top of the θ–V chart's θ axis, degrees (None: automatic).
     pub theta_max: Option<f64>,
+    /// The parameter the θ–p chart is shown against (None: hidden).
+    pub theta_p: Option<&'static str>,
 }
 
 /// Ranges of the view settings. Caps keep a hostile link from asking for
@@ -89,6 +93,25 @@ pub fn parse_theta_max(text: &str) -> Result<Option<f64>, String> {
     parse_f64_in(t, THETA_MAX_RANGE, "degrees")
         .map(Some)
         .map_err(|m| format!("{m}, or `auto`"))
+}
+
+/// Reads a `theta_p`: `off` or empty hides the chart (None); else a
+/// numeric design key outside the drive (V, F_tip), which the chart holds
+/// fixed. Whether the scene uses the key is the page's to decide: an
+/// unused one falls back to h_a0 there.
+pub fn parse_theta_p(text: &str) -> Result<Option<&'static str>, String> {
+    let t = text.trim();
+    if t.is_empty() || t == "off" {
+        return Ok(None);
+    }
+    match spec(t) {
+        Some(sp) if sp.group != Group::Drive => Ok(Some(sp.key)),
+        Some(sp) => Err(format!(
+            "{} is the drive, held fixed by the chart; give a design key or `off`",
+            sp.key
+        )),
+        None => Err("not a numeric design key (see `dea params`), or `off`".into()),
+    }
 }
 
 impl Default for View {
@@ -165,6 +188,7 @@ pub const V1_DEFAULTS: LinkState = LinkState {
         method: Method::Newton,
         loglog: false,
         theta_max: None,
+        theta_p: None,
     },
     pinned: None,
 };
@@ -523,6 +547,10 @@ fn apply(state: &mut LinkState, key: &str, value: &str) -> Result<(), Notice> {
             let kept = state.view.theta_max.map_or("auto".into(), fmt_num);
             state.view.theta_max = parse_theta_max(value).map_err(|m| invalid(m, kept))?;
         }
+        "theta_p" => {
+            let kept = state.view.theta_p.unwrap_or("off").to_string();
+            state.view.theta_p = parse_theta_p(value).map_err(|m| invalid(m, kept))?;
+        }
         _ => return Err(Notice::UnknownKey { key: clip(key) }),
     }
     Ok(())
@@ -579,6 +607,9 @@ pub fn encode(state: &LinkState) -> String {
     }
     if let Some(t) = v.theta_max {
         out.push(format!("theta_max={}", fmt_num(t)));
+    }
+    if let Some(k) = v.theta_p {
+        out.push(format!("theta_p={k}"));
     }
     if let Some(pin) = &state.pinned {
         out.push(format!("{PIN_KEY}=1"));
@@ -648,6 +679,7 @@ pub fn to_json(state: &LinkState) -> String {
         "theta_max".into(),
         v.theta_max.map_or_else(|| "auto".into(), Into::into),
     );
+    m.insert("theta_p".into(), v.theta_p.unwrap_or("off").into());
     serde_json::to_string_pretty(&serde_json::Value::Object(m)).unwrap_or_default()
 }
 
@@ -924,6 +956,48 @@ mod tests {
             "{:?}",
             d.notices
         );
+    }
+
+    #[test]
+    fn theta_p_names_a_design_key_or_off() {
+        assert!(!encode(&V1_DEFAULTS).contains("theta_p"));
+        let mut s = V1_DEFAULTS;
+        for k in ["h_a0", "l_opp", "c1", "E_b"] {
+            s.view.theta_p = Some(spec(k).unwrap().key);
+            let q = encode(&s);
+            assert!(q.ends_with(&format!("theta_p={k}")), "{q}");
+            let d = decode(&q);
+            assert!(d.notices.is_empty(), "{:?}", d.notices);
+            assert_eq!(d.state, s);
+            assert_eq!(from_json(&to_json(&s)).unwrap().state, s);
+        }
+        s.view.theta_p = None;
+        assert!(to_json(&s).contains("\"theta_p\": \"off\""));
+        assert_eq!(decode("theta_p=off").state.view.theta_p, None);
+        for (bad, says) in [
+            ("V", "V is the drive"),
+            ("F_tip", "F_tip is the drive"),
+            ("bend_len", "not a numeric design key"),
+            ("x", "not a numeric design key"),
+            ("<b>", "not a numeric design key"),
+        ] {
+            let d = decode(&format!("theta_p=l_opp&theta_p={bad}"));
+            assert_eq!(
+                d.state.view.theta_p,
+                Some("l_opp"),
+                "{bad}: the good value kept"
+            );
+            let n = d
+                .notices
+                .iter()
+                .find(|n| matches!(n, Notice::Invalid { .. }))
+                .unwrap()
+                .to_string();
+            assert!(
+                n.starts_with("theta_p = ") && n.contains(says) && n.ends_with("kept l_opp"),
+                "{n}"
+            );
+        }
     }
 
     #[test]

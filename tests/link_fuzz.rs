@@ -53,6 +53,8 @@ const TOKENS: &[&str] = &[
     "bend_len",
     "theta_max",
     "auto",
+    "theta_p",
+    "off",
     "effects",
     "ver",
     "NaN",

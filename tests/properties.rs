@@ -215,8 +215,11 @@ proptest! {
     #[test]
     fn link_round_trip(p in params(), sc in scene(), vmax in 1.0f64..100.0, npts in 2usize..5000,
                        nth in 10usize..5000, o in options(), loglog in any::<bool>(),
-                       theta_max in proptest::option::of(0.01f64..1e7)) {
-        let state = LinkState { params: p, scene: sc, view: View { vmax, npts, nth, tol: o.tol, method: o.method, loglog, theta_max }, pinned: None };
+                       theta_max in proptest::option::of(0.01f64..1e7),
+                       tp in proptest::option::of(0..SPECS.len())) {
+        // theta_p: any numeric design key outside the drive (V, F_tip).
+        let theta_p = tp.map(|i| SPECS[i].key).filter(|k| !matches!(*k, "V" | "F_tip"));
+        let state = LinkState { params: p, scene: sc, view: View { vmax, npts, nth, tol: o.tol, method: o.method, loglog, theta_max, theta_p }, pinned: None };
         let link = format!("https://example.org/app/?{}", encode(&state));
         let d = decode(&link);
         prop_assert!(d.notices.is_empty(), "{:?}", d.notices);

@@ -60,6 +60,11 @@ pub struct ThetaLogLog(pub RwSignal<bool>);
 #[derive(Clone, Copy)]
 pub struct ThetaMax(pub RwSignal<Option<f64>>);
 
+/// The parameter the θ–p chart is shown against (the link's `theta_p`;
+/// None: hidden).
+#[derive(Clone, Copy)]
+pub struct ThetaPView(pub RwSignal<Option<&'static str>>);
+
 /// The design pinned as A for an A/B comparison (the link's `ab=1` and
 /// `a.` keys; None: nothing pinned). See [`super::compare`].
 #[derive(Clone, Copy)]
@@ -81,6 +86,7 @@ pub struct LinkSignals {
     pub nth: EnergyPoints,
     pub loglog: ThetaLogLog,
     pub theta_max: ThetaMax,
+    pub theta_p: ThetaPView,
     pub pinned: PinnedDesign,
 }
 
@@ -96,6 +102,7 @@ impl LinkSignals {
             nth: EnergyPoints(RwSignal::new(s.view.nth)),
             loglog: ThetaLogLog(RwSignal::new(s.view.loglog)),
             theta_max: ThetaMax(RwSignal::new(s.view.theta_max)),
+            theta_p: ThetaPView(RwSignal::new(s.view.theta_p)),
             pinned: PinnedDesign(RwSignal::new(s.pinned)),
         }
     }
@@ -111,6 +118,7 @@ impl LinkSignals {
         provide_context(self.nth);
         provide_context(self.loglog);
         provide_context(self.theta_max);
+        provide_context(self.theta_p);
         provide_context(self.pinned);
         provide_context(FieldValues::new(self.design));
         let design = self.design.0;
@@ -134,6 +142,7 @@ impl LinkSignals {
                 method: opts.method,
                 loglog: self.loglog.0.get(),
                 theta_max: self.theta_max.0.get(),
+                theta_p: self.theta_p.0.get(),
             },
             pinned: self.pinned.0.get(),
         }
@@ -168,6 +177,7 @@ impl LinkSignals {
         put(self.nth.0, s.view.nth);
         put(self.loglog.0, s.view.loglog);
         put(self.theta_max.0, s.view.theta_max);
+        put(self.theta_p.0, s.view.theta_p);
         put(self.pinned.0, s.pinned);
     }
 }

@@ -17,7 +17,7 @@ use leptos::html::Canvas;
 use leptos::prelude::*;
 
 use super::charts::keep_painted;
-use super::state::{now_ms, Accuracy, Derived, Design, DesignNoV, Effects, Timed};
+use super::state::{now_ms, Accuracy, Derived, Design, DesignNoV, Effects, ThetaPView, Timed};
 use crate::model::param_sweep::theta_over;
 use crate::model::params::{spec, Group, SPECS};
 use crate::plot;
@@ -39,8 +39,18 @@ pub fn ThetaPChart() -> impl IntoView {
     let Design(design) = expect_context::<Design>();
     let Effects(effects) = expect_context::<Effects>();
     let Accuracy(accuracy) = expect_context::<Accuracy>();
-    let shown = RwSignal::new(false);
-    let key = RwSignal::new("h_a0");
+    // Shown, and against which key, is in the link (`theta_p`); the key
+    // is remembered while hidden.
+    let ThetaPView(view) = expect_context::<ThetaPView>();
+    let key = RwSignal::new(view.get_untracked().unwrap_or("h_a0"));
+    Effect::new(move |_| {
+        // Set only when it differs: a set reruns the sweep.
+        if let Some(k) = view.get().filter(|k| *k != key.get_untracked()) {
+            key.set(k);
+        }
+    });
+    let shown = Signal::derive(move || view.with(Option::is_some));
+    let show = move |on: bool| view.set(on.then(|| key.get_untracked()));
     let node = NodeRef::<Canvas>::new();
     // Numeric parameters the scene and its choices use, V excepted.
     let DesignNoV(no_v) = expect_context::<DesignNoV>();
@@ -57,8 +67,14 @@ pub fn ThetaPChart() -> impl IntoView {
     });
     // A parameter the scene no longer uses falls back to h_a0.
     Effect::new(move |_| {
+        // The key first, so this effect's rerun finds it listed; a set of
+        // `view` only when it changes (each set reruns this effect: setting
+        // it again before the key followed looped).
         if shown.get() && !keys.with(|k| k.contains(&key.get())) {
             key.set("h_a0");
+            if view.get_untracked() != Some("h_a0") {
+                view.set(Some("h_a0"));
+            }
         }
     });
     let timed = Memo::new(move |_| {
@@ -154,7 +170,7 @@ pub fn ThetaPChart() -> impl IntoView {
                         type="checkbox"
                         data-testid="theta-p-toggle"
                         prop:checked=move || shown.get()
-                        on:change=move |ev| shown.set(event_target_checked(&ev))
+                        on:change=move |ev| show(event_target_checked(&ev))
                     />
                     "show"
                 </label>
@@ -173,7 +189,7 @@ pub fn ThetaPChart() -> impl IntoView {
                         data-testid="theta-p-param"
                         on:change=move |ev| {
                             if let Some(s) = spec(&event_target_value(&ev)) {
-                                key.set(s.key);
+                                view.set(Some(s.key));
                             }
                         }
                     >

@@ -91,6 +91,44 @@ test('another parameter: a linear range in exact decimals; the limits scene show
   assert.ok(reasons.includes('breakdown'), reasons.join());
 });
 
+test('shown, and its parameter, are in the link (theta_p); a bad value is named', async () => {
+  const app = await open('?ver=1');
+  const param = () => app.page.evaluate(() => new URLSearchParams(location.search).get('theta_p'));
+  assert.equal(await param(), null, 'hidden: not in the link');
+  await show(app);
+  await app.byId('theta-p-param').selectOption('l_opp');
+  await app.settle();
+  // The link is written after its debounce.
+  await app.page.waitForFunction(() => new URLSearchParams(location.search).get('theta_p') === 'l_opp');
+  const values = await attr(app, 'data-values');
+  // The shared link opens with the chart shown against l_opp, the same points.
+  const shared = await open(await app.page.evaluate(() => location.search));
+  assert.equal(await shared.byId('theta-p-toggle').isChecked(), true);
+  assert.equal(await shared.byId('theta-p-param').inputValue(), 'l_opp');
+  assert.equal(await shared.byId('chart-theta-p').getAttribute('data-key'), 'l_opp');
+  assert.equal(await shared.byId('chart-theta-p').getAttribute('data-values'), values);
+  // Hidden again: out of the link; shown again: the same parameter.
+  await show(app, false);
+  await app.page.waitForFunction(() => !new URLSearchParams(location.search).has('theta_p'));
+  await show(app);
+  await app.page.waitForFunction(() => new URLSearchParams(location.search).get('theta_p') === 'l_opp');
+  // A key the scene does not use falls back to h_a0; the drive is refused.
+  const unused = await open('?ver=1&theta_p=E_b');
+  assert.equal(await unused.byId('chart-theta-p').getAttribute('data-key'), 'h_a0', 'E_b is not in the si scene');
+  // The same when the scene changes under it (this looped, freezing the
+  // page, in a first version of the link key).
+  const lim = await open('?ver=1&scene=limits&theta_p=E_b');
+  assert.equal(await lim.byId('chart-theta-p').getAttribute('data-key'), 'E_b');
+  await lim.byId('scene').selectOption('si');
+  await lim.settle();
+  assert.equal(await lim.byId('chart-theta-p').getAttribute('data-key'), 'h_a0');
+  await lim.page.waitForFunction(() => new URLSearchParams(location.search).get('theta_p') === 'h_a0');
+  const bad = await open('?ver=1&theta_p=V');
+  const notices = (await bad.page.getByTestId('link-notice').allTextContents()).join(' ');
+  assert.match(notices, /theta_p = V: V is the drive, held fixed by the chart; give a design key or `off`; kept off/);
+  assert.equal(await bad.byId('chart-theta-p').count(), 0, 'hidden');
+});
+
 test('closed, the θ–p panel is one line across below the charts row, not an empty box beside the θ–V chart', async () => {
   const app = await open('?ver=1', { width: 1280, height: 900 });
   const box = (id) => app.byId(id).evaluate((e) => {
