@@ -44,6 +44,9 @@ pub enum BendLength {
 }
 
 impl BendLength {
+    /// What the choice sets, in words (its field's description).
+    pub const LABEL: &'static str = "Length in K = Y·I_U / L (Eq. 16)";
+
     /// The link/CLI spelling.
     pub fn key(self) -> &'static str {
         match self {
@@ -269,6 +272,12 @@ impl ParamSpec {
             Access::Field { set, .. } => set(p, v),
             Access::Slot(i) => p.fx[i] = v,
         }
+    }
+
+    /// Whether this setting applies to `p` in `scene`: its effect (if it
+    /// belongs to one) is simulated and the design's choices use it.
+    pub fn applies(&self, p: &Params, scene: &super::Scene) -> bool {
+        self.owner.is_none_or(|e| scene.has(e)) && p.uses(self)
     }
 
     /// Checks one value against the range, naming the key on failure.

@@ -64,8 +64,7 @@ impl Model {
         let u_tt = sl.d2(s);
         let mut out = Vec::new();
         for sp in SPECS {
-            let in_use = sp.owner.is_none_or(|e| self.scene.has(e)) && p.uses(sp);
-            if !in_use {
+            if !sp.applies(p, &self.scene) {
                 continue;
             }
             let value = sp.value(p);

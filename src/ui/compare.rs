@@ -17,7 +17,7 @@
 use leptos::prelude::*;
 
 use super::state::{Accuracy, Design, Effects, PinnedDesign};
-use crate::model::params::{fmt_num, CHOICES, SPECS};
+use crate::model::params::{fmt_num, BendLength, CHOICES, SPECS};
 use crate::model::{Effect as PhysEffect, Params, Scene, Solution};
 use crate::plot::format::sig;
 use crate::share::Pinned;
@@ -106,7 +106,7 @@ fn param_rows(a: &Pinned, b: &Pinned) -> Vec<Row> {
     if pa.bend_len != pb.bend_len {
         rows.push(Row {
             key: "bend_len".into(),
-            label: "Length in K = Y·I_U / L (Eq. 16)",
+            label: BendLength::LABEL,
             unit: "",
             a: Value::Text(pa.bend_len.key().into()),
             b: Value::Text(pb.bend_len.key().into()),

@@ -325,17 +325,24 @@ pub fn ParamGroup(
     // and, of those, only the ones the current choices use (`mu` only
     // for neo_hookean and gent).
     let Effects(scene) = expect_context::<Effects>();
-    let fields = expect_context::<FieldValues>();
-    let enabled = move |s: &ParamSpec| {
-        scene.with(|sc| s.owner.is_none_or(|e| sc.has(e))) && fields.used(s).get()
-    };
-    let fields = SPECS
+    let values = expect_context::<FieldValues>();
+    // Each field with its `used` signal, looked up once.
+    let specs: Vec<(&'static ParamSpec, ReadSignal<bool>)> = SPECS
         .iter()
         .filter(|s| s.group == group)
-        .map(|s| view! { <Show when=move || enabled(s)><ParamField spec=s /></Show> })
+        .map(|s| (s, values.used(s)))
+        .collect();
+    let enabled = move |s: &ParamSpec, used: ReadSignal<bool>| {
+        scene.with(|sc| s.owner.is_none_or(|e| sc.has(e))) && used.get()
+    };
+    let fields = specs
+        .iter()
+        .map(
+            |&(s, used)| view! { <Show when=move || enabled(s, used)><ParamField spec=s /></Show> },
+        )
         .collect_view();
     let has_extra = children.is_some() || lead.is_some();
-    let empty = move || !has_extra && !SPECS.iter().any(|s| s.group == group && enabled(s));
+    let empty = move || !has_extra && !specs.iter().any(|&(s, used)| enabled(s, used));
     view! {
         <fieldset class=format!("group group-{}", format!("{group:?}").to_lowercase()) hidden=empty>
             <legend>{title}</legend>
@@ -491,7 +498,7 @@ pub fn BendLenField() -> impl IntoView {
         <div class="field">
             <div class="field-head">
                 <label for="param-bend_len"><span class="key">"bend_len"</span></label>
-                <span class="desc">"Length in K = Y·I_U / L (Eq. 16)"</span>
+                <span class="desc">{BendLength::LABEL}</span>
             </div>
             <select
                 id="param-bend_len"

@@ -74,7 +74,7 @@ fn map_keys(p: &Params, scene: Scene) -> Vec<&'static ParamSpec> {
     SPECS
         .iter()
         .filter(|s| matches!(s.group, Group::Geometry | Group::Material))
-        .filter(|s| s.min >= 0.0 && s.owner.is_none_or(|e| scene.has(e)) && p.uses(s))
+        .filter(|s| s.min >= 0.0 && s.applies(p, &scene))
         .collect()
 }
 

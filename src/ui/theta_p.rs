@@ -42,12 +42,15 @@ pub fn ThetaPChart() -> impl IntoView {
     // Shown, and against which key, is in the link (`theta_p`); the key
     // is remembered while hidden.
     let ThetaPView(view) = expect_context::<ThetaPView>();
-    let key = RwSignal::new(view.get_untracked().unwrap_or("h_a0"));
-    Effect::new(move |_| {
-        // Set only when it differs: a set reruns the sweep.
-        if let Some(k) = view.get().filter(|k| *k != key.get_untracked()) {
-            key.set(k);
+    // The key follows the link signal; hidden, it is the last one shown.
+    // A memo: showing the same key again does not rerun the sweep.
+    let last = StoredValue::new(view.get_untracked().unwrap_or("h_a0"));
+    let key = Memo::new(move |_| match view.get() {
+        Some(k) => {
+            last.set_value(k);
+            k
         }
+        None => last.get_value(),
     });
     let shown = Signal::derive(move || view.with(Option::is_some));
     let show = move |on: bool| view.set(on.then(|| key.get_untracked()));
@@ -60,21 +63,19 @@ pub fn ThetaPChart() -> impl IntoView {
             SPECS
                 .iter()
                 .filter(|s| s.key != "V" && !matches!(s.group, Group::Drive))
-                .filter(|s| s.owner.is_none_or(|e| scene.has(e)) && p.uses(s))
+                .filter(|s| s.applies(p, &scene))
                 .map(|s| s.key)
                 .collect::<Vec<&'static str>>()
         })
     });
-    // A parameter the scene no longer uses falls back to h_a0.
+    // A parameter the scene no longer uses falls back to h_a0 (geometry,
+    // always listed). Set once: each set reruns this effect.
     Effect::new(move |_| {
-        // The key first, so this effect's rerun finds it listed; a set of
-        // `view` only when it changes (each set reruns this effect: setting
-        // it again before the key followed looped).
-        if shown.get() && !keys.with(|k| k.contains(&key.get())) {
-            key.set("h_a0");
-            if view.get_untracked() != Some("h_a0") {
-                view.set(Some("h_a0"));
-            }
+        if shown.get()
+            && !keys.with(|k| k.contains(&key.get()))
+            && view.get_untracked() != Some("h_a0")
+        {
+            view.set(Some("h_a0"));
         }
     });
     let timed = Memo::new(move |_| {

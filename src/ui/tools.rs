@@ -243,9 +243,8 @@ fn TargetField(
 fn uncertainty_statement(p: &Params, m: &Model) -> String {
     let mut groups: Vec<(f64, Vec<&'static str>)> = Vec::new();
     for sp in SPECS {
-        let in_use = sp.owner.is_none_or(|e| m.scene.has(e)) && p.uses(sp);
         let u = default_uncertainty(sp.key);
-        if !in_use || u == 0.0 {
+        if !sp.applies(p, &m.scene) || u == 0.0 {
             continue;
         }
         match groups.iter_mut().find(|g| g.0 == u) {
