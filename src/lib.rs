@@ -4,6 +4,7 @@
 
 pub mod decimal;
 pub mod export;
+pub mod frames;
 pub mod model;
 pub mod parallel;
 pub mod plot;

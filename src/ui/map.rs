@@ -7,9 +7,10 @@
 //! parameters to that cell's values.
 //!
 //! **Off the critical path: chunks, not a Web Worker.** The map runs
-//! only while its `<details>` is open, in slices of about [`CHUNK_MS`]
-//! scheduled with `setTimeout` (the accuracy panel's pattern), so input
-//! is handled between slices; a change of the design or V restarts it
+//! only while its `<details>` is open, in slices of at most
+//! [`super::slices::CHUNK_MS`] that end before the next frame is due
+//! ([`super::slices::next_slice`]), so input and frames come between
+//! slices; a change of the design or V restarts it
 //! at the next slice. Chunks rather than a worker because a worker needs
 //! a second wasm entry point and message passing of the whole design and
 //! scene, which Trunk builds only as a separate worker target; the cells
@@ -43,8 +44,9 @@ use leptos::html::{Canvas, Details};
 use leptos::prelude::*;
 
 use super::charts::keep_painted;
-use super::slices::{drive, ChunkStats, CHUNK_MS};
+use super::slices::{budget_ms, drive, next_slice, ChunkStats};
 use super::state::{now_ms, Accuracy, Derived, Design, DesignNoV, Effects, Viewport};
+use crate::frames::MIN_SLICE_MS;
 use crate::model::boundary::{BoundaryTracer, Curve, MapBoundaries};
 use crate::model::map::{cell, Axis, MapOut};
 use crate::model::optimize::{check_keys, OptProgress, OptimizeOptions, Optimizer};
@@ -343,7 +345,7 @@ impl Runner {
             return;
         }
         let me = self.clone();
-        set_timeout(move || me.chunk(), Duration::ZERO);
+        next_slice(move || me.chunk());
     }
 
     fn publish(&self) {
@@ -388,13 +390,19 @@ impl Runner {
             self.state.set("paused");
             return;
         }
+        // A frame came due since this slice was queued: wait for it.
+        let budget = budget_ms();
+        if budget < MIN_SLICE_MS {
+            self.schedule();
+            return;
+        }
         let t0 = now_ms();
         let mut more = true;
         let mut step = 0.0f64;
         {
             let mut e = self.engine.borrow_mut();
             let mut s0 = t0;
-            while more && s0 - t0 < CHUNK_MS {
+            while more && s0 - t0 < budget {
                 more = e.step();
                 let s1 = now_ms();
                 step = step.max(s1 - s0);

@@ -2,20 +2,103 @@
 //! design tools must not freeze the page). A job is a resumable stepper
 //! ([`crate::model::fit::Fitter`], [`crate::model::optimize::Optimizer`])
 //! whose single step is a small, bounded piece of work; [`drive`] runs
-//! steps for about [`CHUNK_MS`] per `setTimeout` task and then yields, so
-//! an input waits for at most one slice plus one step. The map's engine
-//! ([`super::map`]) uses the same slice length.
+//! steps for at most [`CHUNK_MS`] per task and then yields, so an input
+//! waits for at most one slice plus one step. The map's engine
+//! ([`super::map`]) is paced the same way.
+//!
+//! **Slices keep out of the frames, and out of the way.** A slice still
+//! running when the next frame is due holds that frame back: a V drag
+//! while a map computed had an input → painted p95 of 43 ms, against the
+//! web designer's 33 ms. So while sliced work runs, the page notes when
+//! each frame begins (an animation-frame callback), and a slice is cut to
+//! end before the next one ([`crate::frames`]); with too little time
+//! left, the next slice waits until that frame is painted
+//! ([`next_slice`]). Slices are posted at background priority
+//! (`scheduler.postTask`, or a message channel where it is missing), so
+//! an input's task or anything else the page queued runs first; from
+//! `setTimeout` they queued ahead of it.
 
-use std::cell::RefCell;
+use std::cell::{Cell, RefCell};
 use std::rc::Rc;
-use std::time::Duration;
 
-use leptos::prelude::set_timeout;
+use leptos::prelude::request_animation_frame;
+use wasm_bindgen::prelude::*;
 
 use super::state::now_ms;
+use crate::frames::{Frames, MIN_SLICE_MS};
 
-/// Work per slice before yielding, ms.
-pub const CHUNK_MS: f64 = 4.0;
+pub use crate::frames::CHUNK_MS;
+
+thread_local! {
+    static FRAMES: Cell<Frames> = const { Cell::new(Frames::NONE) };
+}
+
+/// The frame watch stops this long after the last slice asked, ms.
+const WATCH_FOR_MS: f64 = 100.0;
+
+/// How long a slice starting now may run, ms ([`Frames::budget_ms`]).
+pub fn budget_ms() -> f64 {
+    let now = now_ms();
+    FRAMES.with(|c| c.get().budget_ms(now))
+}
+
+/// Keeps frame times while sliced work runs.
+fn watch_frames() {
+    let now = now_ms();
+    let start = FRAMES.with(|c| {
+        let mut f = c.get();
+        f.used_ms = now;
+        let start = !f.watching;
+        f.watching = true;
+        c.set(f);
+        start
+    });
+    if start {
+        request_animation_frame(tick);
+    }
+}
+
+fn tick() {
+    let t = now_ms();
+    let more = FRAMES.with(|c| {
+        let mut f = c.get();
+        f.began(t);
+        let more = t - f.used_ms < WATCH_FOR_MS;
+        f.watching = more;
+        c.set(f);
+        more
+    });
+    if more {
+        request_animation_frame(tick);
+    }
+}
+
+#[wasm_bindgen(inline_js = r#"
+const ch = new MessageChannel();
+const queue = [];
+ch.port1.onmessage = () => { const f = queue.shift(); if (f) f(); };
+export function dea_post_task(f) {
+  if (globalThis.scheduler && scheduler.postTask) scheduler.postTask(f, { priority: 'background' });
+  else { queue.push(f); ch.port2.postMessage(0); }
+}
+"#)]
+extern "C" {
+    /// Runs `f` (a function, called once) in a task of its own, at
+    /// background priority.
+    fn dea_post_task(f: &JsValue);
+}
+
+/// Runs `f` in a task of its own: as soon as nothing else is waiting
+/// when a useful slice fits before the next frame, else after that frame
+/// is painted.
+pub fn next_slice(f: impl FnOnce() + 'static) {
+    watch_frames();
+    if budget_ms() >= MIN_SLICE_MS {
+        dea_post_task(&Closure::once_into_js(f));
+    } else {
+        request_animation_frame(move || dea_post_task(&Closure::once_into_js(f)));
+    }
+}
 
 /// Slice durations seen, as a histogram of 0.5 ms bins (the last bin
 /// holds everything from 63.5 ms up), for a percentile that one
@@ -97,8 +180,8 @@ struct Drive<S> {
     chunks: ChunkStats,
 }
 
-/// Runs `step` on `job` in slices of about [`CHUNK_MS`], one `setTimeout`
-/// task each, until it returns false; then `done(job, totals)` (totals:
+/// Runs `step` on `job` in slices of at most [`CHUNK_MS`], one task each
+/// ([`next_slice`]), until it returns false; then `done(job, totals)` (totals:
 /// the longest chunk and the longest step of the job, its work and slices). Before
 /// each slice `alive()` is asked: false drops the job (a newer input
 /// replaced it). After each slice `on_slice(job, slice)` may show
@@ -124,7 +207,7 @@ pub fn drive<S: 'static>(
 }
 
 fn schedule<S: 'static>(d: Rc<RefCell<Option<Drive<S>>>>) {
-    set_timeout(move || slice(d), Duration::ZERO);
+    next_slice(move || slice(d));
 }
 
 fn slice<S: 'static>(d: Rc<RefCell<Option<Drive<S>>>>) {
@@ -132,6 +215,13 @@ fn slice<S: 'static>(d: Rc<RefCell<Option<Drive<S>>>>) {
         return;
     };
     if !(dr.alive)() {
+        return;
+    }
+    // A frame came due since this slice was queued: wait for it.
+    let budget = budget_ms();
+    if budget < MIN_SLICE_MS {
+        *d.borrow_mut() = Some(dr);
+        schedule(d);
         return;
     }
     let t0 = now_ms();
@@ -146,7 +236,7 @@ fn slice<S: 'static>(d: Rc<RefCell<Option<Drive<S>>>>) {
         if s1 - s0 > SLOW_STEP_MS {
             dr.total.slow_steps += 1;
         }
-        if s1 - t0 >= CHUNK_MS {
+        if s1 - t0 >= budget {
             break;
         }
     }
