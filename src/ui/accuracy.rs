@@ -3,8 +3,9 @@
 //!
 //! The controls and the solver's own counts (iterations, evaluations) are
 //! always shown. The measurements live in "Accuracy vs time", a
-//! `<details>`: they run only while it is open, in chunks of about
-//! [`CHUNK_MS`] scheduled with `setTimeout`, so input is handled between
+//! `<details>`: they run only while it is open, in chunks of at most
+//! [`CHUNK_MS`] that end before the next frame, at background priority
+//! (`super::slices::next_slice`), so input and frames come between
 //! chunks, and they stop at the next chunk once it is closed. Every timed
 //! batch of solves adds one to `data-measurements` on the `<details>`
 //! (`data-state` is `running`, `done` or `paused`; `data-longest-chunk`
@@ -29,7 +30,6 @@
 
 use std::cell::{Cell, RefCell};
 use std::rc::Rc;
-use std::time::Duration;
 
 use leptos::html::{Canvas, Details};
 use leptos::prelude::*;
@@ -612,7 +612,7 @@ impl Runner {
             return;
         }
         let me = self.clone();
-        set_timeout(move || me.chunk(), Duration::ZERO);
+        super::slices::next_slice(move || me.chunk());
     }
 
     fn publish(&self) {
@@ -631,11 +631,18 @@ impl Runner {
             self.state.set("paused");
             return;
         }
+        // Cut to end before the next frame; a frame came due since this
+        // chunk was queued: wait for it (`ui::slices`).
+        let budget = super::slices::budget_ms().min(CHUNK_MS);
+        if budget < crate::frames::MIN_SLICE_MS {
+            self.schedule();
+            return;
+        }
         let t0 = now_ms();
         let mut more = true;
         {
             let mut e = self.engine.borrow_mut();
-            while more && now_ms() - t0 < CHUNK_MS {
+            while more && now_ms() - t0 < budget {
                 more = e.step();
             }
         }
