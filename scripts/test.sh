@@ -7,6 +7,19 @@ cd "$(dirname "$0")/.."
 
 step() { printf '\n== %s\n' "$*"; }
 
+step "format and lints (rustfmt; clippy -D warnings, native and wasm32)"
+if cargo fmt --version >/dev/null 2>&1; then
+  cargo fmt --check
+else
+  echo "rustfmt not installed: format check skipped"
+fi
+if cargo clippy --version >/dev/null 2>&1; then
+  cargo clippy --all-targets -- -D warnings
+  cargo clippy --target wasm32-unknown-unknown --lib --bin dea-web -- -D warnings
+else
+  echo "clippy not installed: lints skipped"
+fi
+
 step "native tests (model, solver, links, CLI, plots)"
 cargo test --release
 

@@ -132,7 +132,7 @@ where
         drop(tx);
         let mut waiting: BTreeMap<usize, O> = BTreeMap::new();
         let mut next = 0;
-        let result = loop {
+        loop {
             let Some(out) = waiting.remove(&next) else {
                 match rx.recv() {
                     Ok((k, out)) => {
@@ -148,8 +148,7 @@ where
             next += 1;
             progressed().next = next;
             turn.notify_all();
-        };
-        result
+        }
     })
 }
 

@@ -363,10 +363,7 @@ pub fn decode(input: &str) -> Decoded {
         });
         return Decoded { state, notices };
     }
-    let pairs: Vec<&str> = query
-        .split(|c: char| c == '&')
-        .filter(|p| !p.is_empty())
-        .collect();
+    let pairs: Vec<&str> = query.split('&').filter(|p| !p.is_empty()).collect();
     if pairs.len() > MAX_PAIRS {
         notices.push(Notice::TooLong {
             len: pairs.len(),
@@ -383,7 +380,7 @@ pub fn decode(input: &str) -> Decoded {
     let mut pairs = pairs;
     // (A's `a.scene` and `a.material` likewise, before A's other keys.)
     pairs.sort_by_key(|p| {
-        let k = percent_decode(p.split(|c: char| c == '=').next().unwrap_or_default());
+        let k = percent_decode(p.split('=').next().unwrap_or_default());
         match k.strip_prefix(PIN_PREFIX).unwrap_or(&k) {
             "scene" => 0,
             "material" => 1,
@@ -391,7 +388,7 @@ pub fn decode(input: &str) -> Decoded {
         }
     });
     for pair in pairs {
-        let (k, v) = pair.split_once(|c: char| c == '=').unwrap_or((pair, ""));
+        let (k, v) = pair.split_once('=').unwrap_or((pair, ""));
         let key = percent_decode(k);
         let value = percent_decode(v);
         // `=` or `==x`: nothing to name in a notice; counted once below.

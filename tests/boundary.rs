@@ -105,8 +105,10 @@ fn map_boundaries_are_the_limit_voltage_and_separate_the_cells() {
     let opts = Options::default();
     let ax = axis("h_a0", 0.1, 1.0, 16);
     let ay = axis("h_p0", 0.1, 2.0, 16);
-    let mut base = Params::default();
-    base.v_kv = 8.0;
+    let base = Params {
+        v_kv: 8.0,
+        ..Default::default()
+    };
     let mb = map_boundaries(&base, Scene::SI, &ax, &ay, &opts);
     println!(
         "map boundaries: {} seed lines, {} seeds, {} Newton iterations; pull-in {:?} points, breakdown {:?}",

@@ -351,19 +351,6 @@ fn state_json(model: &Model, s: &State, out: &mut impl Obj) {
     out.put("stop", stop_key(s.stop).into());
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn stop_keys_are_what_serde_writes() {
-        use dea::solver::Stop;
-        for s in [Stop::Converged, Stop::BracketCollapsed, Stop::MaxIterations] {
-            assert_eq!(json!(s), Value::from(stop_key(s)));
-        }
-    }
-}
-
 /// The one argument parser of the subcommands: an optional QUERY (the
 /// first argument that does not start with `--`), `--flag VALUE` pairs and
 /// bare `--switch`es, in any order (a repeated flag: the last one counts).
@@ -648,4 +635,17 @@ fn params() -> ExitCode {
         all.join(",")
     );
     ExitCode::SUCCESS
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn stop_keys_are_what_serde_writes() {
+        use dea::solver::Stop;
+        for s in [Stop::Converged, Stop::BracketCollapsed, Stop::MaxIterations] {
+            assert_eq!(json!(s), Value::from(stop_key(s)));
+        }
+    }
 }

@@ -289,7 +289,7 @@ impl DualNum<f64> for Dd {
         let mut acc = Dd::ONE;
         while e > 0 {
             if e & 1 == 1 {
-                acc = acc * base;
+                acc *= base;
             }
             base = base * base;
             e >>= 1;
@@ -453,14 +453,18 @@ impl DualNum<f64> for Dd {
 // these are written here: argument reduction with dd constants and Taylor
 // series summed to below dd's resolution (the QD library's scheme).
 
-/// ln 2 and π/2 to ~1e-33 (the QD library's constants).
+/// ln 2 and π/2 to ~1e-33 (the QD library's constants: the high part is
+/// the f64 nearest each, std's own constant; the low parts are QD's
+/// 6.931471805599452862e-01 + 2.319046813846299558e-17 and
+/// 1.570796326794896558e+00 + 6.123233995736766036e-17, written as the
+/// shortest decimals of the same f64s).
 #[allow(non_snake_case)]
 fn LN_2() -> Dd {
-    Dd::new(6.931471805599452862e-01, 2.319046813846299558e-17)
+    Dd::new(std::f64::consts::LN_2, 2.319_046_813_846_299_6e-17)
 }
 #[allow(non_snake_case)]
 fn FRAC_PI_2() -> Dd {
-    Dd::new(1.570796326794896558e+00, 6.123233995736766036e-17)
+    Dd::new(std::f64::consts::FRAC_PI_2, 6.123_233_995_736_766e-17)
 }
 
 /// e^x − 1 for |x| ≤ ln2/2: halve 2^9 times, Taylor series (|r| < 7e-4,
@@ -572,7 +576,7 @@ mod tests {
                 x ^= x << 17;
                 let m = 1.0 + (x >> 11) as f64 / (1u64 << 53) as f64;
                 let lo = m * f64::EPSILON * ((x & 0xff) as f64 / 512.0 - 0.25);
-                let e = (i % 41) as i32 - 20;
+                let e = (i % 41) - 20;
                 Dd::new(m * 2f64.powi(e), lo * 2f64.powi(e))
             })
             .collect()

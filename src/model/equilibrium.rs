@@ -166,6 +166,9 @@ impl State {
 }
 
 /// Outcome of a solve.
+// `Ok` carries the whole state (~430 bytes) by value: a solve is the hot
+// path of sweeps and batches, and boxing it would allocate per solve.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug, PartialEq)]
 pub enum Solution {
     Ok(State),

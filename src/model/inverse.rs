@@ -197,7 +197,7 @@ impl Model {
             let (f1, f2, p1, p2) = (t.fixed.v1, t.fixed.v2, t.per_v2.v1, t.per_v2.v2);
             -(f2 * p1 - f1 * p2) / (p1 * p1) > 0.0
         };
-        if !(s >= 0.0 && s.is_finite()) || !rising {
+        if !(s >= 0.0 && s.is_finite() && rising) {
             return refuse(Refusal::PullIn, None, None);
         }
         self.check_limits(s.sqrt() * 1e-3, theta, opts)

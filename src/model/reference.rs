@@ -22,7 +22,7 @@
 //!   Σ|dUᵢ/dθ|, some 16 orders below f64's ~1e-16, so the root is fixed to
 //!   ~1e-30 relative wherever d²U/dθ² is not tiny (near the fold it loses
 //!   what every method loses, a factor of the conditioning, still leaving
-//!   > 25 digits at 0.999 of the fold voltage). Division, reciprocal and
+//!   over 25 digits at 0.999 of the fold voltage). Division, reciprocal and
 //!   square root carry a Newton correction (twofloat's own division is
 //!   only ~1e-18 accurate).
 //! * **Inputs.** V (volts, f64) and the design's parameters (f64, SI) are

@@ -90,12 +90,15 @@ fn grid_decimals(from: f64, to: f64) -> Option<(i128, i128, i128)> {
     Some((a, b, 10i128.checked_pow(k)?))
 }
 
+/// A grid's decimals as found (see `LAST_DECIMALS`), keyed by the bits
+/// of (from, to).
+type GridDecimals = Option<((u64, u64), Option<(i128, i128, i128)>)>;
+
 std::thread_local! {
     /// The last grid's decimals, keyed by the bits of (from, to): a sweep
     /// asks for every point of one grid, and finding the decimals (up to
     /// 23 trial divisions each) would cost more than the rest of a point.
-    static LAST_DECIMALS: std::cell::Cell<Option<((u64, u64), Option<(i128, i128, i128)>)>> =
-        const { std::cell::Cell::new(None) };
+    static LAST_DECIMALS: std::cell::Cell<GridDecimals> = const { std::cell::Cell::new(None) };
 }
 
 /// The double nearest (A·(n − i) + B·i)/(n·10ᵏ) for `from` = A·10⁻ᵏ and

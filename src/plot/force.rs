@@ -151,7 +151,13 @@ pub fn draw_ab<DB: DrawingBackend>(
         zero,
     )))?;
     if let Some(a) = pinned {
-        super::theta_v::draw_pinned(area, &chart.plotting_area(), &[a.points.clone()], None, sc)?;
+        super::theta_v::draw_pinned(
+            area,
+            chart.plotting_area(),
+            std::slice::from_ref(&a.points),
+            None,
+            sc,
+        )?;
     }
     chart.draw_series(std::iter::once(PathElement::new(
         c.points.clone(),

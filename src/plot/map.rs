@@ -476,7 +476,7 @@ mod tests {
         // Runs of equal colour merge: 10 rows × 4 runs (+1 for the grey
         // cell), the legend's LEVELS steps and a few boxes, not 200 cells.
         let rects = out.matches("<rect").count();
-        assert!(rects >= 41 + LEVELS && rects < 41 + LEVELS + 10, "{rects}");
+        assert!((41 + LEVELS..41 + LEVELS + 10).contains(&rects), "{rects}");
         // The no-value cell is grey.
         assert!(out.contains("#C8C8CC") || out.contains("#c8c8cc"));
         // A click in the plot maps to a cell and back to values.

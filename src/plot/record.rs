@@ -602,7 +602,7 @@ mod tests {
             scene(&root);
             root.present().unwrap();
         }
-        let (pic, ()) = record((120, 90), |a| scene(a));
+        let (pic, ()) = record((120, 90), scene);
         assert_eq!(pic.to_svg(), theirs);
         assert!(theirs.contains("<text") && theirs.contains("transform=\"rotate(270, 60, 70)\""));
         // Right-axis labels were placed with the fixed text estimate on both.

@@ -121,7 +121,7 @@ mod tests {
     use super::*;
 
     fn sample(sigma: bool) -> Residuals {
-        let v: Vec<f64> = (1..=8).map(|i| f64::from(i)).collect();
+        let v: Vec<f64> = (1..=8).map(f64::from).collect();
         let r: Vec<f64> = v.iter().map(|v| 0.3 * (v * 1.7).sin()).collect();
         let rms = (r.iter().map(|x| x * x).sum::<f64>() / r.len() as f64).sqrt();
         Residuals {

@@ -208,7 +208,7 @@ enum Item {
 impl Engine {
     /// New inputs: keeps every measurement they do not change.
     fn set_inputs(&mut self, i: Inputs) {
-        let gk = (i.model.clone(), i.v_kv);
+        let gk = (i.model, i.v_kv);
         if self.grid.as_ref().is_none_or(|g| g.key != gk) {
             if let Some(g) = &self.grid {
                 if g.timers.iter().all(|t| t.calibrated) && !g.timers.is_empty() {
@@ -229,7 +229,7 @@ impl Engine {
                 timers: Vec::new(),
             });
         }
-        let ck = (i.model.clone(), i.v_kv, i.opts);
+        let ck = (i.model, i.v_kv, i.opts);
         if self.current.as_ref().is_none_or(|c| c.key != ck) {
             self.current = Some(Current {
                 key: ck,
@@ -238,11 +238,11 @@ impl Engine {
                 timer: Timer::default(),
             });
         }
-        let sk = (i.model.clone(), i.v_max, i.opts);
+        let sk = (i.model, i.v_max, i.opts);
         if self.sweep.as_ref().is_none_or(|r| r.key != sk) {
             self.sweep = Some(Resolution::new(sk, NPTS_CANDIDATES.len()));
         }
-        let ek = (i.model.clone(), i.v_kv, i.opts, i.energy);
+        let ek = (i.model, i.v_kv, i.opts, i.energy);
         if self.energy.as_ref().is_none_or(|r| r.key != ek) {
             self.energy = Some(Resolution::new(ek, NTH_CANDIDATES.len()));
         }
@@ -349,7 +349,9 @@ impl Engine {
         match item {
             Item::Row(k) => {
                 let o = options(g.rows[k].method, g.rows[k].tol);
-                g.timers[k].batch(|| drop(std::hint::black_box(m.solve(v, &o))));
+                g.timers[k].batch(|| {
+                    std::hint::black_box(m.solve(v, &o));
+                });
             }
             Item::Reference => {
                 let t = near.unwrap_or(0.0);
@@ -359,8 +361,9 @@ impl Engine {
             }
             Item::Current => {
                 let o = i.opts;
-                cur.timer
-                    .batch(|| drop(std::hint::black_box(m.solve(v, &o))));
+                cur.timer.batch(|| {
+                    std::hint::black_box(m.solve(v, &o));
+                });
             }
             Item::Sweep(k) => {
                 let n = NPTS_CANDIDATES[k];
@@ -1096,7 +1099,7 @@ pub fn AccuracyPanel() -> impl IntoView {
                             <tr class:now=r.n == now>
                                 <th scope="row">{r.n}{mark}</th>
                                 <td>{r.err_deg.map_or("…".to_string(), |e| format!("{}°", err_text(e)))}</td>
-                                <td>{r.err_px.map_or("—".to_string(), |e| err_text(e))}</td>
+                                <td>{r.err_px.map_or("—".to_string(), err_text)}</td>
                                 <td>{r.ms.map_or("…".to_string(), ms_text)}</td>
                             </tr>
                         }

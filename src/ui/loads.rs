@@ -46,12 +46,13 @@ pub fn LoadReadouts() -> impl IntoView {
 pub fn WeightLesson() -> impl IntoView {
     let d = expect_context::<Derived>();
     let shown = move || d.media.with(Option::is_some);
-    let one = move |pick: fn(&(Option<f64>, Option<f64>)) -> Option<f64>| {
-        move || d.media.with(|m| m.as_ref().and_then(pick))
-    };
+    // (θ underwater, θ in air), degrees.
+    type Media = (Option<f64>, Option<f64>);
+    let one =
+        move |pick: fn(&Media) -> Option<f64>| move || d.media.with(|m| m.as_ref().and_then(pick));
     let water = one(|m| m.0);
     let air = one(|m| m.1);
-    let show = |t: Option<f64>| t.map_or_else(|| "no equilibrium".to_string(), |t| deg(t));
+    let show = |t: Option<f64>| t.map_or_else(|| "no equilibrium".to_string(), deg);
     let exact = |t: Option<f64>| t.map(|t| format!("{t}"));
     let diff = move || {
         match (water(), air()) {

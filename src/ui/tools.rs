@@ -54,8 +54,15 @@ pub struct Tools {
     pub theta_inverse: Memo<Option<Inverse>>,
     pub tip_inverse: Memo<Option<Inverse>>,
     /// (V kV, θ deg, σ_θ deg) along the branch, while shown.
-    pub band: Memo<Option<Timed<Vec<(f64, f64, f64)>>>>,
+    pub band: Memo<Option<Timed<Band>>>,
 }
+
+/// The ±σ band: (V kV, θ deg, σ_θ deg) along the branch.
+pub type Band = Vec<(f64, f64, f64)>;
+
+/// A target's mark on the θ–V chart: its guide lines (px), the plot area it
+/// is clipped to, and the voltage it stands for (kV).
+type Mark = (Vec<(i32, i32)>, Rect, f64);
 
 /// Band computations since the page loaded (`data-computes`).
 static BANDS: std::sync::atomic::AtomicU32 = std::sync::atomic::AtomicU32::new(0);
@@ -574,9 +581,7 @@ pub fn ThetaVToolsOverlay(
             .or_else(|| tip_mark.with(|m| m.as_ref().map(|m| m.1)))
     });
     let clip_of = move |f: fn(Rect) -> i32| move || clip_rect.get().map_or(0, f).to_string();
-    let mark = move |m: Memo<Option<(Vec<(i32, i32)>, Rect, f64)>>,
-                     testid: &'static str,
-                     what: &'static str| {
+    let mark = move |m: Memo<Option<Mark>>, testid: &'static str, what: &'static str| {
         let pts = move || {
             m.with(|m| {
                 m.as_ref()

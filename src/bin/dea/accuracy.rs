@@ -72,7 +72,13 @@ pub fn run(args: &[String]) -> ExitCode {
         for tol in TOLS {
             let o = options(method, tol);
             let sol = model.solve(v, &o);
-            let ns = time_ns(|| drop(std::hint::black_box(model.solve(v, &o))), 200, 9);
+            let ns = time_ns(
+                || {
+                    std::hint::black_box(model.solve(v, &o));
+                },
+                200,
+                9,
+            );
             let row = match sol {
                 Solution::Ok(st) => json!({
                     "method": method.key(), "tol": tol,

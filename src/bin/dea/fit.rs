@@ -52,7 +52,7 @@ pub fn run(args: &[String]) -> ExitCode {
         let mut s = String::new();
         std::io::stdin().read_to_string(&mut s).map(|_| s)
     } else {
-        std::fs::read_to_string(&path)
+        std::fs::read_to_string(path)
     };
     let text = match text {
         Ok(t) => t,

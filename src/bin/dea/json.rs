@@ -176,8 +176,12 @@ impl Fast {
 /// (`{"key":` or `,"key":`, escaped once).
 #[derive(Default)]
 pub(crate) struct Orders {
-    known: Vec<(Vec<(usize, usize)>, Vec<(usize, Vec<u8>)>)>,
+    known: Vec<(Vec<(usize, usize)>, Plan)>,
 }
+
+/// A remembered sequence's plan: for each field in order, its index and
+/// the text before its value.
+type Plan = Vec<(usize, Vec<u8>)>;
 
 /// At most this many sequences are remembered; others are sorted afresh.
 const MAX_ORDERS: usize = 64;
