@@ -208,6 +208,10 @@ test('defect 8: on a 1024×768 projector the θ–V chart is on the first screen
   // and the axis title, so it scales with the text).
   const present = await yArea();
   assert.ok(present > design, `y label area ${present} px in presentation > ${design} px`);
+  // The larger type makes the header and readouts taller: the chart is
+  // shortened to stay whole on the first screen (its x-axis title was cut).
+  const shownChart = await rect(app, '[data-testid="chart-theta-v"]');
+  assert.ok(shownChart.top >= 0 && shownChart.bottom <= 768, `θ–V chart whole on the first screen in presentation mode: ${JSON.stringify(shownChart)}`);
   const before = await app.byId('chart-theta-v-marker').evaluate((e) => e.outerHTML);
   await app.slide('V', 9);
   assert.notEqual(await app.byId('chart-theta-v-marker').evaluate((e) => e.outerHTML), before, 'the V slider drives the chart');
