@@ -5,6 +5,7 @@ use std::fmt::Write;
 
 use crate::decimal::Out;
 use crate::model::effects::stability::Direction;
+use crate::model::map::{Cell, MapOut};
 use crate::model::{Scene, State, Sweep};
 use crate::plot::energy::EnergyCurves;
 
@@ -120,11 +121,62 @@ pub fn energy_csv(c: &EnergyCurves) -> String {
     out
 }
 
+/// A design map's CSV header, `KEYX,KEYY,<out>,status` (`dea map` and the
+/// page's map export).
+pub fn map_header(x_key: &str, y_key: &str, out: MapOut) -> String {
+    format!("{x_key},{y_key},{},status\n", out.key())
+}
+
+/// Appends one map cell's CSV row: the two values, the output (empty
+/// unless the cell has one) and the status (`ok`, `no_equilibrium`,
+/// `no_limit`, `invalid:KEY`).
+pub fn push_map_row(csv: &mut String, c: &Cell) {
+    let _ = write!(csv, "{},{},", c.x, c.y);
+    if let Some(v) = c.value {
+        let _ = write!(csv, "{v}");
+    }
+    let _ = writeln!(csv, ",{}", c.status.text());
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::model::{Params, Scene};
     use crate::solver::Options;
+
+    #[test]
+    fn map_rows_say_each_status() {
+        use crate::model::map::cell;
+        let base = Params {
+            v_kv: 8.0,
+            ..Params::default()
+        };
+        let o = Options::default();
+        let at = |x: f64, y: f64| {
+            let mut csv = String::new();
+            let c = cell(
+                &base,
+                Scene::SI,
+                MapOut::ThetaDeg,
+                ("h_a0", x),
+                ("h_p0", y),
+                &o,
+            );
+            push_map_row(&mut csv, &c);
+            (csv, c)
+        };
+        assert_eq!(
+            map_header("h_a0", "h_p0", MapOut::LimitKv),
+            "h_a0,h_p0,limit_kV,status\n"
+        );
+        // A solved cell: its value in shortest round-trip form.
+        let (row, c) = at(1.0, 0.1);
+        assert_eq!(row, format!("1,0.1,{},ok\n", c.value.unwrap()));
+        // Past pull-in at 8 kV with so thin an active layer: no value.
+        assert_eq!(at(0.1, 0.1).0, "0.1,0.1,,no_equilibrium\n");
+        // Out of h_a0's range: named.
+        assert_eq!(at(0.0001, 0.1).0, "0.0001,0.1,,invalid:h_a0\n");
+    }
 
     #[test]
     fn sweep_rows_and_header() {

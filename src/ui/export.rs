@@ -103,7 +103,7 @@ fn draw_chart<DB: DrawingBackend>(
 }
 
 /// The share link of the current state (what every export records).
-fn design_link(link: &LinkSignals) -> String {
+pub(crate) fn design_link(link: &LinkSignals) -> String {
     super::link::full_url(&link.get_untracked())
 }
 
@@ -145,7 +145,7 @@ fn click_download(name: &str, href: &str) -> Result<(), JsValue> {
 }
 
 /// Downloads `text` as a file (Blob + object URL + `<a download>`).
-fn download_text(name: &str, mime: &str, text: &str) -> Result<(), JsValue> {
+pub(crate) fn download_text(name: &str, mime: &str, text: &str) -> Result<(), JsValue> {
     download_blob(name, mime, &JsValue::from_str(text))
 }
 

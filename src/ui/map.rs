@@ -48,7 +48,7 @@ use super::slices::{budget_ms, drive, next_slice, ChunkStats};
 use super::state::{now_ms, Accuracy, Derived, Design, DesignNoV, Effects, Viewport};
 use crate::frames::MIN_SLICE_MS;
 use crate::model::boundary::{BoundaryTracer, Curve, MapBoundaries};
-use crate::model::map::{cell, Axis, MapOut};
+use crate::model::map::{cell, Axis, Cell as MapCell, MapOut};
 use crate::model::optimize::{check_keys, OptProgress, OptimizeOptions, Optimizer};
 use crate::model::params::{spec, Group, ParamSpec, Params, SPECS};
 use crate::model::Scene;
@@ -149,7 +149,8 @@ impl Inputs {
 #[derive(Default)]
 struct Engine {
     inputs: Option<Inputs>,
-    values: Vec<Option<f64>>,
+    /// The cells so far, row by row (what `dea map` prints).
+    cells: Vec<MapCell>,
     tracer: Option<BoundaryTracer>,
     bounds: MapBoundaries,
     /// Time spent on cells, ms, and cells computed in it.
@@ -162,9 +163,23 @@ impl Engine {
         self.inputs.map_or(0, |i| i.n * i.n)
     }
 
+    /// The finished cells as `dea map` prints them (header and one row a
+    /// cell, rows of x within y); None until every cell is done.
+    fn csv(&self) -> Option<String> {
+        let inp = self.inputs?;
+        if self.cells.len() < self.total() {
+            return None;
+        }
+        let mut csv = crate::export::map_header(inp.x.key, inp.y.key, inp.out);
+        for c in &self.cells {
+            crate::export::push_map_row(&mut csv, c);
+        }
+        Some(csv)
+    }
+
     fn set_inputs(&mut self, new: Inputs) {
         if self.inputs.map(|o| o.cells_key()) != Some(new.cells_key()) {
-            self.values.clear();
+            self.cells.clear();
             self.cells_ms = 0.0;
             self.cells_timed = 0;
         }
@@ -185,7 +200,7 @@ impl Engine {
         let Some(inp) = self.inputs else {
             return false;
         };
-        let k = self.values.len();
+        let k = self.cells.len();
         if k < self.total() {
             let (ax, ay) = inp.axes();
             let (i, j) = (k % inp.n, k / inp.n);
@@ -200,7 +215,7 @@ impl Engine {
             );
             self.cells_ms += now_ms() - t0;
             self.cells_timed += 1;
-            self.values.push(c.value.filter(|v| v.is_finite()));
+            self.cells.push(c);
             return true;
         }
         if let Some(t) = &mut self.tracer {
@@ -214,7 +229,7 @@ impl Engine {
     }
 
     fn busy(&self) -> bool {
-        self.tracer.is_some() || self.values.len() < self.total()
+        self.tracer.is_some() || self.cells.len() < self.total()
     }
 
     fn chart(&self, path: &[(f64, f64)]) -> Option<MapChart> {
@@ -263,7 +278,10 @@ impl Engine {
             y: (inp.y.from, inp.y.to),
             nx: inp.n,
             ny: inp.n,
-            values: self.values[..self.values.len() / inp.n * inp.n].to_vec(),
+            values: self.cells[..self.cells.len() / inp.n * inp.n]
+                .iter()
+                .map(|c| c.value.filter(|v| v.is_finite()))
+                .collect(),
             current: Some((
                 sp(inp.x.key).value(&inp.base),
                 sp(inp.y.key).value(&inp.base),
@@ -362,7 +380,7 @@ impl Runner {
         }
         let total = e.total().max(1);
         let pct = if e.busy() {
-            (100.0 * e.values.len() as f64 / total as f64)
+            (100.0 * e.cells.len() as f64 / total as f64)
                 .floor()
                 .min(99.0)
         } else {
@@ -554,6 +572,27 @@ pub fn MapPanel() -> impl IntoView {
         }
         None
     });
+    // The finished map as a file: `dea map`'s CSV for the same axes, with
+    // the design's link as its first line (as every export).
+    let link = expect_context::<super::state::LinkSignals>();
+    let csv_status = RwSignal::new(String::new());
+    let on_csv = {
+        let runner = runner.clone();
+        move |_| {
+            let text = runner.engine.borrow().csv();
+            csv_status.set(match text {
+                Some(t) => {
+                    let t = crate::plot::meta::csv_link_comment(&super::export::design_link(&link))
+                        + &t;
+                    match super::export::download_text("dea-map.csv", "text/csv", &t) {
+                        Ok(()) => "Saved dea-map.csv".into(),
+                        Err(_) => "The browser refused the download".into(),
+                    }
+                }
+                None => "The map is not finished yet".into(),
+            });
+        }
+    };
     let on_click = move |ev: leptos::ev::MouseEvent| {
         let Some(c) = canvas.get_untracked() else {
             return;
@@ -857,7 +896,19 @@ pub fn MapPanel() -> impl IntoView {
                     {move || format!("{} %", progress.get())}
                 </span>
             </div>
-            <p class="note" data-testid="map-range">{range_text}</p>
+            <p class="note" data-testid="map-range">
+                {range_text}" "
+                <button
+                    type="button"
+                    data-testid="map-csv"
+                    prop:disabled=move || progress.get() < 100.0
+                    on:click=on_csv
+                >
+                    "CSV"
+                </button>
+                " "
+                <span data-testid="map-csv-status" role="status">{move || csv_status.get()}</span>
+            </p>
             <canvas
                 node_ref=canvas
                 class="chart-map"

@@ -6,10 +6,16 @@
 import { test, before, after, beforeEach, afterEach } from 'node:test';
 import assert from 'node:assert/strict';
 import { loadavg } from 'node:os';
+import { readFileSync } from 'node:fs';
+import { execFileSync } from 'node:child_process';
+import { join, dirname } from 'node:path';
+import { fileURLToPath } from 'node:url';
 import { pageSuite } from './harness.mjs';
 import { LONGTASKS, dragV as drag, stats, fmt, CHUNK_BOUND_MS, quiet } from './drag.mjs';
 
 const open = pageSuite({ before, after, afterEach, assert });
+const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
+const DEA = process.env.DEA_BIN ?? join(ROOT, 'target', 'release', 'dea');
 let app;
 
 beforeEach(async () => {
@@ -82,6 +88,28 @@ test('clicking a cell moves the design to that cell (both parameters)', async ()
   ];
   assert.ok(Math.abs(got[0] - want[0]) <= 1e-9 * want[0], `h_a0 ${got[0]} = cell value ${want[0]}`);
   assert.ok(Math.abs(got[1] - want[1]) <= 1e-9 * want[1], `h_p0 ${got[1]} = cell value ${want[1]}`);
+});
+
+test('the finished map downloads as `dea map` prints it, with the design link first', async () => {
+  app = await open('?V=8&h_a0=0.3', undefined, { init: LONGTASKS });
+  await openMap();
+  await app.byId('map-n').selectOption('25');
+  await waitDone();
+  const [dl] = await Promise.all([app.page.waitForEvent('download'), app.byId('map-csv').click()]);
+  assert.equal(dl.suggestedFilename(), 'dea-map.csv');
+  const text = readFileSync(await dl.path(), 'utf8');
+  const [comment, ...rows] = text.split('\n');
+  const url = await app.page.evaluate(() => location.href);
+  assert.equal(comment, `# design: ${url}`, 'the first line is the design link');
+  assert.equal(rows[0], 'h_a0,h_p0,theta_deg,status');
+  assert.equal(rows.filter((r) => r).length, 1 + 25 * 25, 'a header and one row a cell');
+  // The same axes on the CLI: the page's range as exact doubles (JSON and
+  // JavaScript print the shortest round-trip form; Rust reads it back).
+  const axes = JSON.parse(await app.byId('chart-map').getAttribute('data-axes'));
+  const cli = execFileSync(DEA, ['map', url, '--x', `h_a0:${axes.x[0]}:${axes.x[1]}:25`, '--y', `h_p0:${axes.y[0]}:${axes.y[1]}:25`], { encoding: 'utf8' });
+  assert.equal(rows.join('\n'), cli, 'every cell bit for bit as `dea map`');
+  assert.equal(await app.byId('map-csv-status').textContent(), 'Saved dea-map.csv');
+  assert.deepEqual(app.errors, []);
 });
 
 const dragV = (moves) => drag(app.page, moves, 'map-details');

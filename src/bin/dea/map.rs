@@ -74,7 +74,7 @@ fn go(a: Args) -> ExitCode {
     let (p, scene) = (state.params, state.scene);
     let mut w = BufWriter::with_capacity(1 << 16, io::stdout().lock());
     let (mut ok, mut invalid_cells) = (0usize, 0usize);
-    let header = format!("{},{},{},status\n", a.x.spec.key, a.y.spec.key, a.out.key());
+    let header = dea::export::map_header(a.x.spec.key, a.y.spec.key, a.out);
     let written = w.write_all(header.as_bytes()).and_then(|_| {
         dea::parallel::ordered_map(
             0..a.y.n,
@@ -84,8 +84,7 @@ fn go(a: Args) -> ExitCode {
                 let cells = row(&p, scene, a.out, &a.x, &a.y, j, &opts);
                 let (mut ok, mut bad) = (0, 0);
                 for c in &cells {
-                    let v = c.value.map(|v| v.to_string()).unwrap_or_default();
-                    csv.push_str(&format!("{},{},{v},{}\n", c.x, c.y, c.status.text()));
+                    dea::export::push_map_row(&mut csv, c);
                     match c.status {
                         CellStatus::Ok => ok += 1,
                         CellStatus::Invalid(_) => bad += 1,
