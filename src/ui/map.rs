@@ -901,6 +901,8 @@ pub fn MapPanel() -> impl IntoView {
                 <button
                     type="button"
                     data-testid="map-csv"
+                    title="Download the map's cells as CSV (as dea map prints them)"
+                    aria-label="Download the map as CSV"
                     prop:disabled=move || progress.get() < 100.0
                     on:click=on_csv
                 >
