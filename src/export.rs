@@ -6,6 +6,8 @@ use std::fmt::Write;
 use crate::decimal::Out;
 use crate::model::effects::stability::Direction;
 use crate::model::map::{Cell, MapOut};
+use crate::model::sensitivity::{default_uncertainty, Sensitivity};
+use crate::model::Model;
 use crate::model::{Scene, State, Sweep};
 use crate::plot::energy::EnergyCurves;
 
@@ -119,6 +121,31 @@ pub fn energy_csv(c: &EnergyCurves) -> String {
         out.push('\n');
     }
     out
+}
+
+/// The sensitivities at an equilibrium (θ in degrees), as `dea
+/// sensitivity` prints them and the page downloads them: ∂ln θ/∂ln p
+/// (`relative`), dθ/dp in degrees per unit of each parameter, the default
+/// relative uncertainties and the first-order σ_θ they give.
+pub fn sensitivity_json(theta_deg: f64, sens: &[Sensitivity]) -> serde_json::Value {
+    use serde_json::{json, Map, Value};
+    let mut rel = Map::new();
+    let mut abs = Map::new();
+    let mut unc = Map::new();
+    for s in sens {
+        rel.insert(s.key.into(), json!(s.relative));
+        abs.insert(s.key.into(), json!(s.dtheta_dp.to_degrees()));
+        unc.insert(s.key.into(), json!(default_uncertainty(s.key)));
+    }
+    let sigma = Model::theta_sigma(sens, default_uncertainty).to_degrees();
+    json!({
+        "status": "ok",
+        "theta_deg": theta_deg,
+        "relative": Value::Object(rel),
+        "dtheta_deg_per_unit": Value::Object(abs),
+        "uncertainty": Value::Object(unc),
+        "sigma_theta_deg": sigma,
+    })
 }
 
 /// A design map's CSV header, `KEYX,KEYY,<out>,status` (`dea map` and the

@@ -297,7 +297,7 @@ pub fn ToolsPanel() -> impl IntoView {
         })?;
         let sigma = Model::theta_sigma(&s, default_uncertainty).to_degrees();
         Some(Timed {
-            value: (Tornado::new(&s), sigma, theta.to_degrees()),
+            value: (Tornado::new(&s), sigma, theta.to_degrees(), s),
             ms: now_ms() - t0,
         })
     });
@@ -333,11 +333,36 @@ pub fn ToolsPanel() -> impl IntoView {
     let sigma_text = move || {
         sens.with(|s| match s {
             Some(s) => {
-                let (_, sigma, theta) = s.value;
+                let (_, sigma, theta, _) = &s.value;
+                let (sigma, theta) = (*sigma, *theta);
                 format!("θ = {}° ± {}° (1σ)", sig(theta, 4), sig(sigma, 2))
             }
             None => "No equilibrium at this voltage: no sensitivities.".to_string(),
         })
+    };
+    // The numbers behind the tornado as a file: `dea sensitivity`'s JSON
+    // at this state, with the design's link (`design`) added.
+    let link = expect_context::<super::state::LinkSignals>();
+    let sens_status = RwSignal::new(String::new());
+    let on_sens_json = move |_| {
+        let out = sens.with_untracked(|s| {
+            s.as_ref()
+                .map(|s| crate::export::sensitivity_json(s.value.2, &s.value.3))
+        });
+        sens_status.set(match out {
+            Some(mut o) => {
+                o["design"] = serde_json::Value::from(super::export::design_link(&link));
+                match super::export::download_text(
+                    "dea-sensitivity.json",
+                    "application/json",
+                    &o.to_string(),
+                ) {
+                    Ok(()) => "Saved dea-sensitivity.json".into(),
+                    Err(_) => "The browser refused the download".into(),
+                }
+            }
+            None => "No equilibrium at this voltage: nothing to save".into(),
+        });
     };
     let statement = move || {
         d.model.with(|m| {
@@ -471,7 +496,18 @@ pub fn ToolsPanel() -> impl IntoView {
                     }>
                         {sigma_text}
                         " with the uncertainties above. A bar is ∂ln θ/∂ln p: +1 means θ rises 1 % per 1 % of p "
-                        "(blue raises θ, vermillion lowers it). As "<code>"dea sensitivity"</code>" prints."
+                        "(blue raises θ, vermillion lowers it). As "<code>"dea sensitivity"</code>" prints. "
+                        <button
+                            type="button"
+                            data-testid="sensitivity-json"
+                            title="Download these sensitivities as JSON (as dea sensitivity prints them, with the design's link)"
+                            aria-label="Download the sensitivities as JSON"
+                            on:click=on_sens_json
+                        >
+                            "JSON"
+                        </button>
+                        " "
+                        <span data-testid="sensitivity-json-status" role="status">{move || sens_status.get()}</span>
                     </p>
                 </Show>
             </details>

@@ -9,6 +9,7 @@
 import { test, before, after, afterEach } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
+import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { pageSuite } from './harness.mjs';
@@ -72,6 +73,13 @@ test('the tornado and Table 1 charts draw, with the CLI\'s numbers', async () =>
   assert.ok(mags.every((m, i) => i === 0 || mags[i - 1] >= m), 'sorted by magnitude');
   const sigma = Number(await app.byId('theta-sigma').getAttribute('data-value'));
   assert.equal(sigma, cli.sigma_theta_deg, 'σ_θ as dea sensitivity prints it');
+  // The numbers as a file: dea sensitivity's object, plus the design link.
+  const [dl] = await Promise.all([app.page.waitForEvent('download'), app.byId('sensitivity-json').click()]);
+  assert.equal(dl.suggestedFilename(), 'dea-sensitivity.json');
+  const saved = JSON.parse(readFileSync(await dl.path(), 'utf8'));
+  assert.equal(saved.design, await app.page.evaluate(() => location.href), 'the file names its design');
+  delete saved.design;
+  assert.deepEqual(saved, cli, 'the download is what dea sensitivity prints');
   // Table 1: this design's θ at its limit voltage is dea table1's last row.
   const rows = dea('table1', q).rows;
   const mine = Number(await app.byId('chart-table1').getAttribute('data-this'));

@@ -4,9 +4,7 @@
 
 use std::process::ExitCode;
 
-use dea::model::sensitivity::default_uncertainty;
-use dea::model::{Model, Solution};
-use serde_json::{json, Map, Value};
+use dea::model::Solution;
 
 use super::{emit_invalid, invalid, read_query};
 
@@ -30,23 +28,7 @@ pub fn run(args: &[String]) -> ExitCode {
         ));
     };
     let sens = model.sensitivities(&state.params, v, st.theta_rad);
-    let mut rel = Map::new();
-    let mut abs = Map::new();
-    let mut unc = Map::new();
-    for s in &sens {
-        rel.insert(s.key.into(), json!(s.relative));
-        abs.insert(s.key.into(), json!(s.dtheta_dp.to_degrees()));
-        unc.insert(s.key.into(), json!(default_uncertainty(s.key)));
-    }
-    let sigma = Model::theta_sigma(&sens, default_uncertainty).to_degrees();
-    let out = json!({
-        "status": "ok",
-        "theta_deg": st.theta_deg,
-        "relative": Value::Object(rel),
-        "dtheta_deg_per_unit": Value::Object(abs),
-        "uncertainty": Value::Object(unc),
-        "sigma_theta_deg": sigma,
-    });
+    let out = dea::export::sensitivity_json(st.theta_deg, &sens);
     println!("{out}");
     ExitCode::SUCCESS
 }
