@@ -634,13 +634,11 @@ impl Runner {
             self.state.set("paused");
             return;
         }
-        // Cut to end before the next frame; a frame came due since this
-        // chunk was queued: wait for it (`ui::slices`).
-        let budget = super::slices::budget_ms().min(CHUNK_MS);
-        if budget < crate::frames::MIN_SLICE_MS {
+        // Cut to end before the next frame, or after it (`ui::slices`).
+        let Some(budget) = super::slices::slice_budget(CHUNK_MS) else {
             self.schedule();
             return;
-        }
+        };
         let t0 = now_ms();
         let mut more = true;
         {

@@ -145,8 +145,52 @@ fn click_download(name: &str, href: &str) -> Result<(), JsValue> {
 }
 
 /// Downloads `text` as a file (Blob + object URL + `<a download>`).
-pub(crate) fn download_text(name: &str, mime: &str, text: &str) -> Result<(), JsValue> {
+fn download_text(name: &str, mime: &str, text: &str) -> Result<(), JsValue> {
     download_blob(name, mime, &JsValue::from_str(text))
+}
+
+/// Downloads `text` as `name`; what to tell the user.
+pub(crate) fn save_text(name: &str, mime: &str, text: &str) -> String {
+    saved(name, download_text(name, mime, text))
+}
+
+/// What to tell the user of a download.
+fn saved(name: &str, r: Result<(), JsValue>) -> String {
+    match r {
+        Ok(()) => format!("Saved {name}"),
+        Err(_) => format!("Could not save {name}: the browser refused the download"),
+    }
+}
+
+/// A button that saves a file, with its status line beside it
+/// (`{testid}-status`). `save` makes the file and says how it went.
+#[component]
+pub(crate) fn SaveButton(
+    testid: &'static str,
+    /// The button's text.
+    label: &'static str,
+    /// What it saves, in words (tooltip and accessible name).
+    what: &'static str,
+    /// True while there is nothing to save yet.
+    #[prop(optional, into)]
+    disabled: Option<Signal<bool>>,
+    save: impl Fn() -> String + 'static,
+) -> impl IntoView {
+    let status = RwSignal::new(String::new());
+    view! {
+        <button
+            type="button"
+            data-testid=testid
+            title=what
+            aria-label=what
+            prop:disabled=move || disabled.is_some_and(|d| d.get())
+            on:click=move |_| status.set(save())
+        >
+            {label}
+        </button>
+        " "
+        <span data-testid=format!("{testid}-status") role="status">{move || status.get()}</span>
+    }
 }
 
 /// Downloads `bytes` as a file.
@@ -206,17 +250,9 @@ pub fn ExportPanel() -> impl IntoView {
     let d = expect_context::<Derived>();
     let notices = expect_context::<Notices>();
     let status = RwSignal::new(String::new());
-    let done = |name: &str, r: Result<(), JsValue>| match r {
-        Ok(()) => format!("Saved {name}"),
-        Err(_) => format!("Could not save {name}: the browser refused the download"),
-    };
-
     let export_json = move || {
         let text = share::to_json(&link.get_untracked());
-        done(
-            "dea-params.json",
-            download_text("dea-params.json", "application/json", &text),
-        )
+        save_text("dea-params.json", "application/json", &text)
     };
     let export_sweep = move || {
         let s = link.get_untracked();
@@ -230,19 +266,13 @@ pub fn ExportPanel() -> impl IntoView {
         // solved at the V it prints.
         let sweep = m.sweep(0.0, s.view.vmax, steps, &s.solver_options());
         let text = meta::csv_link_comment(&design_link(&link)) + &export::sweep_csv(&sweep);
-        done(
-            "dea-sweep.csv",
-            download_text("dea-sweep.csv", "text/csv", &text),
-        )
+        save_text("dea-sweep.csv", "text/csv", &text)
     };
     let export_energy = move || match d.energy.with_untracked(|e| {
         e.as_ref()
             .map(|e| meta::csv_link_comment(&design_link(&link)) + &export::energy_csv(&e.value))
     }) {
-        Some(text) => done(
-            "dea-energy.csv",
-            download_text("dea-energy.csv", "text/csv", &text),
-        ),
+        Some(text) => save_text("dea-energy.csv", "text/csv", &text),
         None => "Nothing to export: the design is invalid".to_string(),
     };
 
@@ -307,7 +337,7 @@ pub fn ExportPanel() -> impl IntoView {
             Some(text) => {
                 let name = format!("dea-{}.svg", chart.key());
                 let text = meta::svg_with_link(&text, chart.label(), &design_link(&link));
-                done(&name, download_text(&name, "image/svg+xml", &text))
+                save_text(&name, "image/svg+xml", &text)
             }
             None => "Nothing to export: the design is invalid".to_string(),
         };
@@ -321,8 +351,8 @@ pub fn ExportPanel() -> impl IntoView {
                     .and_then(|(_, b64)| meta::base64_decode(b64))
                     .and_then(|png| meta::png_with_text(&png, "Source", &design_link(&link)));
                 match bytes {
-                    Some(b) => done(&name, download_bytes(&name, "image/png", &b)),
-                    None => done(&name, click_download(&name, &url)),
+                    Some(b) => saved(&name, download_bytes(&name, "image/png", &b)),
+                    None => saved(&name, click_download(&name, &url)),
                 }
             }
             None => "Nothing to export: the design is invalid".to_string(),

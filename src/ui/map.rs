@@ -44,9 +44,9 @@ use leptos::html::{Canvas, Details};
 use leptos::prelude::*;
 
 use super::charts::keep_painted;
-use super::slices::{budget_ms, drive, next_slice, ChunkStats};
+use super::export::SaveButton;
+use super::slices::{drive, next_slice, slice_budget, ChunkStats, CHUNK_MS};
 use super::state::{now_ms, Accuracy, Derived, Design, DesignNoV, Effects, Viewport};
-use crate::frames::MIN_SLICE_MS;
 use crate::model::boundary::{BoundaryTracer, Curve, MapBoundaries};
 use crate::model::map::{cell, Axis, Cell as MapCell, MapOut};
 use crate::model::optimize::{check_keys, OptProgress, OptimizeOptions, Optimizer};
@@ -408,12 +408,10 @@ impl Runner {
             self.state.set("paused");
             return;
         }
-        // A frame came due since this slice was queued: wait for it.
-        let budget = budget_ms();
-        if budget < MIN_SLICE_MS {
+        let Some(budget) = slice_budget(CHUNK_MS) else {
             self.schedule();
             return;
-        }
+        };
         let t0 = now_ms();
         let mut more = true;
         let mut step = 0.0f64;
@@ -575,22 +573,15 @@ pub fn MapPanel() -> impl IntoView {
     // The finished map as a file: `dea map`'s CSV for the same axes, with
     // the design's link as its first line (as every export).
     let link = expect_context::<super::state::LinkSignals>();
-    let csv_status = RwSignal::new(String::new());
-    let on_csv = {
+    let save_csv = {
         let runner = runner.clone();
-        move |_| {
-            let text = runner.engine.borrow().csv();
-            csv_status.set(match text {
-                Some(t) => {
-                    let t = crate::plot::meta::csv_link_comment(&super::export::design_link(&link))
-                        + &t;
-                    match super::export::download_text("dea-map.csv", "text/csv", &t) {
-                        Ok(()) => "Saved dea-map.csv".into(),
-                        Err(_) => "The browser refused the download".into(),
-                    }
-                }
-                None => "The map is not finished yet".into(),
-            });
+        move || match runner.engine.borrow().csv() {
+            Some(t) => {
+                let t =
+                    crate::plot::meta::csv_link_comment(&super::export::design_link(&link)) + &t;
+                super::export::save_text("dea-map.csv", "text/csv", &t)
+            }
+            None => "The map is not finished yet".into(),
         }
     };
     let on_click = move |ev: leptos::ev::MouseEvent| {
@@ -898,18 +889,13 @@ pub fn MapPanel() -> impl IntoView {
             </div>
             <p class="note" data-testid="map-range">
                 {range_text}" "
-                <button
-                    type="button"
-                    data-testid="map-csv"
-                    title="Download the map's cells as CSV (as dea map prints them)"
-                    aria-label="Download the map as CSV"
-                    prop:disabled=move || progress.get() < 100.0
-                    on:click=on_csv
-                >
-                    "CSV"
-                </button>
-                " "
-                <span data-testid="map-csv-status" role="status">{move || csv_status.get()}</span>
+                <SaveButton
+                    testid="map-csv"
+                    label="CSV"
+                    what="Download the map's cells as CSV (as dea map prints them)"
+                    disabled=Signal::derive(move || progress.get() < 100.0)
+                    save=save_csv
+                />
             </p>
             <canvas
                 node_ref=canvas

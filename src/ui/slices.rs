@@ -37,9 +37,17 @@ thread_local! {
 const WATCH_FOR_MS: f64 = 100.0;
 
 /// How long a slice starting now may run, ms ([`Frames::budget_ms`]).
-pub fn budget_ms() -> f64 {
+fn budget_ms() -> f64 {
     let now = now_ms();
     FRAMES.with(|c| c.get().budget_ms(now))
+}
+
+/// How long the slice starting now may run, ms, at most `cap`; None when
+/// a frame came due since it was queued (queue it again with
+/// [`next_slice`]: it then runs after that frame).
+pub fn slice_budget(cap: f64) -> Option<f64> {
+    let b = budget_ms().min(cap);
+    (b >= MIN_SLICE_MS).then_some(b)
 }
 
 /// Keeps frame times while sliced work runs.
@@ -217,13 +225,11 @@ fn slice<S: 'static>(d: Rc<RefCell<Option<Drive<S>>>>) {
     if !(dr.alive)() {
         return;
     }
-    // A frame came due since this slice was queued: wait for it.
-    let budget = budget_ms();
-    if budget < MIN_SLICE_MS {
+    let Some(budget) = slice_budget(CHUNK_MS) else {
         *d.borrow_mut() = Some(dr);
         schedule(d);
         return;
-    }
+    };
     let t0 = now_ms();
     let mut longest = 0.0f64;
     let mut more = true;

@@ -343,26 +343,18 @@ pub fn ToolsPanel() -> impl IntoView {
     // The numbers behind the tornado as a file: `dea sensitivity`'s JSON
     // at this state, with the design's link (`design`) added.
     let link = expect_context::<super::state::LinkSignals>();
-    let sens_status = RwSignal::new(String::new());
-    let on_sens_json = move |_| {
+    let save_sens = move || {
         let out = sens.with_untracked(|s| {
             s.as_ref()
                 .map(|s| crate::export::sensitivity_json(s.value.2, &s.value.3))
         });
-        sens_status.set(match out {
+        match out {
             Some(mut o) => {
                 o["design"] = serde_json::Value::from(super::export::design_link(&link));
-                match super::export::download_text(
-                    "dea-sensitivity.json",
-                    "application/json",
-                    &o.to_string(),
-                ) {
-                    Ok(()) => "Saved dea-sensitivity.json".into(),
-                    Err(_) => "The browser refused the download".into(),
-                }
+                super::export::save_text("dea-sensitivity.json", "application/json", &o.to_string())
             }
             None => "No equilibrium at this voltage: nothing to save".into(),
-        });
+        }
     };
     let statement = move || {
         d.model.with(|m| {
@@ -497,17 +489,12 @@ pub fn ToolsPanel() -> impl IntoView {
                         {sigma_text}
                         " with the uncertainties above. A bar is ∂ln θ/∂ln p: +1 means θ rises 1 % per 1 % of p "
                         "(blue raises θ, vermillion lowers it). As "<code>"dea sensitivity"</code>" prints. "
-                        <button
-                            type="button"
-                            data-testid="sensitivity-json"
-                            title="Download these sensitivities as JSON (as dea sensitivity prints them, with the design's link)"
-                            aria-label="Download the sensitivities as JSON"
-                            on:click=on_sens_json
-                        >
-                            "JSON"
-                        </button>
-                        " "
-                        <span data-testid="sensitivity-json-status" role="status">{move || sens_status.get()}</span>
+                        <super::export::SaveButton
+                            testid="sensitivity-json"
+                            label="JSON"
+                            what="Download these sensitivities as JSON (as dea sensitivity prints them, with the design's link)"
+                            save=save_sens
+                        />
                     </p>
                 </Show>
             </details>
