@@ -185,7 +185,10 @@ test('a long fit runs in slices: V drags without a long task, a design change re
   const w = stats(r.out.map((s) => s.work));
   const wd = during.length ? stats(during.map((s) => s.work)) : null;
   console.log(`V drag while a 400-point fit runs: ${during.length} of ${MOVES} inputs during the fit; work ${fmt(w)}${wd ? `; during the fit ${fmt(wd)}` : ''}; ${sl.text}; long tasks ${r.long.join(', ') || 'none'}`);
-  assert.ok(during.length >= 3, `the fit was running during the drag (${during.length} inputs)`);
+  // The fit is ~60 ms of work, cut into slices between frames, and a move
+  // of the drag takes two frames: 3 inputs landed during it here, 2 on CI's
+  // quieter machine. A fit run in one task on the click would leave none.
+  assert.ok(during.length >= 1, `the fit was running during the drag (${during.length} inputs)`);
   // The bound of drag.mjs: a 4 ms slice, one step (32 solves), one preemption.
   checkSlices(sl, await value(app, 'fit-ms'));
   // What a long task would be: the fit, or a slice of it, holding the
