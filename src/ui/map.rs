@@ -366,6 +366,25 @@ impl Runner {
         next_slice(move || me.chunk());
     }
 
+    /// The progress bar (and, when work is pending, the state) from the
+    /// engine as it stands: cheap, no drawing.
+    fn show_progress(&self, e: &Engine) {
+        let total = e.total().max(1);
+        let pct = if e.busy() {
+            (100.0 * e.cells.len() as f64 / total as f64)
+                .floor()
+                .min(99.0)
+        } else {
+            100.0
+        };
+        if self.progress.get_untracked() != pct {
+            self.progress.set(pct);
+        }
+        if e.busy() && self.state.get_untracked() != "running" {
+            self.state.set("running");
+        }
+    }
+
     fn publish(&self) {
         let t0 = now_ms();
         self.last_publish.set(t0);
@@ -378,17 +397,7 @@ impl Runner {
         if self.chunk_p95.get_untracked() != p95 {
             self.chunk_p95.set(p95);
         }
-        let total = e.total().max(1);
-        let pct = if e.busy() {
-            (100.0 * e.cells.len() as f64 / total as f64)
-                .floor()
-                .min(99.0)
-        } else {
-            100.0
-        };
-        if self.progress.get_untracked() != pct {
-            self.progress.set(pct);
-        }
+        self.show_progress(&e);
         if e.cells_ms > 0.0 {
             let r = (e.cells_timed as f64 / e.cells_ms * 1e3).round();
             if self.rate.get_untracked() != r {
@@ -517,7 +526,10 @@ pub fn MapPanel() -> impl IntoView {
             if open.get_untracked() {
                 // Not drawn here (this runs in the input's own task), nor
                 // forced: a drag would redraw the whole map per input. The
-                // slices redraw at most every PUBLISH_MS, in tasks of their own.
+                // slices redraw at most every PUBLISH_MS, in tasks of their
+                // own. The state says at once that the map is out of date:
+                // the first slice may wait for a frame.
+                runner.show_progress(&runner.engine.borrow());
                 runner.schedule();
             }
         });
