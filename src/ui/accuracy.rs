@@ -919,6 +919,12 @@ pub fn AccuracyPanel() -> impl IntoView {
             };
             runner.engine.borrow_mut().set_inputs(inputs);
             if open.get_untracked() {
+                // Said at once: the first slice may wait for a frame, and
+                // until it runs the table is the old design's. (A change
+                // that leaves nothing to do is "done" again after it.)
+                if state.get_untracked() != "running" {
+                    state.set("running");
+                }
                 runner.schedule();
             }
         });
