@@ -328,3 +328,31 @@ fn presets_apply_and_say_when_modified() {
         assert!(mat.modified(&q));
     }
 }
+
+/// Underwater, Table 2's laminate is lighter than water (VHB 0.96 g/cm³,
+/// OPP 0.905), so buoyancy lifts it: it bends with no voltage. The page's
+/// weight panel (`ui::loads`) says "by about 9°". Against the linear
+/// estimate θ₀ ≈ −U_weight′(0)/U″ = −q l²/(6 U″), with U_weight′(0) =
+/// q l²/6 from (θ − sin θ)/θ² = θ/6 + O(θ³), and U″ the stiffness at the
+/// solution: at θ₀ ≈ 0.16 rad the neglected terms are the series' θ₀²/20
+/// (0.12 %) and the change of U″ over [0, θ₀] (the Yeoh and section terms
+/// are near-quadratic there: 0.23 % in all when this was written), hence
+/// 1 %.
+#[test]
+fn buoyancy_lifts_table2_about_nine_degrees_at_zero_volts() {
+    let scene = Scene::of(&[
+        Effect::Strain,
+        Effect::Electric,
+        Effect::Bending,
+        Effect::Weight,
+    ]);
+    let m = Params::default().model(scene).unwrap();
+    let st = ok(&m, 0.0);
+    let q = line_weight(&m.design);
+    let l = m.design.geometry.l_opp;
+    let estimate = -q * l * l / (6.0 * st.stiffness);
+    assert!(q < 0.0, "net upward: {q}");
+    assert_relative_eq!(st.theta_rad, estimate, max_relative = 0.01);
+    let deg = st.theta_rad.to_degrees();
+    assert!((8.5..9.5).contains(&deg), "about 9°: {deg}");
+}

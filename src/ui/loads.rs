@@ -74,8 +74,10 @@ pub fn WeightLesson() -> impl IntoView {
             <p>
                 "Gravity pulls on the laminate along the film's arc (a line mass), perpendicular to the "
                 "undeformed actuator and against the bending; the surrounding medium pushes back with its "
-                "density. Underwater the elastomer (≈ 0.96–1.1 g/cm³) and the water in the chamber nearly "
-                "float, so weight changes θ very little; in air nothing carries it."
+                "density, so what acts is the difference. Underwater the elastomer (≈ 0.96–1.1 g/cm³) and "
+                "the water in the chamber nearly float: the net load is a few per cent of the weight, and a "
+                "laminate lighter than water (VHB 4905, 0.96 g/cm³) is lifted: it bends with no voltage at "
+                "all (Table 2's design by about 9°). In air the whole weight acts."
             </p>
             <dl class="readout-grid">
                 <div class="readout">
