@@ -10,7 +10,9 @@
 //! quantised to [`LEVELS`] steps so that runs of equal colour in a row are
 //! drawn as one rectangle (a 100 × 100 map is then ~2000 rectangles, not
 //! 10 000). Contours: marching squares on the cell centres at the legend's
-//! ticks.
+//! ticks. Values that are all positive and span at least [`LOG_SPAN`]
+//! (θ over thin and thick layers: 2°–600°) are coloured on a log scale,
+//! with 1–2–5 ticks and contours, so the low end is not one colour.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -20,6 +22,49 @@ use super::{palette, tick, DrawResult, Scale, FONT, INK};
 
 /// Colour steps of the ramp.
 pub const LEVELS: usize = 48;
+
+/// Ratio max/min of all-positive values from which the colours are on a
+/// log scale.
+pub const LOG_SPAN: f64 = 30.0;
+
+/// How values map to the ramp: linear or logarithmic over (lo, hi).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ColourScale {
+    pub lo: f64,
+    pub hi: f64,
+    pub log: bool,
+}
+
+impl ColourScale {
+    /// The scale for a value range: log when lo > 0 and hi/lo ≥ [`LOG_SPAN`].
+    pub fn of((lo, hi): (f64, f64)) -> Self {
+        let log = lo > 0.0 && hi / lo >= LOG_SPAN && hi.is_finite();
+        Self { lo, hi, log }
+    }
+
+    /// Position of v on the ramp, in [0, 1].
+    pub fn unit(&self, v: f64) -> f64 {
+        let u = if self.log {
+            (v / self.lo).ln() / (self.hi / self.lo).ln()
+        } else {
+            (v - self.lo) / (self.hi - self.lo)
+        };
+        if u.is_finite() {
+            u.clamp(0.0, 1.0)
+        } else {
+            0.0
+        }
+    }
+
+    /// Contour levels (and the legend's inner ticks).
+    pub fn levels(&self) -> Vec<f64> {
+        if self.log {
+            log_levels((self.lo, self.hi))
+        } else {
+            contour_levels((self.lo, self.hi))
+        }
+    }
+}
 
 /// What the map shows.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -114,10 +159,56 @@ pub fn ramp(u: f64) -> RGBColor {
     RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
 }
 
-/// The quantised colour step of v in `range`.
-fn level(v: f64, (lo, hi): (f64, f64)) -> usize {
-    let u = ((v - lo) / (hi - lo)).clamp(0.0, 1.0);
-    ((u * LEVELS as f64) as usize).min(LEVELS - 1)
+/// A contour level's label: 3 significant figures without trailing zeros
+/// ("50", "2.5", "0.005", "2×10⁻⁴").
+pub fn level_label(v: f64) -> String {
+    let s = super::format::sig(v, 3);
+    let (mantissa, rest) = match s.find('×') {
+        Some(i) => s.split_at(i),
+        None => (s.as_str(), ""),
+    };
+    if !mantissa.contains('.') {
+        return s;
+    }
+    format!(
+        "{}{rest}",
+        mantissa.trim_end_matches('0').trim_end_matches('.')
+    )
+}
+
+/// The quantised colour step of v on `scale`.
+fn level(v: f64, scale: &ColourScale) -> usize {
+    ((scale.unit(v) * LEVELS as f64) as usize).min(LEVELS - 1)
+}
+
+/// Round levels strictly inside `range` on a log scale (lo > 0): 1–2–5 per
+/// decade, or 1 per decade (then every other decade) when that gives more
+/// than 8.
+pub fn log_levels((lo, hi): (f64, f64)) -> Vec<f64> {
+    if !(lo > 0.0 && hi > lo && hi.is_finite()) {
+        return Vec::new();
+    }
+    let (d0, d1) = (lo.log10().floor() as i32, hi.log10().ceil() as i32);
+    let within = |mults: &[f64], every: i32| -> Vec<f64> {
+        let mut out = Vec::new();
+        for d in (d0..=d1).filter(|d| (d - d0) % every == 0) {
+            for &m in mults {
+                // Decimal text → f64, so 0.2 is the f64 nearest 0.2.
+                let v: f64 = format!("{m}e{d}").parse().unwrap_or(f64::NAN);
+                if v > lo && v < hi {
+                    out.push(v);
+                }
+            }
+        }
+        out
+    };
+    for (mults, every) in [(&[1.0, 2.0, 5.0][..], 1), (&[1.0][..], 1), (&[1.0][..], 2)] {
+        let out = within(mults, every);
+        if out.len() <= 8 {
+            return out;
+        }
+    }
+    within(&[1.0], (d1 - d0) / 8 + 1)
 }
 
 /// Nice contour levels inside `range`: 4–8 round values.
@@ -254,6 +345,7 @@ pub fn draw<DB: DrawingBackend>(
         .y_labels(6)
         .draw()?;
     let range = m.range();
+    let scale = range.map(ColourScale::of);
     let (hx, hy) = (MapChart::half(m.x, m.nx), MapChart::half(m.y, m.ny));
     let rows = m.values.len() / m.nx.max(1);
     // Cells: runs of equal colour in a row as one rectangle.
@@ -261,8 +353,8 @@ pub fn draw<DB: DrawingBackend>(
         let y = MapChart::at(m.y, m.ny, j);
         let mut i = 0;
         while i < m.nx {
-            let key = |v: Option<f64>| match (v, range) {
-                (Some(v), Some(r)) if v.is_finite() => Some(level(v, r)),
+            let key = |v: Option<f64>| match (v, &scale) {
+                (Some(v), Some(sc)) if v.is_finite() => Some(level(v, sc)),
                 _ => None,
             };
             let k = key(m.values[j * m.nx + i]);
@@ -286,7 +378,7 @@ pub fn draw<DB: DrawingBackend>(
         }
     }
     // Contours at the legend's levels.
-    let levels = range.map(contour_levels).unwrap_or_default();
+    let levels = scale.map(|sc| sc.levels()).unwrap_or_default();
     for &c in &levels {
         let segs = contour(m, c);
         chart
@@ -377,13 +469,19 @@ pub fn draw<DB: DrawingBackend>(
     // The colour bar, right.
     let (_, sh) = side.dim_in_pixel();
     let (bx0, bx1) = (sc.i(8), sc.i(24));
-    let (by0, by1) = (t.max(sc.i(20)), b.min(sh as i32 - sc.i(10)));
+    // Room above the bar for its title, clear of the top tick's label.
+    let (by0, by1) = (t.max(sc.i(24)), b.min(sh as i32 - sc.i(10)));
+    let out_label = match scale {
+        Some(cs) if cs.log => format!("{}, log", m.out_label),
+        _ => m.out_label.clone(),
+    };
     side.draw(&Text::new(
-        m.out_label.clone(),
-        (sc.i(2), (by0 - sc.i(16)).max(0)),
+        out_label,
+        (sc.i(2), (by0 - sc.i(22)).max(0)),
         small.clone(),
     ))?;
-    if let (Some((lo, hi)), true) = (range, by1 > by0) {
+    if let (Some(cs), true) = (scale, by1 > by0) {
+        let (lo, hi) = (cs.lo, cs.hi);
         let steps = LEVELS as i32;
         for k in 0..steps {
             let ya = by1 - (by1 - by0) * (k + 1) / steps;
@@ -393,23 +491,29 @@ pub fn draw<DB: DrawingBackend>(
                 ramp((f64::from(k) + 0.5) / f64::from(steps)).filled(),
             ))?;
         }
-        let ticks: Vec<f64> = std::iter::once(lo)
-            .chain(levels.iter().copied())
-            .chain(std::iter::once(hi))
-            .collect();
-        let mut last_y = i32::MAX;
+        // The ends always (they say the range), then the inner levels
+        // that keep a label's height from every tick drawn.
+        let ticks: Vec<f64> = [lo, hi].into_iter().chain(levels.iter().copied()).collect();
+        let mut drawn: Vec<i32> = Vec::new();
         for v in ticks {
-            let y = by1 - ((v - lo) / (hi - lo) * f64::from(by1 - by0)).round() as i32;
-            if (last_y - y).abs() < sc.i(14) {
+            let y = by1 - (cs.unit(v) * f64::from(by1 - by0)).round() as i32;
+            if drawn.iter().any(|&d| (d - y).abs() < sc.i(14)) && drawn.len() >= 2 {
                 continue;
             }
-            last_y = y;
+            drawn.push(y);
             side.draw(&PathElement::new(
                 vec![(bx1, y), (bx1 + sc.i(4), y)],
                 INK.stroke_width(sc.u(1)),
             ))?;
+            // The ends are data (3 figures: 2.19); the levels round
+            // numbers, printed without trailing zeros (50, not 50.0).
+            let text = if drawn.len() <= 2 {
+                super::format::sig(v, 3)
+            } else {
+                level_label(v)
+            };
             side.draw(&Text::new(
-                super::format::sig(v, 3),
+                text,
                 (bx1 + sc.i(6), y - sc.i(6)),
                 small.clone(),
             ))?;
@@ -533,5 +637,147 @@ mod tests {
         );
         assert_eq!(ramp(0.0), RGBColor(68, 1, 84));
         assert_eq!(ramp(1.0), RGBColor(253, 231, 37));
+    }
+
+    #[test]
+    fn wide_positive_ranges_are_coloured_on_a_log_scale() {
+        // θ over thin and thick layers (the page's default h_a0 × h_p0 map
+        // in the limits scene spans 2.19°–625°): log.
+        let cs = ColourScale::of((2.19, 625.0));
+        assert!(cs.log);
+        assert_eq!(cs.unit(2.19), 0.0);
+        assert_eq!(cs.unit(625.0), 1.0);
+        // The geometric mean is mid-ramp (to rounding of ln: 1e-15).
+        assert!((cs.unit((2.19f64 * 625.0).sqrt()) - 0.5).abs() < 1e-15);
+        assert_eq!(
+            cs.levels(),
+            vec![5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 500.0]
+        );
+        // Narrow, or reaching zero or below: linear, as before.
+        for r in [(5.0, 40.0), (0.0, 625.0), (-3.0, 625.0)] {
+            let cs = ColourScale::of(r);
+            assert!(!cs.log, "{r:?}");
+            assert_eq!(cs.levels(), contour_levels(r));
+            assert!((cs.unit(0.5 * (r.0 + r.1)) - 0.5).abs() < 1e-15);
+        }
+        // Many decades: at most 8 levels, each a power of ten inside.
+        for r in [(1e-3, 1e6), (1.5, 2e20), (1e-300, 1e300)] {
+            let l = log_levels(r);
+            assert!(!l.is_empty() && l.len() <= 8, "{r:?}: {l:?}");
+            for v in &l {
+                assert!(*v > r.0 && *v < r.1);
+                let d = v.log10();
+                assert!((d - d.round()).abs() < 1e-12, "{v}");
+            }
+        }
+        assert!(log_levels((0.0, 10.0)).is_empty());
+        for (v, t) in [
+            (50.0, "50"),
+            (2.5, "2.5"),
+            (0.005, "0.005"),
+            (2e-4, "2×10⁻⁴"),
+            (1e20, "1×10²⁰"),
+            (15.0, "15"),
+        ] {
+            assert_eq!(level_label(v), t);
+        }
+        assert!(log_levels((5.0, f64::INFINITY)).is_empty());
+    }
+
+    #[test]
+    fn a_log_map_labels_its_bar_and_ticks_by_decade() {
+        let mut c = chart(10);
+        // v = 10^(i/5 + j/3): 1 … ~10^6.8.
+        for (k, v) in c.values.iter_mut().enumerate() {
+            if v.is_some() {
+                let (i, j) = ((k % 20) as f64, (k / 20) as f64);
+                *v = Some(10f64.powf(i / 5.0 + j / 3.0));
+            }
+        }
+        let out = svg(600, 400, |a| {
+            draw(a, &c, Scale::ONE).unwrap();
+        });
+        assert!(out.contains("θ (°), log"), "the bar says log");
+        // The bar's ticks (text at the bar's x), value → y: each decade
+        // the same height (to the 1 px rounding of each tick's y).
+        let lines: Vec<&str> = out.lines().collect();
+        let mut ticks = Vec::new();
+        let mut ys = Vec::new();
+        for w in lines.windows(2) {
+            if w[0].starts_with("<text x=\"560\"") {
+                ys.push((w[0].to_string(), w[1].trim().to_string()));
+                let y: f64 = w[0]
+                    .split("y=\"")
+                    .nth(1)
+                    .and_then(|r| r.split('"').next())
+                    .unwrap()
+                    .parse()
+                    .unwrap();
+                if let Ok(v) = w[1].trim().parse::<f64>() {
+                    ticks.push((v, y));
+                }
+            }
+        }
+        let decades: Vec<(f64, f64)> = ticks
+            .iter()
+            .copied()
+            .filter(|(v, _)| [10.0, 100.0, 1e3, 1e4, 1e5].contains(v))
+            .collect();
+        // Both ends are labelled (1.58 and 6.31×10⁶), and no two labels
+        // are closer than a label's height (14 px at scale 1).
+        let texts: Vec<&str> = ys.iter().map(|(_, t)| t.as_str()).collect();
+        assert!(
+            texts.contains(&"1.58") && texts.iter().any(|t| t.starts_with("6.31")),
+            "{texts:?}"
+        );
+        let at: Vec<f64> = ys
+            .iter()
+            .map(|(l, _)| {
+                l.split("y=\"")
+                    .nth(1)
+                    .and_then(|r| r.split('"').next())
+                    .unwrap()
+                    .parse()
+                    .unwrap()
+            })
+            .collect();
+        for (i, a) in at.iter().enumerate() {
+            for b in &at[i + 1..] {
+                assert!((a - b).abs() >= 14.0, "{at:?}");
+            }
+        }
+        // (1e6 and the ends print in exponent form, which this skips.)
+        assert_eq!(decades.len(), 5, "{ticks:?}");
+        let gaps: Vec<f64> = decades.windows(2).map(|p| p[0].1 - p[1].1).collect();
+        for g in &gaps {
+            assert!((g - gaps[0]).abs() <= 1.0 && *g > 20.0, "{gaps:?}");
+        }
+        // The page's default θ map spans 2.19°–625°: its top level, 500,
+        // sits a label's height from the end; the end is kept.
+        let mut c = chart(10);
+        let n = c.values.len() as f64;
+        for (k, v) in c.values.iter_mut().enumerate() {
+            *v = Some(2.19 * (625.0f64 / 2.19).powf(k as f64 / (n - 1.0)));
+        }
+        let out = svg(600, 400, |a| {
+            draw(a, &c, Scale::ONE).unwrap();
+        });
+        let bar: Vec<&str> = out
+            .lines()
+            .collect::<Vec<_>>()
+            .windows(2)
+            .filter(|w| w[0].starts_with("<text x=\"560\""))
+            .map(|w| w[1].trim())
+            .collect();
+        assert!(bar.contains(&"625") && bar.contains(&"2.19"), "{bar:?}");
+        // Linear (6…42, a ratio of 7), the bar says nothing more.
+        let mut c = chart(10);
+        for v in c.values.iter_mut().flatten() {
+            *v += 5.0;
+        }
+        let lin = svg(600, 400, |a| {
+            draw(a, &c, Scale::ONE).unwrap();
+        });
+        assert!(!lin.contains(", log"));
     }
 }
