@@ -50,7 +50,7 @@ use super::state::{now_ms, Accuracy, Derived, Design, DesignNoV, Effects, Viewpo
 use crate::model::boundary::{BoundaryTracer, Curve, MapBoundaries};
 use crate::model::map::{cell, Axis, Cell as MapCell, MapOut};
 use crate::model::optimize::{check_keys, OptProgress, OptimizeOptions, Optimizer};
-use crate::model::params::{spec, Group, ParamSpec, Params, SPECS};
+use crate::model::params::{clip_echo, fmt_num, spec, Group, ParamSpec, Params, SPECS};
 use crate::model::Scene;
 use crate::plot::format::sig;
 use crate::plot::map::{MapChart, MapHits};
@@ -652,18 +652,79 @@ pub fn MapPanel() -> impl IntoView {
             </label>
         }
     };
-    let range_text = move || {
-        let (a, b) = (x.get(), y.get());
-        format!(
-            "{} {}…{}, {} {}…{}",
-            a.key,
-            sig(a.from, 3),
-            sig(a.to, 3),
-            b.key,
-            sig(b.from, 3),
-            sig(b.to, 3)
-        )
+    // The axes' ranges, as `dea map --x KEY:FROM:TO:N` takes them: each
+    // end a value of the key (its range check), FROM below TO. Applied when
+    // the text is committed (Enter or leaving the field), not per keystroke:
+    // each change restarts the map.
+    let range_error = RwSignal::new(None::<(&'static str, String)>);
+    let range_field = move |which: RwSignal<AxisSel>,
+                            is_from: bool,
+                            id: &'static str,
+                            axis: &'static str| {
+        let on_change = move |ev: leptos::ev::Event| {
+            let text = event_target_value(&ev);
+            let a = which.get_untracked();
+            let sp = spec(a.key).expect("a map key");
+            let end = if is_from { "from" } else { "to" };
+            let v = match sp.parse(&text) {
+                Ok(v) => v,
+                Err(e) => {
+                    let msg = format!(
+                        "{axis} {end} ({}): `{}` {}",
+                        a.key,
+                        clip_echo(&e.value),
+                        e.message
+                    );
+                    range_error.set(Some((id, msg)));
+                    return;
+                }
+            };
+            let (from, to) = if is_from { (v, a.to) } else { (a.from, v) };
+            if !(from < to) {
+                let msg = format!(
+                    "{axis} {end} ({}): {} must be below {} (the {} end)",
+                    a.key,
+                    fmt_num(from),
+                    fmt_num(to),
+                    if is_from { "to" } else { "from" }
+                );
+                range_error.set(Some((id, msg)));
+                return;
+            }
+            range_error.set(None);
+            which.set(AxisSel {
+                key: a.key,
+                from,
+                to,
+            });
+            path.set(Vec::new());
+            optimum.set(None);
+        };
+        view! {
+            <label class="map-field map-range-field">
+                {if is_from { "from " } else { "to " }}
+                <input
+                    type="text"
+                    inputmode="decimal"
+                    size="7"
+                    aria-label=format!("{axis} {}", if is_from { "from" } else { "to" })
+                    data-testid=id
+                    aria-invalid=move || range_error.with(|e| e.as_ref().is_some_and(|(f, _)| *f == id)).to_string()
+                    prop:value=move || {
+                        let a = which.get();
+                        fmt_num(if is_from { a.from } else { a.to })
+                    }
+                    on:change=on_change
+                />
+            </label>
+        }
     };
+    // A new key resets its range, and with it any complaint about it.
+    Effect::new(move |_| {
+        x.track();
+        y.track();
+        range_error.set(None);
+    });
     // The optimiser over the map's two parameters.
     let can_optimise = move || {
         let (a, b) = (x.get().key, y.get().key);
@@ -899,8 +960,14 @@ pub fn MapPanel() -> impl IntoView {
                     {move || format!("{} %", progress.get())}
                 </span>
             </div>
-            <p class="note" data-testid="map-range">
-                {range_text}" "
+            <p class="note map-range" data-testid="map-range">
+                <span class="map-range-key">{move || x.get().key}</span>
+                {range_field(x, true, "map-x-from", "x")}
+                {range_field(x, false, "map-x-to", "x")}
+                <span class="map-range-key">{move || y.get().key}</span>
+                {range_field(y, true, "map-y-from", "y")}
+                {range_field(y, false, "map-y-to", "y")}
+                " "
                 <SaveButton
                     testid="map-csv"
                     label="CSV"
@@ -908,6 +975,15 @@ pub fn MapPanel() -> impl IntoView {
                     disabled=Signal::derive(move || progress.get() < 100.0)
                     save=save_csv
                 />
+            </p>
+            <p
+                class="error"
+                data-testid="map-range-error"
+                data-field=move || range_error.with(|e| e.as_ref().map(|(f, _)| *f).unwrap_or(""))
+                aria-live="polite"
+                hidden=move || range_error.with(Option::is_none)
+            >
+                {move || range_error.with(|e| e.as_ref().map(|(_, m)| m.clone()).unwrap_or_default())}
             </p>
             <canvas
                 node_ref=canvas

@@ -112,6 +112,55 @@ test('the finished map downloads as `dea map` prints it, with the design link fi
   assert.deepEqual(app.errors, []);
 });
 
+test("the axes' ranges are fields, as `dea map --x KEY:FROM:TO:N` takes them; bad ends are named", async () => {
+  app = await open('?V=8&h_a0=0.3', undefined, { init: LONGTASKS });
+  await openMap();
+  await app.byId('map-n').selectOption('25');
+  await waitDone();
+  // Shown: the default range (÷3 … ×3 of the value, on the slider's step).
+  assert.equal(await app.byId('map-x-from').inputValue(), '0.1');
+  assert.equal(await app.byId('map-x-to').inputValue(), '0.9');
+  const commit = async (id, text) => {
+    await app.byId(id).fill(text);
+    await app.byId(id).press('Tab');
+    await app.settle();
+  };
+  await commit('map-x-from', '0.05');
+  await commit('map-x-to', '2');
+  await commit('map-y-to', '1.25');
+  await waitDone();
+  const axes = JSON.parse(await app.byId('chart-map').getAttribute('data-axes'));
+  assert.deepEqual(axes.x, [0.05, 2]);
+  assert.equal(axes.y[1], 1.25);
+  assert.equal(await app.byId('map-range-error').isHidden(), true);
+  // The cells are `dea map`'s over the typed range, bit for bit.
+  const [dl] = await Promise.all([app.page.waitForEvent('download'), app.byId('map-csv').click()]);
+  const [, ...rows] = readFileSync(await dl.path(), 'utf8').split('\n');
+  const url = await app.page.evaluate(() => location.href);
+  const cli = execFileSync(DEA, ['map', url, '--x', 'h_a0:0.05:2:25', '--y', `h_p0:${axes.y[0]}:1.25:25`], { encoding: 'utf8' });
+  assert.equal(rows.join('\n'), cli);
+  // Bad ends: out of the key's range, not a number, not below the other
+  // end. Each is named; the map keeps its range.
+  for (const [id, text, re] of [
+    ['map-x-from', '0', /^x from \(h_a0\): `0` must be ≥ 0\.001 and ≤ 5 mm$/],
+    ['map-y-to', 'abc', /^y to \(h_p0\): `abc` not a number/],
+    ['map-x-to', '0.01', /^x to \(h_a0\): 0\.05 must be below 0\.01/],
+  ]) {
+    await commit(id, text);
+    assert.match(await app.text('map-range-error'), re, id);
+    assert.equal(await app.byId('map-range-error').getAttribute('data-field'), id);
+    assert.equal(await app.byId(id).getAttribute('aria-invalid'), 'true');
+    assert.deepEqual(JSON.parse(await app.byId('chart-map').getAttribute('data-axes')).x, [0.05, 2]);
+  }
+  // A good value clears it; a new key resets its range to the default.
+  await commit('map-x-to', '1.5');
+  assert.equal(await app.byId('map-range-error').isHidden(), true);
+  await app.byId('map-x').selectOption('h_c0');
+  await app.settle();
+  assert.equal(await app.byId('map-x-from').inputValue(), '0.167');
+  assert.deepEqual(app.errors, []);
+});
+
 const dragV = (moves) => drag(app.page, moves, 'map-details');
 
 test('V-slider latency while the map computes stays within budget, with no long task', async () => {
