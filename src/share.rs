@@ -17,7 +17,12 @@
 //!   `theta_max` (degrees, the top of the θ–V chart's θ axis, as typed in
 //!   its "θ axis to" field; absent or `auto`, the default: automatic),
 //!   `theta_p` (a design key: the "θ against a design parameter" chart is
-//!   shown against it; absent or `off`, the default: hidden).
+//!   shown against it; absent or `off`, the default: hidden), `map`
+//!   (`KEYX:FROM:TO,KEYY:FROM:TO`, the design map's axes as `dea map
+//!   --x/--y` take them, without N: the map is open over them; absent,
+//!   the default: closed), with `map_out` (`theta_deg`, the default,
+//!   `limit_kV`, `field_over_breakdown`) and `map_n` (cells per axis: 25,
+//!   50, 100, the default, 150 or 200), written only with `map`.
 //!
 //! * A/B comparison: `ab=1` says a design is pinned as **A**; A's design
 //!   keys (the design keys above plus `scene`/`effects` and `material`) are
@@ -38,6 +43,7 @@
 use std::borrow::Cow;
 use std::fmt;
 
+use crate::model::map::MapOut;
 use crate::model::materials::{material, MATERIALS};
 use crate::model::params::{
     choice, clip_echo as clip, fmt_num, spec, BendLength, Group, Params, CHOICES, SPECS, TABLE2,
@@ -72,6 +78,91 @@ pub struct View {
     pub theta_max: Option<f64>,
     /// The parameter the θ–p chart is shown against (None: hidden).
     pub theta_p: Option<&'static str>,
+    /// The design map's axes (None: the map is closed), its output and
+    /// its cells per axis.
+    pub map: Option<[MapAxis; 2]>,
+    pub map_out: MapOut,
+    pub map_n: usize,
+}
+
+/// One axis of the design map in a link: a key and its range.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct MapAxis {
+    pub key: &'static str,
+    pub from: f64,
+    pub to: f64,
+}
+
+/// Cells per axis a link's `map_n` may ask for (the page's grid choices).
+pub const MAP_SIZES: [usize; 5] = [25, 50, 100, 150, 200];
+
+/// Whether `key` can be a design-map axis: a geometry or material
+/// parameter with no negative values. (Whether the scene uses it is the
+/// page's to decide.)
+pub fn is_map_key(sp: &crate::model::params::ParamSpec) -> bool {
+    matches!(sp.group, Group::Geometry | Group::Material) && sp.min >= 0.0
+}
+
+/// Reads a `map`: `KEYX:FROM:TO,KEYY:FROM:TO`, two different map keys,
+/// each end within its key's range and FROM below TO; empty or `off` is
+/// closed (None). The error names the part at fault.
+pub fn parse_map(text: &str) -> Result<Option<[MapAxis; 2]>, String> {
+    let t = text.trim();
+    if t.is_empty() || t == "off" {
+        return Ok(None);
+    }
+    let parts: Vec<&str> = t.split(',').collect();
+    let [a, b] = parts[..] else {
+        return Err("expected KEYX:FROM:TO,KEYY:FROM:TO, or `off`".into());
+    };
+    let axis = |text: &str, which: &str| -> Result<MapAxis, String> {
+        let f: Vec<&str> = text.split(':').map(str::trim).collect();
+        let [key, from, to] = f[..] else {
+            return Err(format!("{which}: expected KEY:FROM:TO"));
+        };
+        let sp = spec(key).filter(|sp| is_map_key(sp)).ok_or_else(|| {
+            format!(
+                "{which}: `{}` is not a geometry or material key with values ≥ 0",
+                clip(key)
+            )
+        })?;
+        let end = |s: &str, name: &str| {
+            sp.parse(s).map_err(|e| {
+                format!(
+                    "{which} {name} ({}): `{}` {}",
+                    sp.key,
+                    clip(&e.value),
+                    e.message
+                )
+            })
+        };
+        let (from, to) = (end(from, "from")?, end(to, "to")?);
+        if !(from < to) {
+            return Err(format!(
+                "{which} ({}): from {} must be below to {}",
+                sp.key,
+                fmt_num(from),
+                fmt_num(to)
+            ));
+        }
+        Ok(MapAxis {
+            key: sp.key,
+            from,
+            to,
+        })
+    };
+    let (x, y) = (axis(a, "x")?, axis(b, "y")?);
+    if x.key == y.key {
+        return Err(format!("x and y are both {}: a map needs two keys", x.key));
+    }
+    Ok(Some([x, y]))
+}
+
+fn map_text(axes: &[MapAxis; 2]) -> String {
+    axes.iter()
+        .map(|a| format!("{}:{}:{}", a.key, fmt_num(a.from), fmt_num(a.to)))
+        .collect::<Vec<_>>()
+        .join(",")
 }
 
 /// Ranges of the view settings. Caps keep a hostile link from asking for
@@ -189,6 +280,9 @@ pub const V1_DEFAULTS: LinkState = LinkState {
         loglog: false,
         theta_max: None,
         theta_p: None,
+        map: None,
+        map_out: MapOut::ThetaDeg,
+        map_n: 100,
     },
     pinned: None,
 };
@@ -548,6 +642,28 @@ fn apply(state: &mut LinkState, key: &str, value: &str) -> Result<(), Notice> {
             let kept = state.view.theta_p.unwrap_or("off").to_string();
             state.view.theta_p = parse_theta_p(value).map_err(|m| invalid(m, kept))?;
         }
+        "map" => {
+            let kept = state.view.map.as_ref().map_or("off".into(), map_text);
+            state.view.map = parse_map(value).map_err(|m| invalid(m, kept))?;
+        }
+        "map_out" => {
+            let kept = state.view.map_out.key().to_string();
+            state.view.map_out = MapOut::parse(value.trim()).ok_or_else(|| {
+                invalid(
+                    "must be `theta_deg`, `limit_kV` or `field_over_breakdown`".into(),
+                    kept,
+                )
+            })?;
+        }
+        "map_n" => {
+            let kept = state.view.map_n.to_string();
+            state.view.map_n = value
+                .trim()
+                .parse::<usize>()
+                .ok()
+                .filter(|n| MAP_SIZES.contains(n))
+                .ok_or_else(|| invalid("must be 25, 50, 100, 150 or 200".into(), kept))?;
+        }
         _ => return Err(Notice::UnknownKey { key: clip(key) }),
     }
     Ok(())
@@ -607,6 +723,15 @@ pub fn encode(state: &LinkState) -> String {
     }
     if let Some(k) = v.theta_p {
         out.push(format!("theta_p={k}"));
+    }
+    if let Some(axes) = &v.map {
+        out.push(format!("map={}", map_text(axes)));
+        if v.map_out != d.view.map_out {
+            out.push(format!("map_out={}", v.map_out.key()));
+        }
+        if v.map_n != d.view.map_n {
+            out.push(format!("map_n={}", v.map_n));
+        }
     }
     if let Some(pin) = &state.pinned {
         out.push(format!("{PIN_KEY}=1"));
@@ -677,6 +802,12 @@ pub fn to_json(state: &LinkState) -> String {
         v.theta_max.map_or_else(|| "auto".into(), Into::into),
     );
     m.insert("theta_p".into(), v.theta_p.unwrap_or("off").into());
+    m.insert(
+        "map".into(),
+        v.map.as_ref().map_or("off".into(), map_text).into(),
+    );
+    m.insert("map_out".into(), v.map_out.key().into());
+    m.insert("map_n".into(), v.map_n.into());
     serde_json::to_string_pretty(&serde_json::Value::Object(m)).unwrap_or_default()
 }
 
@@ -994,6 +1125,107 @@ mod tests {
                 n.starts_with("theta_p = ") && n.contains(says) && n.ends_with("kept l_opp"),
                 "{n}"
             );
+        }
+    }
+
+    #[test]
+    fn map_carries_the_axes_output_and_grid_and_round_trips() {
+        assert!(!encode(&V1_DEFAULTS).contains("map"));
+        let mut s = V1_DEFAULTS;
+        // The output and grid alone are not written: the map is closed.
+        s.view.map_out = MapOut::LimitKv;
+        s.view.map_n = 50;
+        assert!(!encode(&s).contains("map"));
+        let axes = [
+            MapAxis {
+                key: spec("h_a0").unwrap().key,
+                from: 0.05,
+                to: 2.0,
+            },
+            MapAxis {
+                key: spec("c1").unwrap().key,
+                from: 0.1 / 3.0,
+                to: 0.09,
+            },
+        ];
+        s.view.map = Some(axes);
+        let q = encode(&s);
+        // Shortest round-trip decimals, as the CLI's --x/--y take them.
+        assert!(
+            q.ends_with("map=h_a0:0.05:2,c1:0.03333333333333333:0.09&map_out=limit_kV&map_n=50"),
+            "{q}"
+        );
+        let d = decode(&q);
+        assert!(d.notices.is_empty(), "{:?}", d.notices);
+        assert_eq!(d.state, s);
+        assert_eq!(from_json(&to_json(&s)).unwrap().state, s);
+        // Defaults of output and grid are left out.
+        s.view.map_out = MapOut::ThetaDeg;
+        s.view.map_n = 100;
+        assert!(encode(&s).ends_with("c1:0.03333333333333333:0.09"));
+        assert_eq!(decode("map=off").state.view.map, None);
+        assert!(to_json(&V1_DEFAULTS).contains("\"map\": \"off\""));
+    }
+
+    #[test]
+    fn a_bad_map_is_named_and_the_last_good_one_kept() {
+        let good = "map=h_a0:0.1:0.9,h_p0:0.2:1";
+        for (bad, says) in [
+            ("h_a0:0.1:0.9", "expected KEYX:FROM:TO,KEYY:FROM:TO"),
+            ("h_a0:0.1,h_p0:0.2:1", "x: expected KEY:FROM:TO"),
+            (
+                "V:1:2,h_p0:0.2:1",
+                "x: `V` is not a geometry or material key",
+            ),
+            (
+                "h_a0:0.1:0.9,c2:-1:1",
+                "y: `c2` is not a geometry or material key",
+            ),
+            (
+                "h_a0:0:0.9,h_p0:0.2:1",
+                "x from (h_a0): `0` must be ≥ 0.001",
+            ),
+            ("h_a0:0.1:9,h_p0:0.2:1", "x to (h_a0): `9` must be"),
+            ("h_a0:0.1:0.9,h_p0:x:1", "y from (h_p0): `x` not a number"),
+            (
+                "h_a0:0.9:0.1,h_p0:0.2:1",
+                "x (h_a0): from 0.9 must be below to 0.1",
+            ),
+            ("h_a0:0.1:0.9,h_a0:0.2:1", "x and y are both h_a0"),
+        ] {
+            let d = decode(&format!("{good}&map={bad}"));
+            let v = d.state.view.map.expect("the good map kept");
+            assert_eq!(
+                (v[0].key, v[0].from, v[1].key, v[1].to),
+                ("h_a0", 0.1, "h_p0", 1.0),
+                "{bad}"
+            );
+            let n = d
+                .notices
+                .iter()
+                .find(|n| matches!(n, Notice::Invalid { .. }))
+                .unwrap()
+                .to_string();
+            assert!(
+                n.starts_with("map = ")
+                    && n.contains(says)
+                    && n.ends_with("kept h_a0:0.1:0.9,h_p0:0.2:1"),
+                "{bad}: {n}"
+            );
+        }
+        for (bad, kept) in [
+            ("map_out=theta", "kept theta_deg"),
+            ("map_n=99", "kept 100"),
+            ("map_n=1e9", "kept 100"),
+        ] {
+            let d = decode(&format!("{good}&{bad}"));
+            let n = d
+                .notices
+                .iter()
+                .map(ToString::to_string)
+                .collect::<Vec<_>>()
+                .join("; ");
+            assert!(n.contains(kept), "{bad}: {n}");
         }
     }
 

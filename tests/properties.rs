@@ -5,9 +5,10 @@
 //! moduli), because failures hide at the extremes, not in the middle.
 //! Case counts are bounded so the suite stays under a few seconds.
 
+use dea::model::map::MapOut;
 use dea::model::params::SPECS;
 use dea::model::{BendLength, Effect, Params, Scene, Solution};
-use dea::share::{decode, encode, LinkState, View};
+use dea::share::{decode, encode, is_map_key, LinkState, MapAxis, View, MAP_SIZES};
 use dea::solver::{Method, Options};
 use proptest::prelude::*;
 
@@ -216,10 +217,30 @@ proptest! {
     fn link_round_trip(p in params(), sc in scene(), vmax in 1.0f64..100.0, npts in 2usize..5000,
                        nth in 10usize..5000, o in options(), loglog in any::<bool>(),
                        theta_max in proptest::option::of(0.01f64..1e7),
-                       tp in proptest::option::of(0..SPECS.len())) {
+                       tp in proptest::option::of(0..SPECS.len()),
+                       map in proptest::option::of((0..SPECS.len(), 0..SPECS.len(), 0.0f64..1.0, 0.0f64..1.0, 0.0f64..1.0, 0.0f64..1.0)),
+                       out in 0..3usize, n in 0..MAP_SIZES.len()) {
         // theta_p: any numeric design key outside the drive (V, F_tip).
         let theta_p = tp.map(|i| SPECS[i].key).filter(|k| !matches!(*k, "V" | "F_tip"));
-        let state = LinkState { params: p, scene: sc, view: View { vmax, npts, nth, tol: o.tol, method: o.method, loglog, theta_max, theta_p }, pinned: None };
+        // map: two different map keys, each over a range inside its own
+        // (FROM below TO), at any output and grid.
+        let axis = |i: usize, a: f64, b: f64| {
+            let sp = &SPECS[i];
+            let (lo, hi) = (sp.min, sp.max.min(1e6));
+            let at = |u: f64| lo + (hi - lo) * u;
+            let (from, to) = (at(a.min(b)), at(a.max(b)));
+            (is_map_key(sp) && sp.check(from).is_ok() && sp.check(to).is_ok() && from < to)
+                .then_some(MapAxis { key: sp.key, from, to })
+        };
+        let map = map.and_then(|(i, j, a, b, c, d)| Some([axis(i, a, b)?, axis(j, c, d)?])).filter(|[x, y]| x.key != y.key);
+        let view = View {
+            vmax, npts, nth, tol: o.tol, method: o.method, loglog, theta_max, theta_p,
+            map, map_out: MapOut::ALL[out], map_n: MAP_SIZES[n],
+        };
+        // Output and grid are written only with a map: without one, they
+        // read back as the defaults.
+        let view = if map.is_some() { view } else { View { map_out: MapOut::ThetaDeg, map_n: 100, ..view } };
+        let state = LinkState { params: p, scene: sc, view, pinned: None };
         let link = format!("https://example.org/app/?{}", encode(&state));
         let d = decode(&link);
         prop_assert!(d.notices.is_empty(), "{:?}", d.notices);

@@ -23,7 +23,8 @@ use super::scene::Scene;
 use crate::solver;
 
 /// What a map shows.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
 pub enum MapOut {
     ThetaDeg,
     LimitKv,

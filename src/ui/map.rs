@@ -46,20 +46,23 @@ use leptos::prelude::*;
 use super::charts::keep_painted;
 use super::export::SaveButton;
 use super::slices::{drive, next_slice, slice_budget, ChunkStats, CHUNK_MS};
-use super::state::{now_ms, Accuracy, Derived, Design, DesignNoV, Effects, Viewport};
+use super::state::{
+    now_ms, Accuracy, Derived, Design, DesignNoV, Effects, MapLink, MapLinkView, Viewport,
+};
 use crate::model::boundary::{BoundaryTracer, Curve, MapBoundaries};
 use crate::model::map::{cell, Axis, Cell as MapCell, MapOut};
 use crate::model::optimize::{check_keys, OptProgress, OptimizeOptions, Optimizer};
-use crate::model::params::{clip_echo, fmt_num, spec, Group, ParamSpec, Params, SPECS};
+use crate::model::params::{clip_echo, fmt_num, spec, ParamSpec, Params, SPECS};
 use crate::model::Scene;
 use crate::plot::format::sig;
 use crate::plot::map::{MapChart, MapHits};
+use crate::share::{is_map_key, MapAxis, MAP_SIZES};
 use crate::solver::Options;
 
 /// The chart is redrawn at most this often while computing, ms.
 const PUBLISH_MS: f64 = 200.0;
 /// Grid sizes offered (per axis).
-pub const SIZES: [usize; 5] = [25, 50, 100, 150, 200];
+pub const SIZES: [usize; 5] = MAP_SIZES;
 /// Default grid size per axis.
 pub const DEFAULT_N: usize = 100;
 
@@ -75,8 +78,7 @@ struct AxisSel {
 fn map_keys(p: &Params, scene: Scene) -> Vec<&'static ParamSpec> {
     SPECS
         .iter()
-        .filter(|s| matches!(s.group, Group::Geometry | Group::Material))
-        .filter(|s| s.min >= 0.0 && s.applies(p, &scene))
+        .filter(|s| is_map_key(s) && s.applies(p, &scene))
         .collect()
 }
 
@@ -471,13 +473,26 @@ pub fn MapPanel() -> impl IntoView {
     let Viewport(viewport) = expect_context::<Viewport>();
     let derived = expect_context::<Derived>();
     let start = design.get_untracked();
-    let x = RwSignal::new(axis_sel("h_a0", &start));
-    let y = RwSignal::new(axis_sel("h_p0", &start));
-    let out = RwSignal::new(MapOut::ThetaDeg);
-    let n = RwSignal::new(DEFAULT_N);
+    // Open, over which axes, what and how fine: the link's `map`, `map_out`
+    // and `map_n` (a link with `map` opens the panel).
+    let MapLink(link_map) = expect_context::<MapLink>();
+    let at_load = link_map.get_untracked();
+    let sel_of = |a: &MapAxis| AxisSel {
+        key: a.key,
+        from: a.from,
+        to: a.to,
+    };
+    let (x0, y0) = match &at_load.map {
+        Some([a, b]) => (sel_of(a), sel_of(b)),
+        None => (axis_sel("h_a0", &start), axis_sel("h_p0", &start)),
+    };
+    let x = RwSignal::new(x0);
+    let y = RwSignal::new(y0);
+    let out = RwSignal::new(at_load.out);
+    let n = RwSignal::new(at_load.n);
     let details = NodeRef::<Details>::new();
     let canvas = NodeRef::<Canvas>::new();
-    let open = RwSignal::new(false);
+    let open = RwSignal::new(at_load.map.is_some());
     let chart = RwSignal::new(None::<MapChart>);
     let progress = RwSignal::new(0.0f64);
     let state = RwSignal::new("paused");
@@ -558,6 +573,51 @@ pub fn MapPanel() -> impl IntoView {
             }
         }
     };
+    // The panel into the link: its axes while open, its output and grid.
+    let axis_of = |a: AxisSel| MapAxis {
+        key: a.key,
+        from: a.from,
+        to: a.to,
+    };
+    Effect::new(move |_| {
+        let v = MapLinkView {
+            map: open.get().then(|| [axis_of(x.get()), axis_of(y.get())]),
+            out: out.get(),
+            n: n.get(),
+        };
+        if link_map.with_untracked(|l| *l != v) {
+            link_map.set(v);
+        }
+    });
+    // The link into the panel, when a link, an import or undo changes it.
+    // `open` is set here too, before the toggle event, so the effect above
+    // does not write the old state back meanwhile.
+    Effect::new(move |_| {
+        let l = link_map.get();
+        untrack(|| {
+            if let Some([a, b]) = &l.map {
+                if x.get() != sel_of(a) {
+                    x.set(sel_of(a));
+                }
+                if y.get() != sel_of(b) {
+                    y.set(sel_of(b));
+                }
+            }
+            if out.get() != l.out {
+                out.set(l.out);
+            }
+            if n.get() != l.n && SIZES.contains(&l.n) {
+                n.set(l.n);
+            }
+            let want = l.map.is_some();
+            if open.get() != want {
+                open.set(want);
+                if let Some(d) = details.get() {
+                    d.set_open(want);
+                }
+            }
+        });
+    });
     // The chart, painted through the shared helper.
     let hits = StoredValue::new(MapHits::default());
     let data = Memo::new(move |_| if open.get() { chart.get() } else { None });
@@ -899,6 +959,7 @@ pub fn MapPanel() -> impl IntoView {
         <details
             class="map-details"
             node_ref=details
+            open=at_load.map.is_some()
             data-testid="map-details"
             data-state=move || state.get()
             data-longest-chunk=move || format!("{:.1}", longest_ms.get())

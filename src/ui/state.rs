@@ -65,6 +65,31 @@ pub struct ThetaMax(pub RwSignal<Option<f64>>);
 #[derive(Clone, Copy)]
 pub struct ThetaPView(pub RwSignal<Option<&'static str>>);
 
+/// The design map as the link carries it (`map`, `map_out`, `map_n`):
+/// its axes when open (None: closed), its output and grid. The map panel
+/// keeps it in step with its controls, and follows it when a link, an
+/// import or undo changes it.
+#[derive(Clone, Copy)]
+pub struct MapLink(pub RwSignal<MapLinkView>);
+
+/// The design map's part of [`View`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MapLinkView {
+    pub map: Option<[crate::share::MapAxis; 2]>,
+    pub out: crate::model::map::MapOut,
+    pub n: usize,
+}
+
+impl MapLinkView {
+    pub fn of(v: &View) -> Self {
+        MapLinkView {
+            map: v.map,
+            out: v.map_out,
+            n: v.map_n,
+        }
+    }
+}
+
 /// The design pinned as A for an A/B comparison (the link's `ab=1` and
 /// `a.` keys; None: nothing pinned). See [`super::compare`].
 #[derive(Clone, Copy)]
@@ -87,6 +112,7 @@ pub struct LinkSignals {
     pub loglog: ThetaLogLog,
     pub theta_max: ThetaMax,
     pub theta_p: ThetaPView,
+    pub map: MapLink,
     pub pinned: PinnedDesign,
 }
 
@@ -103,6 +129,7 @@ impl LinkSignals {
             loglog: ThetaLogLog(RwSignal::new(s.view.loglog)),
             theta_max: ThetaMax(RwSignal::new(s.view.theta_max)),
             theta_p: ThetaPView(RwSignal::new(s.view.theta_p)),
+            map: MapLink(RwSignal::new(MapLinkView::of(&s.view))),
             pinned: PinnedDesign(RwSignal::new(s.pinned)),
         }
     }
@@ -119,6 +146,7 @@ impl LinkSignals {
         provide_context(self.loglog);
         provide_context(self.theta_max);
         provide_context(self.theta_p);
+        provide_context(self.map);
         provide_context(self.pinned);
         provide_context(FieldValues::new(self.design));
         let design = self.design.0;
@@ -131,6 +159,7 @@ impl LinkSignals {
     /// change).
     pub fn get(&self) -> LinkState {
         let opts = self.accuracy.0.get();
+        let map = self.map.0.get();
         LinkState {
             params: self.design.0.get(),
             scene: self.effects.0.get(),
@@ -143,6 +172,9 @@ impl LinkSignals {
                 loglog: self.loglog.0.get(),
                 theta_max: self.theta_max.0.get(),
                 theta_p: self.theta_p.0.get(),
+                map: map.map,
+                map_out: map.out,
+                map_n: map.n,
             },
             pinned: self.pinned.0.get(),
         }
@@ -178,6 +210,7 @@ impl LinkSignals {
         put(self.loglog.0, s.view.loglog);
         put(self.theta_max.0, s.view.theta_max);
         put(self.theta_p.0, s.view.theta_p);
+        put(self.map.0, MapLinkView::of(&s.view));
         put(self.pinned.0, s.pinned);
     }
 }

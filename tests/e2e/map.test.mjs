@@ -95,6 +95,9 @@ test('the finished map downloads as `dea map` prints it, with the design link fi
   await openMap();
   await app.byId('map-n').selectOption('25');
   await waitDone();
+  // The open map is in the link too (map_n=25): the address follows once
+  // the edit settles.
+  await app.page.waitForFunction(() => new URLSearchParams(location.search).get('map_n') === '25');
   const [dl] = await Promise.all([app.page.waitForEvent('download'), app.byId('map-csv').click()]);
   assert.equal(dl.suggestedFilename(), 'dea-map.csv');
   const text = readFileSync(await dl.path(), 'utf8');
@@ -158,6 +161,55 @@ test("the axes' ranges are fields, as `dea map --x KEY:FROM:TO:N` takes them; ba
   await app.byId('map-x').selectOption('h_c0');
   await app.settle();
   assert.equal(await app.byId('map-x-from').inputValue(), '0.167');
+  assert.deepEqual(app.errors, []);
+});
+
+test('the open map is in the link (map, map_out, map_n): a shared link opens it as it was', async () => {
+  app = await open('?V=8&h_a0=0.3', undefined, { init: LONGTASKS });
+  const q = async () => Object.fromEntries((await app.page.evaluate(() => [...new URLSearchParams(location.search)])));
+  assert.equal((await q()).map, undefined, 'closed: not in the link');
+  await openMap();
+  await app.byId('map-out').selectOption('limit_kV');
+  await app.byId('map-n').selectOption('50');
+  await app.byId('map-x-to').fill('1.2');
+  await app.byId('map-x-to').press('Tab');
+  await app.settle();
+  await waitDone();
+  // The address follows once the edit settles (as every link key).
+  await app.page.waitForFunction(() => new URLSearchParams(location.search).get('map_n') === '50'
+    && new URLSearchParams(location.search).get('map')?.includes(':1.2,'));
+  let p = await q();
+  assert.equal(p.map, 'h_a0:0.1:1.2,h_p0:0.167:1.5');
+  assert.equal(p.map_out, 'limit_kV');
+  assert.equal(p.map_n, '50');
+  const url = await app.page.evaluate(() => location.href);
+  const axes = await app.byId('chart-map').getAttribute('data-axes');
+  const img = await app.byId('chart-map').evaluate((c) => c.toDataURL());
+  // The shared link: the map opens, with the same axes, output and grid,
+  // and computes the same picture.
+  const other = await open(url.slice(url.indexOf('?')), undefined, { init: LONGTASKS });
+  app = other;
+  assert.equal(await details().evaluate((d) => d.open), true, 'opened by the link');
+  await waitDone();
+  // Charts below the fold are drawn when scrolled to.
+  await app.inView('chart-map');
+  assert.equal(await app.byId('map-out').inputValue(), 'limit_kV');
+  assert.equal(await app.byId('map-n').inputValue(), '50');
+  assert.equal(await app.byId('map-x-to').inputValue(), '1.2');
+  assert.equal(await app.byId('chart-map').getAttribute('data-axes'), axes);
+  assert.equal(await app.byId('chart-map').evaluate((c) => c.toDataURL()), img, 'the same map');
+  assert.equal(await app.byId('link-notices').isHidden(), true);
+  assert.equal(await app.page.evaluate(() => location.href), url, 'the link is unchanged by loading it');
+  // Closed, it leaves the link; a bad map is named and the map stays closed.
+  await details().locator('summary').click();
+  await app.settle();
+  await app.page.waitForFunction(() => !new URLSearchParams(location.search).has('map'));
+  p = await q();
+  assert.equal(p.map, undefined);
+  assert.equal(p.map_out, undefined, 'map_out and map_n only with map');
+  app = await open('?map=h_a0:0.9:0.1,h_p0:0.2:1', undefined, { init: LONGTASKS });
+  assert.match((await app.page.getByTestId('link-notice').allTextContents()).join(' '), /^map = h_a0:0\.9:0\.1,h_p0:0\.2:1: x \(h_a0\): from 0\.9 must be below to 0\.1; kept off$/);
+  assert.equal(await details().evaluate((d) => d.open), false);
   assert.deepEqual(app.errors, []);
 });
 
