@@ -207,6 +207,13 @@ test('the open map is in the link (map, map_out, map_n): a shared link opens it 
   p = await q();
   assert.equal(p.map, undefined);
   assert.equal(p.map_out, undefined, 'map_out and map_n only with map');
+  // Closing was the first edit since this link was opened, so a history
+  // entry of its own: Undo opens the map again, over the same axes.
+  await app.byId('undo').click();
+  await app.settle();
+  assert.equal(await details().evaluate((d) => d.open), true, 'undo reopens the map');
+  assert.equal(await app.byId('map-out').inputValue(), 'limit_kV');
+  assert.equal(await app.byId('map-x-to').inputValue(), '1.2');
   app = await open('?map=h_a0:0.9:0.1,h_p0:0.2:1', undefined, { init: LONGTASKS });
   assert.match((await app.page.getByTestId('link-notice').allTextContents()).join(' '), /^map = h_a0:0\.9:0\.1,h_p0:0\.2:1: x \(h_a0\): from 0\.9 must be below to 0\.1; kept off$/);
   assert.equal(await details().evaluate((d) => d.open), false);
