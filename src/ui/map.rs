@@ -697,12 +697,22 @@ pub fn MapPanel() -> impl IntoView {
                 optimum.set(None);
             }
         };
+        // The scene's keys, plus this axis's own if the scene does not use
+        // it (a link may name one): the select shows what is mapped.
+        let offered = Memo::new(move |_| {
+            let mut k = keys.get();
+            let own = which.with(|a| a.key);
+            if !k.contains(&own) {
+                k.push(own);
+            }
+            k
+        });
         view! {
             <label class="map-field">
                 {label}
                 <select data-testid=id prop:value=move || which.get().key on:change=on_change>
                     {move || {
-                        keys
+                        offered
                             .get()
                             .into_iter()
                             .map(|k| view! { <option value=k>{k}</option> })

@@ -217,6 +217,12 @@ test('the open map is in the link (map, map_out, map_n): a shared link opens it 
   app = await open('?map=h_a0:0.9:0.1,h_p0:0.2:1', undefined, { init: LONGTASKS });
   assert.match((await app.page.getByTestId('link-notice').allTextContents()).join(' '), /^map = h_a0:0\.9:0\.1,h_p0:0\.2:1: x \(h_a0\): from 0\.9 must be below to 0\.1; kept off$/);
   assert.equal(await details().evaluate((d) => d.open), false);
+  // A key the design does not use (mu, the neo-Hookean modulus, under
+  // the default Yeoh model) is still shown as what is mapped.
+  app = await open('?map=mu:0.01:0.1,h_a0:0.2:1', undefined, { init: LONGTASKS });
+  assert.equal(await app.byId('link-notices').isHidden(), true);
+  assert.equal(await app.byId('map-x').inputValue(), 'mu');
+  assert.equal(await app.byId('map-y').inputValue(), 'h_a0');
   assert.deepEqual(app.errors, []);
 });
 
