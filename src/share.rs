@@ -1086,6 +1086,15 @@ mod tests {
         );
     }
 
+    /// The text of a decode's (first) invalid-value notice.
+    fn invalid_notice(d: &Decoded) -> String {
+        d.notices
+            .iter()
+            .find(|n| matches!(n, Notice::Invalid { .. }))
+            .expect("an invalid-value notice")
+            .to_string()
+    }
+
     #[test]
     fn theta_p_names_a_design_key_or_off() {
         assert!(!encode(&V1_DEFAULTS).contains("theta_p"));
@@ -1115,12 +1124,7 @@ mod tests {
                 Some("l_opp"),
                 "{bad}: the good value kept"
             );
-            let n = d
-                .notices
-                .iter()
-                .find(|n| matches!(n, Notice::Invalid { .. }))
-                .unwrap()
-                .to_string();
+            let n = invalid_notice(&d);
             assert!(
                 n.starts_with("theta_p = ") && n.contains(says) && n.ends_with("kept l_opp"),
                 "{n}"
@@ -1200,12 +1204,7 @@ mod tests {
                 ("h_a0", 0.1, "h_p0", 1.0),
                 "{bad}"
             );
-            let n = d
-                .notices
-                .iter()
-                .find(|n| matches!(n, Notice::Invalid { .. }))
-                .unwrap()
-                .to_string();
+            let n = invalid_notice(&d);
             assert!(
                 n.starts_with("map = ")
                     && n.contains(says)
