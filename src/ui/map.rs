@@ -4,7 +4,10 @@
 //! ([`crate::plot::map`]), the boundary lines where pull-in and breakdown
 //! equal V ([`crate::model::boundary`], by continuation), the current
 //! design marked, and the optimiser's path. Clicking a cell sets both
-//! parameters to that cell's values.
+//! parameters to that cell's values. The axes' ranges are fields, as
+//! `dea map --x KEY:FROM:TO:N` takes them, and the open map is in the
+//! link ([`MapLink`]: `map`, `map_out`, `map_n`), so a shared link opens
+//! it as it was.
 //!
 //! **Off the critical path: chunks, not a Web Worker.** The map runs
 //! only while its `<details>` is open, in slices of at most
@@ -66,13 +69,8 @@ pub const SIZES: [usize; 5] = MAP_SIZES;
 /// Default grid size per axis.
 pub const DEFAULT_N: usize = 100;
 
-/// One axis as chosen: a key and its range.
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct AxisSel {
-    key: &'static str,
-    from: f64,
-    to: f64,
-}
+/// One axis as chosen: a key and its range (as the link carries it).
+type AxisSel = MapAxis;
 
 /// Keys a map can have: positive geometry and material parameters in use.
 fn map_keys(p: &Params, scene: Scene) -> Vec<&'static ParamSpec> {
@@ -477,13 +475,8 @@ pub fn MapPanel() -> impl IntoView {
     // and `map_n` (a link with `map` opens the panel).
     let MapLink(link_map) = expect_context::<MapLink>();
     let at_load = link_map.get_untracked();
-    let sel_of = |a: &MapAxis| AxisSel {
-        key: a.key,
-        from: a.from,
-        to: a.to,
-    };
-    let (x0, y0) = match &at_load.map {
-        Some([a, b]) => (sel_of(a), sel_of(b)),
+    let (x0, y0) = match at_load.map {
+        Some([a, b]) => (a, b),
         None => (axis_sel("h_a0", &start), axis_sel("h_p0", &start)),
     };
     let x = RwSignal::new(x0);
@@ -574,14 +567,9 @@ pub fn MapPanel() -> impl IntoView {
         }
     };
     // The panel into the link: its axes while open, its output and grid.
-    let axis_of = |a: AxisSel| MapAxis {
-        key: a.key,
-        from: a.from,
-        to: a.to,
-    };
     Effect::new(move |_| {
         let v = MapLinkView {
-            map: open.get().then(|| [axis_of(x.get()), axis_of(y.get())]),
+            map: open.get().then(|| [x.get(), y.get()]),
             out: out.get(),
             n: n.get(),
         };
@@ -595,12 +583,12 @@ pub fn MapPanel() -> impl IntoView {
     Effect::new(move |_| {
         let l = link_map.get();
         untrack(|| {
-            if let Some([a, b]) = &l.map {
-                if x.get() != sel_of(a) {
-                    x.set(sel_of(a));
+            if let Some([a, b]) = l.map {
+                if x.get() != a {
+                    x.set(a);
                 }
-                if y.get() != sel_of(b) {
-                    y.set(sel_of(b));
+                if y.get() != b {
+                    y.set(b);
                 }
             }
             if out.get() != l.out {
