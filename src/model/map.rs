@@ -3,10 +3,10 @@
 //! values, exactly what `dea solve` computes for it.
 //!
 //! Outputs ([`MapOut`]):
-//! - `theta_deg`: θ of [`Model::solve`] at the design's V, in its scene;
+//! - `theta_deg`: θ of [`Model::solve`](crate::model::Model::solve) at the design's V, in its scene;
 //! - `field_over_breakdown`: the `breakdown` check of that state
-//!   ([`State::check`]), the scene with `breakdown` added;
-//! - `limit_kV`: [`Limits::limit`] of [`Model::limit_only`] (no hysteresis
+//!   ([`State::check`](crate::model::State::check)), the scene with `breakdown` added;
+//! - `limit_kV`: [`Limits::limit`](crate::model::Limits::limit) of [`Model::limit_only`](crate::model::Model::limit_only) (no hysteresis
 //!   loop: the limit does not need it), the scene with
 //!   `breakdown` and `stability` added (as the `limits` scene has them:
 //!   `stability` makes the march look for narrow fold pairs, so pull-in is

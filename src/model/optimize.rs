@@ -2,10 +2,10 @@
 //! limit voltage over chosen parameters within their valid ranges.
 //!
 //! **Objective.** θ at V_use = min(V_lim, cap), where V_lim =
-//! min(V_breakdown, V_pull-in) from [`Model::limits`] (so the scene must
+//! min(V_breakdown, V_pull-in) from [`Model::limits`](crate::model::Model::limits) (so the scene must
 //! have `breakdown`; [`scene_for`] takes `limits` otherwise). Uncapped (or
-//! cap ≥ V_lim) it is [`Limits::limit_theta`]; with the cap below the limit
-//! it is the equilibrium at the cap ([`Model::solve`]).
+//! cap ≥ V_lim) it is [`Limits::limit_theta`](crate::model::Limits::limit_theta); with the cap below the limit
+//! it is the equilibrium at the cap ([`Model::solve`](crate::model::Model::solve)).
 //!
 //! **Why finite differences, not [`super::sensitivity`].** The
 //! implicit-function sensitivities there give dθ/dp at a *fixed* V. Here V

@@ -7,7 +7,7 @@
 /// One row of Supplementary Table 1.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Row {
-    /// The reference as the SI labels it: "Li et al. [1]".
+    /// The reference as the SI labels it: "Li et al. \[1\]".
     pub label: &'static str,
     /// The SI's reference number.
     pub reference: u8,

@@ -1,6 +1,6 @@
 //! The materials overlay: the θ–V curve of every material preset at the
 //! current geometry, each ending at its own limit (breakdown or pull-in,
-//! from [`Model::limits`]) or at the end of its branch, with a legend.
+//! from [`Model::limits`](crate::model::Model::limits)) or at the end of its branch, with a legend.
 //! Computed once per design (not per V: the page keeps it in a memo).
 
 use plotters::coord::Shift;

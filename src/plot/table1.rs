@@ -18,7 +18,7 @@ use crate::model::table1::{TABLE1, THIS_DESIGN};
 /// One bar.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Entry {
-    /// The label as the SI prints it ("Li et al. [1]"), or "this design".
+    /// The label as the SI prints it ("Li et al. \[1\]"), or "this design".
     pub label: String,
     /// The value as printed ("~34.0", "N/A"), or this design's with its
     /// limit ("176.9 at 9.775 kV, breakdown").

@@ -21,7 +21,7 @@
 //! threshold; only λ1 enters (λ2 = 1 by the PET frames). E_b's thickness
 //! dependence is not modelled.
 //!
-//! The limit along the branch ([`Model::breakdown`]) is the lowest V at
+//! The limit along the branch (`Model::breakdown_on`) is the lowest V at
 //! which the ratio reaches 1. On the branch V²(θ) = s(θ) is explicit, so the
 //! search is a 1-D root of
 //!
