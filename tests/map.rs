@@ -163,3 +163,49 @@ fn cli_matches_the_library_for_any_jobs() {
     ]);
     assert_eq!(code, 2);
 }
+
+/// A page link with `map=` (the first line of the page's map CSV) is
+/// enough: its axes, `map_n` and `map_out` give the same cells as the
+/// flags. Flags win over it; neither is an error naming `--x`.
+#[test]
+fn a_link_with_map_gives_the_axes() {
+    let link = "ver=1&V=8&h_a0=0.3&map=h_a0:0.1:0.9,h_p0:0.167:1.5&map_out=limit_kV&map_n=25";
+    let (code, from_link) = run(&["map", link]);
+    assert_eq!(code, 0);
+    let flags = [
+        "map",
+        "ver=1&V=8&h_a0=0.3",
+        "--x",
+        "h_a0:0.1:0.9:25",
+        "--y",
+        "h_p0:0.167:1.5:25",
+        "--out",
+        "limit_kV",
+    ];
+    let (_, from_flags) = run(&flags);
+    assert_eq!(from_link, from_flags);
+    assert_eq!(from_link.lines().count(), 1 + 25 * 25);
+    // Flags win: the link's axes and output give way to them.
+    let (_, over) = run(&[
+        "map",
+        link,
+        "--x",
+        "w_c0:10:30:3",
+        "--y",
+        "h_p0:0.2:1:2",
+        "--out",
+        "theta_deg",
+    ]);
+    assert!(over.starts_with("w_c0,h_p0,theta_deg,status\n"), "{over}");
+    assert_eq!(over.lines().count(), 1 + 3 * 2);
+    // Neither: invalid, naming --x; one flag alone: naming the other.
+    let (code, out) = run(&["map", "ver=1"]);
+    assert_eq!(code, 2);
+    let j: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(j["status"], "invalid");
+    assert_eq!(j["key"], "--x", "{out}");
+    let (code, out) = run(&["map", link, "--x", "w_c0:10:30:3"]);
+    assert_eq!(code, 2);
+    let j: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(j["key"], "--y", "{out}");
+}

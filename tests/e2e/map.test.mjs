@@ -111,6 +111,9 @@ test('the finished map downloads as `dea map` prints it, with the design link fi
   const axes = JSON.parse(await app.byId('chart-map').getAttribute('data-axes'));
   const cli = execFileSync(DEA, ['map', url, '--x', `h_a0:${axes.x[0]}:${axes.x[1]}:25`, '--y', `h_p0:${axes.y[0]}:${axes.y[1]}:25`], { encoding: 'utf8' });
   assert.equal(rows.join('\n'), cli, 'every cell bit for bit as `dea map`');
+  // The file's own first line is enough: the link carries the map.
+  const own = execFileSync(DEA, ['map', comment.slice('# design: '.length)], { encoding: 'utf8' });
+  assert.equal(rows.join('\n'), own, '`dea map` of the design line reproduces the file');
   assert.equal(await app.byId('map-csv-status').textContent(), 'Saved dea-map.csv');
   assert.deepEqual(app.errors, []);
 });

@@ -4,6 +4,10 @@
 //! inner), each cell a single solve (`dea::model::map::cell`). Rows are
 //! computed on `--jobs` threads and written in order; the output does not
 //! depend on `--jobs`.
+//!
+//! Without `--x` and `--y`, a query (a page link) with `map=` gives the
+//! axes, `map_n` their N and `map_out` the output (unless `--out`): the
+//! link on the first line of the page's map CSV reproduces its cells.
 
 use std::io::{self, BufWriter, Write};
 use std::process::ExitCode;
@@ -22,45 +26,83 @@ pub fn run(args: &[String]) -> ExitCode {
 
 struct Args {
     query: Option<String>,
-    x: Axis,
-    y: Axis,
-    out: MapOut,
+    /// From the flags; None: from the query's `map`.
+    axes: Option<(Axis, Axis)>,
+    out: Option<MapOut>,
     jobs: usize,
 }
 
 fn parse(args: &[String]) -> Result<Args, Value> {
     let f = Flags::parse(args, &["--x", "--y", "--out", "--jobs"], &[])?;
     let axis = |flag: &str| -> Result<Axis, Value> {
-        let v = f.required(flag, &format!("{flag} KEY:FROM:TO:N"))?;
+        let v = f.required(
+            flag,
+            &format!("{flag} KEY:FROM:TO:N (or a query with map=)"),
+        )?;
         Axis::parse(v).map_err(|m| invalid(flag, &format!("{flag} {m}")))
     };
-    let (x, y) = (axis("--x")?, axis("--y")?);
-    let out = f
-        .value("--out", |v| {
-            MapOut::parse(v)
-                .ok_or_else(|| "must be theta_deg, limit_kV or field_over_breakdown".to_string())
-        })?
-        .unwrap_or(MapOut::ThetaDeg);
+    // Both flags, or neither (then the query's `map`).
+    let axes = if f.has("--x") || f.has("--y") {
+        let (x, y) = (axis("--x")?, axis("--y")?);
+        if x.spec.key == y.spec.key {
+            return Err(invalid(
+                "--y",
+                &format!("--x and --y are both `{}`", x.spec.key),
+            ));
+        }
+        Some((x, y))
+    } else {
+        None
+    };
+    let out = f.value("--out", |v| {
+        MapOut::parse(v)
+            .ok_or_else(|| "must be theta_deg, limit_kV or field_over_breakdown".to_string())
+    })?;
     let (query, jobs) = (f.query.cloned(), jobs_flag(&f)?);
-    if x.spec.key == y.spec.key {
-        return Err(invalid(
-            "--y",
-            &format!("--x and --y are both `{}`", x.spec.key),
-        ));
-    }
     Ok(Args {
         query,
-        x,
-        y,
+        axes,
         out,
         jobs,
     })
+}
+
+struct Map {
+    x: Axis,
+    y: Axis,
+    out: MapOut,
+    jobs: usize,
 }
 
 fn go(a: Args) -> ExitCode {
     let state = match read_query(a.query.as_ref()) {
         Ok(s) => s,
         Err(v) => return emit_invalid(v),
+    };
+    let (x, y) =
+        match a.axes {
+            Some(xy) => xy,
+            None => match &state.view.map {
+                Some([mx, my]) => {
+                    let ax = |m: &dea::share::MapAxis| Axis {
+                        spec: dea::model::params::spec(m.key).expect("a decoded map key"),
+                        from: m.from,
+                        to: m.to,
+                        n: state.view.map_n,
+                    };
+                    (ax(mx), ax(my))
+                }
+                None => return emit_invalid(invalid(
+                    "--x",
+                    "--x KEY:FROM:TO:N and --y KEY:FROM:TO:N are required (or a query with map=)",
+                )),
+            },
+        };
+    let a = Map {
+        x,
+        y,
+        out: a.out.unwrap_or(state.view.map_out),
+        jobs: a.jobs,
     };
     for ax in [&a.x, &a.y] {
         if !state.params.uses(ax.spec) {
