@@ -63,6 +63,7 @@ const USAGE: &str = "usage:
   dea fit [QUERY] --data FILE.csv --fit KEY,…      fit parameters to measured V_kV,theta_deg[,sigma_deg]
   dea map [QUERY] --x KEY:FROM:TO:N --y KEY:FROM:TO:N [--out theta_deg|limit_kV|field_over_breakdown]
                                                   [--jobs N]  a design map as CSV: KEYX,KEYY,<out>,status
+                                                  (without --x/--y: the axes of a link's map=)
   dea inverse 'theta_deg=90&QUERY'                the voltage for a target θ (or tip_mm, blocked_force_mN)
   dea sensitivity [QUERY]                         ∂ln θ/∂ln p for every parameter, and σ_θ
   dea optimize [QUERY] --vary KEY,… [--cap KV]    maximise θ at the limit voltage over the keys
