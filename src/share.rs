@@ -22,7 +22,9 @@
 //!   --x/--y` take them, without N: the map is open over them; absent,
 //!   the default: closed), with `map_out` (`theta_deg`, the default,
 //!   `limit_kV`, `field_over_breakdown`) and `map_n` (cells per axis: 25,
-//!   50, 100, the default, 150 or 200), written only with `map`.
+//!   50, 100, the default, 150 or 200), written only with `map`; `zoom`
+//!   (`V0:V1,θ0:θ1`, kV and degrees: the θ–V chart zoomed or panned to
+//!   that window; absent, the default: the automatic window).
 //!
 //! * A/B comparison: `ab=1` says a design is pinned as **A**; A's design
 //!   keys (the design keys above plus `scene`/`effects` and `material`) are
@@ -83,6 +85,59 @@ pub struct View {
     pub map: Option<[MapAxis; 2]>,
     pub map_out: MapOut,
     pub map_n: usize,
+    /// The θ–V chart's zoom/pan window, (V0, V1, θ0, θ1) in kV and
+    /// degrees (None: the automatic window).
+    pub zoom: Option<[f64; 4]>,
+}
+
+/// Largest |value| a `zoom` may hold (kV or degrees).
+pub const ZOOM_LIMIT: f64 = 1e7;
+
+/// Reads a `zoom`: `V0:V1,θ0:θ1` (kV, degrees), each pair increasing and
+/// of a width the chart can draw (> 1e-6 of its larger end), every value
+/// within ±[`ZOOM_LIMIT`]; empty or `auto` is the automatic window.
+pub fn parse_zoom(text: &str) -> Result<Option<[f64; 4]>, String> {
+    let t = text.trim();
+    if t.is_empty() || t == "auto" {
+        return Ok(None);
+    }
+    let pairs: Vec<&str> = t.split(',').collect();
+    let [v, th] = pairs[..] else {
+        return Err("expected V0:V1,θ0:θ1 (kV, degrees), or `auto`".into());
+    };
+    let pair = |p: &str, what: &str, unit: &str| -> Result<(f64, f64), String> {
+        let f: Vec<&str> = p.split(':').map(str::trim).collect();
+        let [a, b] = f[..] else {
+            return Err(format!("{what}: expected FROM:TO ({unit})"));
+        };
+        let num = |x: &str| {
+            x.parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite() && x.abs() <= ZOOM_LIMIT)
+                .ok_or_else(|| format!("{what}: `{}` is not a number within ±1e7", clip(x)))
+        };
+        let (a, b) = (num(a)?, num(b)?);
+        if !(b > a && (b - a) > 1e-6 * a.abs().max(b.abs())) {
+            return Err(format!(
+                "{what}: from {} must be below to {}",
+                fmt_num(a),
+                fmt_num(b)
+            ));
+        }
+        Ok((a, b))
+    };
+    let ((v0, v1), (t0, t1)) = (pair(v, "V", "kV")?, pair(th, "θ", "degrees")?);
+    Ok(Some([v0, v1, t0, t1]))
+}
+
+fn zoom_text(z: &[f64; 4]) -> String {
+    format!(
+        "{}:{},{}:{}",
+        fmt_num(z[0]),
+        fmt_num(z[1]),
+        fmt_num(z[2]),
+        fmt_num(z[3])
+    )
 }
 
 /// One axis of the design map in a link: a key and its range.
@@ -283,6 +338,7 @@ pub const V1_DEFAULTS: LinkState = LinkState {
         map: None,
         map_out: MapOut::ThetaDeg,
         map_n: 100,
+        zoom: None,
     },
     pinned: None,
 };
@@ -646,6 +702,10 @@ fn apply(state: &mut LinkState, key: &str, value: &str) -> Result<(), Notice> {
             let kept = state.view.map.as_ref().map_or("off".into(), map_text);
             state.view.map = parse_map(value).map_err(|m| invalid(m, kept))?;
         }
+        "zoom" => {
+            let kept = state.view.zoom.as_ref().map_or("auto".into(), zoom_text);
+            state.view.zoom = parse_zoom(value).map_err(|m| invalid(m, kept))?;
+        }
         "map_out" => {
             let kept = state.view.map_out.key().to_string();
             state.view.map_out = MapOut::parse(value.trim()).ok_or_else(|| {
@@ -723,6 +783,9 @@ pub fn encode(state: &LinkState) -> String {
     }
     if let Some(k) = v.theta_p {
         out.push(format!("theta_p={k}"));
+    }
+    if let Some(z) = &v.zoom {
+        out.push(format!("zoom={}", zoom_text(z)));
     }
     if let Some(axes) = &v.map {
         out.push(format!("map={}", map_text(axes)));
@@ -807,6 +870,10 @@ pub fn to_json(state: &LinkState) -> String {
         v.map.as_ref().map_or("off".into(), map_text).into(),
     );
     m.insert("map_out".into(), v.map_out.key().into());
+    m.insert(
+        "zoom".into(),
+        v.zoom.as_ref().map_or("auto".into(), zoom_text).into(),
+    );
     m.insert("map_n".into(), v.map_n.into());
     serde_json::to_string_pretty(&serde_json::Value::Object(m)).unwrap_or_default()
 }
@@ -1225,6 +1292,40 @@ mod tests {
                 .collect::<Vec<_>>()
                 .join("; ");
             assert!(n.contains(kept), "{bad}: {n}");
+        }
+    }
+
+    #[test]
+    fn zoom_round_trips_and_bad_windows_are_named() {
+        assert!(!encode(&V1_DEFAULTS).contains("zoom"));
+        let mut s = V1_DEFAULTS;
+        s.view.zoom = Some([15.5, 22.0, -3.25, 2.0e4]);
+        let q = encode(&s);
+        assert!(q.ends_with("zoom=15.5:22,-3.25:20000"), "{q}");
+        let d = decode(&q);
+        assert!(d.notices.is_empty(), "{:?}", d.notices);
+        assert_eq!(d.state, s);
+        assert_eq!(from_json(&to_json(&s)).unwrap().state, s);
+        assert_eq!(decode("zoom=auto").state.view.zoom, None);
+        for (bad, says) in [
+            ("15:22", "expected V0:V1,θ0:θ1"),
+            ("15,0:100", "V: expected FROM:TO (kV)"),
+            ("22:15,0:100", "V: from 22 must be below to 15"),
+            ("1:2,5:5", "θ: from 5 must be below to 5"),
+            ("1:2,0:nan", "θ: `nan` is not a number"),
+            ("1:2,0:1e8", "θ: `1e8` is not a number within ±1e7"),
+            (
+                "1:1.0000000001,0:1",
+                "V: from 1 must be below to 1.0000000001",
+            ),
+        ] {
+            let d = decode(&format!("zoom=1:2,3:4&zoom={bad}"));
+            assert_eq!(d.state.view.zoom, Some([1.0, 2.0, 3.0, 4.0]), "{bad}");
+            let n = invalid_notice(&d);
+            assert!(
+                n.starts_with("zoom = ") && n.contains(says) && n.ends_with("kept 1:2,3:4"),
+                "{bad}: {n}"
+            );
         }
     }
 

@@ -219,7 +219,8 @@ proptest! {
                        theta_max in proptest::option::of(0.01f64..1e7),
                        tp in proptest::option::of(0..SPECS.len()),
                        map in proptest::option::of((0..SPECS.len(), 0..SPECS.len(), 0.0f64..1.0, 0.0f64..1.0, 0.0f64..1.0, 0.0f64..1.0)),
-                       out in 0..3usize, n in 0..MAP_SIZES.len()) {
+                       out in 0..3usize, n in 0..MAP_SIZES.len(),
+                       zoom in proptest::option::of((-1e3f64..1e3, 1e-3f64..1e3, -1e6f64..1e6, 1e-2f64..1e6))) {
         // theta_p: any numeric design key outside the drive (V, F_tip).
         let theta_p = tp.map(|i| SPECS[i].key).filter(|k| !matches!(*k, "V" | "F_tip"));
         // map: two different map keys, each over a range inside its own
@@ -236,6 +237,9 @@ proptest! {
         let view = View {
             vmax, npts, nth, tol: o.tol, method: o.method, loglog, theta_max, theta_p,
             map, map_out: MapOut::ALL[out], map_n: MAP_SIZES[n],
+            // zoom: any window of a drawable width (FROM + width).
+            zoom: zoom.map(|(v, dv, t, dt)| [v, v + dv, t, t + dt])
+                .filter(|[a, b, c, d]| b - a > 1e-6 * a.abs().max(b.abs()) && d - c > 1e-6 * c.abs().max(d.abs())),
         };
         // Output and grid are written only with a map: without one, they
         // read back as the defaults.

@@ -11,7 +11,7 @@ use web_sys::HtmlCanvasElement;
 use super::controls::FieldError;
 use super::ghost::{GhostCurves, PinnedCurves};
 use super::scenes::{LimitsNote, LimitsOverlay};
-use super::state::{Derived, Design, Effects, ThetaLogLog, ThetaMax, Viewport};
+use super::state::{Derived, Design, Effects, ThetaLogLog, ThetaMax, ThetaVZoom, Viewport};
 use crate::model::params::fmt_num;
 use crate::model::Solution;
 use crate::plot;
@@ -264,8 +264,18 @@ pub fn ThetaVChart() -> impl IntoView {
     let pinned = expect_context::<PinnedCurves>();
     let base = NodeRef::<Canvas>::new();
     let surface = canvas_surface(base);
-    // The user's zoom/pan (None: the automatic window) and θ range.
-    let zoomed = RwSignal::new(None::<Window>);
+    // The user's zoom/pan (None: the automatic window), in the link
+    // (`zoom`), so a shared link shows the same part of the chart.
+    let ThetaVZoom(zoom_link) = expect_context::<ThetaVZoom>();
+    let zoomed = Signal::derive(move || {
+        zoom_link.get().map(|[v0, v1, t0, t1]| Window {
+            v: (v0, v1),
+            theta: (t0, t1),
+        })
+    });
+    let set_zoom = move |w: Option<Window>| {
+        zoom_link.set(w.map(|w| [w.v.0, w.v.1, w.theta.0, w.theta.1]));
+    };
     // In the link (`theta_max`), so a shared link shows the same θ axis.
     let ThetaMax(theta_max) = expect_context::<ThetaMax>();
     let shown = |t: Option<f64>| t.map(fmt_num).unwrap_or_default();
@@ -280,10 +290,14 @@ pub fn ThetaVChart() -> impl IntoView {
             theta_error.set(None);
         }
     });
-    // Another axis type makes an old window meaningless.
-    Effect::new(move |_| {
-        d.axes.track();
-        zoomed.set(None);
+    // Another axis type makes an old window meaningless (not the first
+    // run: a link's window is for the link's axes).
+    Effect::new(move |prev: Option<Axes>| {
+        let axes = d.axes.get();
+        if prev.is_some_and(|p| p != axes) {
+            set_zoom(None);
+        }
+        axes
     });
     let window = Memo::new(move |_| {
         let axes = d.axes.get();
@@ -314,7 +328,12 @@ pub fn ThetaVChart() -> impl IntoView {
                 Some(w.fit_limit(axes, limit_deg))
             })
         })?;
-        Some(zoomed.get().filter(Window::is_usable).unwrap_or(auto))
+        // A window the axes cannot show (log–log needs positive ranges)
+        // falls back to the automatic one.
+        let fits = |w: &Window| {
+            w.is_usable() && (axes == Axes::Linear || (w.v.0 > 0.0 && w.theta.0 > 0.0))
+        };
+        Some(zoomed.get().filter(fits).unwrap_or(auto))
     });
     // The marker: current V and its θ (if any). A memo, so changes
     // elsewhere in the solution do not move it.
@@ -381,7 +400,7 @@ pub fn ThetaVChart() -> impl IntoView {
     let zoom_by = move |factor: f64, at: (f64, f64)| {
         let axes = d.axes.get_untracked();
         if let Some(w) = window.get_untracked() {
-            zoomed.set(Some(w.zoomed(axes, factor, at)));
+            set_zoom(Some(w.zoomed(axes, factor, at)));
         }
     };
     let on_wheel = move |ev: leptos::ev::WheelEvent| {
@@ -419,13 +438,13 @@ pub fn ThetaVChart() -> impl IntoView {
         let dx = f64::from(ev.offset_x() - x0) / f64::from((p.x1 - p.x0).max(1));
         let dy = f64::from(ev.offset_y() - y0) / f64::from((p.y1 - p.y0).max(1));
         if dx != 0.0 || dy != 0.0 {
-            zoomed.set(Some(w0.panned(d.axes.get_untracked(), (-dx, dy))));
+            set_zoom(Some(w0.panned(d.axes.get_untracked(), (-dx, dy))));
         }
     };
     let on_up = move |_| drag.set_value(None);
     // Back to the automatic window: no zoom or pan, and no typed θ range.
     let reset_view = move || {
-        zoomed.set(None);
+        set_zoom(None);
         theta_max.set(None);
         theta_text.set(String::new());
         theta_error.set(None);
@@ -441,7 +460,7 @@ pub fn ThetaVChart() -> impl IntoView {
             Ok(v) => {
                 theta_error.set(None);
                 theta_max.set(v);
-                zoomed.set(None);
+                set_zoom(None);
             }
             Err(e) => theta_error.set(Some(format!("theta_max = {}: {e}", clip(t.trim(), 24)))),
         }

@@ -65,6 +65,11 @@ pub struct ThetaMax(pub RwSignal<Option<f64>>);
 #[derive(Clone, Copy)]
 pub struct ThetaPView(pub RwSignal<Option<&'static str>>);
 
+/// The θ–V chart's zoom/pan window (the link's `zoom`: V0, V1, θ0, θ1
+/// in kV and degrees; None: the automatic window).
+#[derive(Clone, Copy)]
+pub struct ThetaVZoom(pub RwSignal<Option<[f64; 4]>>);
+
 /// The design map as the link carries it (`map`, `map_out`, `map_n`):
 /// its axes when open (None: closed), its output and grid. The map panel
 /// keeps it in step with its controls, and follows it when a link, an
@@ -113,6 +118,7 @@ pub struct LinkSignals {
     pub theta_max: ThetaMax,
     pub theta_p: ThetaPView,
     pub map: MapLink,
+    pub zoom: ThetaVZoom,
     pub pinned: PinnedDesign,
 }
 
@@ -130,6 +136,7 @@ impl LinkSignals {
             theta_max: ThetaMax(RwSignal::new(s.view.theta_max)),
             theta_p: ThetaPView(RwSignal::new(s.view.theta_p)),
             map: MapLink(RwSignal::new(MapLinkView::of(&s.view))),
+            zoom: ThetaVZoom(RwSignal::new(s.view.zoom)),
             pinned: PinnedDesign(RwSignal::new(s.pinned)),
         }
     }
@@ -147,6 +154,7 @@ impl LinkSignals {
         provide_context(self.theta_max);
         provide_context(self.theta_p);
         provide_context(self.map);
+        provide_context(self.zoom);
         provide_context(self.pinned);
         provide_context(FieldValues::new(self.design));
         let design = self.design.0;
@@ -175,6 +183,7 @@ impl LinkSignals {
                 map: map.map,
                 map_out: map.out,
                 map_n: map.n,
+                zoom: self.zoom.0.get(),
             },
             pinned: self.pinned.0.get(),
         }
@@ -211,6 +220,7 @@ impl LinkSignals {
         put(self.theta_max.0, s.view.theta_max);
         put(self.theta_p.0, s.view.theta_p);
         put(self.map.0, MapLinkView::of(&s.view));
+        put(self.zoom.0, s.view.zoom);
         put(self.pinned.0, s.pinned);
     }
 }

@@ -386,6 +386,36 @@ test('the θ range is in the link (theta_max): typed, shared, reset, and a bad v
   assert.equal(await bad.pixels('chart-theta-v'), await (await open('?ver=1')).pixels('chart-theta-v'));
 });
 
+test('the zoom/pan window is in the link (zoom): zoomed, shared, reset, and a bad value named', async () => {
+  const app = await open('?ver=1&scene=limits');
+  const win = async (a) => JSON.parse(await a.byId('chart-theta-v').getAttribute('data-window'));
+  await app.byId('theta-v-zoom-in').click();
+  await app.settle();
+  const w = await win(app);
+  await app.page.waitForFunction(() => new URLSearchParams(location.search).has('zoom'));
+  const z = await app.page.evaluate(() => new URLSearchParams(location.search).get('zoom'));
+  assert.equal(z, `${w.v[0]}:${w.v[1]},${w.theta[0]}:${w.theta[1]}`, 'the window shown, V then θ');
+  const zoomed = await app.pixels('chart-theta-v');
+  // The shared link opens on the same window and the same picture.
+  const shared = await open(await app.page.evaluate(() => location.search));
+  assert.deepEqual(await win(shared), w);
+  assert.equal(await shared.byId('chart-theta-v').getAttribute('data-zoomed'), '1');
+  assert.equal(await shared.pixels('chart-theta-v'), zoomed);
+  // Reset view takes it out of the link.
+  await shared.byId('theta-v-reset-view').click();
+  await shared.settle();
+  await shared.page.waitForFunction(() => !new URLSearchParams(location.search).has('zoom'));
+  assert.notDeepEqual(await win(shared), w);
+  // A bad window is named and the automatic one kept; a window log–log
+  // axes cannot show (θ from 0) falls back to the automatic one there.
+  const bad = await open('?ver=1&zoom=20:10,0:100');
+  const notices = (await bad.page.getByTestId('link-notice').allTextContents()).join(' ');
+  assert.match(notices, /zoom = 20:10,0:100: V: from 20 must be below to 10; kept auto/);
+  const log = await open('?ver=1&loglog=1&zoom=1:10,0:100');
+  assert.equal((await log.page.getByTestId('link-notice').allTextContents()).length, 0);
+  assert.deepEqual(await win(log), await win(await open('?ver=1&loglog=1')));
+});
+
 test('defect 3: with a limit in the scene, the θ axis is chosen from it', async () => {
   /** The chart's window, and the ring's height above the x axis in CSS px. */
   async function look(app) {
