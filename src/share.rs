@@ -130,6 +130,12 @@ pub fn parse_zoom(text: &str) -> Result<Option<[f64; 4]>, String> {
     Ok(Some([v0, v1, t0, t1]))
 }
 
+/// Whether a window can be written as a `zoom` that reads back: the chart
+/// keeps its zoom and pan within this (zooming out stops at ±1e7).
+pub fn zoom_ok(z: &[f64; 4]) -> bool {
+    matches!(parse_zoom(&zoom_text(z)), Ok(Some(r)) if r == *z)
+}
+
 fn zoom_text(z: &[f64; 4]) -> String {
     format!(
         "{}:{},{}:{}",
@@ -1307,6 +1313,14 @@ mod tests {
         assert_eq!(d.state, s);
         assert_eq!(from_json(&to_json(&s)).unwrap().state, s);
         assert_eq!(decode("zoom=auto").state.view.zoom, None);
+        // What the chart may store: only windows that read back.
+        assert!(zoom_ok(&[15.5, 22.0, -3.25, 2.0e4]));
+        assert!(!zoom_ok(&[0.0, 25.0, 0.0, 1.6e7]), "zoomed out past ±1e7");
+        assert!(
+            !zoom_ok(&[1.0, 1.0 + 1e-9, 0.0, 1.0]),
+            "narrower than the chart draws"
+        );
+        assert!(!zoom_ok(&[f64::NAN, 1.0, 0.0, 1.0]));
         for (bad, says) in [
             ("15:22", "expected V0:V1,θ0:θ1"),
             ("15,0:100", "V: expected FROM:TO (kV)"),

@@ -273,8 +273,13 @@ pub fn ThetaVChart() -> impl IntoView {
             theta: (t0, t1),
         })
     });
+    // Only a window the link can carry (zooming out stops at ±1e7, in
+    // past a drawable width): a shared link always reads back.
     let set_zoom = move |w: Option<Window>| {
-        zoom_link.set(w.map(|w| [w.v.0, w.v.1, w.theta.0, w.theta.1]));
+        let z = w.map(|w| [w.v.0, w.v.1, w.theta.0, w.theta.1]);
+        if z.as_ref().is_none_or(share::zoom_ok) {
+            zoom_link.set(z);
+        }
     };
     // In the link (`theta_max`), so a shared link shows the same θ axis.
     let ThetaMax(theta_max) = expect_context::<ThetaMax>();

@@ -406,6 +406,16 @@ test('the zoom/pan window is in the link (zoom): zoomed, shared, reset, and a ba
   await shared.settle();
   await shared.page.waitForFunction(() => !new URLSearchParams(location.search).has('zoom'));
   assert.notDeepEqual(await win(shared), w);
+  // Zooming out stops where the link can still carry the window (±1e7):
+  // the link of a chart zoomed out 20 times reads back without a notice.
+  for (let i = 0; i < 20; i++) await shared.byId('theta-v-zoom-out').click();
+  await shared.settle();
+  const far = await win(shared);
+  assert.ok(Math.max(...far.v.map(Math.abs), ...far.theta.map(Math.abs)) <= 1e7, JSON.stringify(far));
+  await shared.page.waitForFunction(() => new URLSearchParams(location.search).has('zoom'));
+  const back = await open(await shared.page.evaluate(() => location.search));
+  assert.equal((await back.page.getByTestId('link-notice').allTextContents()).length, 0);
+  assert.deepEqual(await win(back), far);
   // A bad window is named and the automatic one kept; a window log–log
   // axes cannot show (θ from 0) falls back to the automatic one there.
   const bad = await open('?ver=1&zoom=20:10,0:100');
