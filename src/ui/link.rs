@@ -193,8 +193,16 @@ pub fn sync_url(link: LinkSignals) -> UndoHistory {
     Effect::new(move |first: Option<()>| {
         let state = link.get();
         if first.is_none() {
-            // The opening link, rewritten to the state actually shown.
-            debounce.call(move || write_url(&state, hist.index.get_untracked()));
+            // The opening link, rewritten to the state actually shown, in
+            // its own entry: if an edit has pushed a new entry first (within
+            // the debounce of loading), replaceState would write the opening
+            // state over that edit's entry, so it is skipped.
+            let opening = hist.index.get_untracked();
+            debounce.call(move || {
+                if hist.index.get_untracked() == opening {
+                    write_url(&state, opening);
+                }
+            });
             return;
         }
         if entry.with_value(|e| *e == state) {

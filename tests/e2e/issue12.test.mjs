@@ -278,7 +278,9 @@ test('defect 12: import status and partial files, empty keys, pair limits, typin
 test('undo/redo: buttons, Ctrl+Z / Ctrl+Shift+Z, and Back step through designs', async () => {
   const app = await open();
   assert.equal(await app.byId('undo').isDisabled(), true);
-  const settle = () => new Promise((ok) => setTimeout(ok, 1200));
+  // Past SETTLE_MS (1 s, ui::link), with room for timers running late on
+  // a loaded machine: the next edit is a new undo step.
+  const settle = () => new Promise((ok) => setTimeout(ok, 1600));
   await app.type('V', '7');
   await settle();
   await app.slide('V', 8);
@@ -296,9 +298,38 @@ test('undo/redo: buttons, Ctrl+Z / Ctrl+Shift+Z, and Back step through designs',
   await app.page.goBack();
   await app.page.waitForFunction(() => document.querySelector('[data-testid="param-V"]').value === '5');
   assert.equal(await app.text('theta-deg'), '41.33°');
-  assert.equal(await app.byId('undo').isDisabled(), true);
+  // Back at the opening entry: nothing left to undo (waited for, not
+  // sampled: the button follows the history index).
+  await app.page.waitForFunction(() => document.querySelector('[data-testid="undo"]').disabled, null, { timeout: 5000 });
   await app.page.goForward();
   await app.page.waitForFunction(() => document.querySelector('[data-testid="param-V"]').value === '7');
+});
+
+test('an edit in the first moments after loading keeps its address (the opening link is not written over it)', async () => {
+  const app = await open();
+  const page = await app.page.context().newPage();
+  try {
+    await page.goto(app.page.url().split('?')[0] + '?ver=1');
+    await page.waitForFunction(() => document.querySelector('[data-testid="slider-V"]'));
+    // Within the URL debounce (250 ms) of loading.
+    await page.evaluate(() => {
+      const el = document.querySelector('[data-testid="slider-V"]');
+      el.value = '7';
+      el.dispatchEvent(new Event('input', { bubbles: true }));
+    });
+    // Sampled for 1.2 s: the address holds V=7 from its first write on,
+    // and never the opening link again (it did, from 0.2 to 1 s).
+    const seen = [];
+    for (let i = 0; i < 12; i++) {
+      await new Promise((ok) => setTimeout(ok, 100));
+      seen.push(await page.evaluate(() => new URLSearchParams(location.search).get('V')));
+    }
+    const first = seen.indexOf('7');
+    assert.ok(first >= 0, `V=7 reached the address: ${seen}`);
+    assert.deepEqual(seen.slice(first), seen.slice(first).map(() => '7'), `the address kept V=7: ${seen}`);
+  } finally {
+    await page.close();
+  }
 });
 
 test('ghost curves: switching an effect off keeps the previous curves, faded', async () => {
