@@ -93,17 +93,29 @@ pub struct View {
 /// Largest |value| a `zoom` may hold (kV or degrees).
 pub const ZOOM_LIMIT: f64 = 1e7;
 
+/// A two-part view value (`map`, `zoom`): empty or `none_word` is None,
+/// else exactly two comma-separated parts, or an error giving the form.
+fn two_parts<'a>(
+    text: &'a str,
+    none_word: &str,
+    form: &str,
+) -> Result<Option<[&'a str; 2]>, String> {
+    let t = text.trim();
+    if t.is_empty() || t == none_word {
+        return Ok(None);
+    }
+    match t.split(',').collect::<Vec<_>>()[..] {
+        [a, b] => Ok(Some([a, b])),
+        _ => Err(format!("expected {form}, or `{none_word}`")),
+    }
+}
+
 /// Reads a `zoom`: `V0:V1,θ0:θ1` (kV, degrees), each pair increasing and
 /// of a width the chart can draw (> 1e-6 of its larger end), every value
 /// within ±[`ZOOM_LIMIT`]; empty or `auto` is the automatic window.
 pub fn parse_zoom(text: &str) -> Result<Option<[f64; 4]>, String> {
-    let t = text.trim();
-    if t.is_empty() || t == "auto" {
+    let Some([v, th]) = two_parts(text, "auto", "V0:V1,θ0:θ1 (kV, degrees)")? else {
         return Ok(None);
-    }
-    let pairs: Vec<&str> = t.split(',').collect();
-    let [v, th] = pairs[..] else {
-        return Err("expected V0:V1,θ0:θ1 (kV, degrees), or `auto`".into());
     };
     let pair = |p: &str, what: &str, unit: &str| -> Result<(f64, f64), String> {
         let f: Vec<&str> = p.split(':').map(str::trim).collect();
@@ -168,13 +180,8 @@ pub fn is_map_key(sp: &crate::model::params::ParamSpec) -> bool {
 /// each end within its key's range and FROM below TO; empty or `off` is
 /// closed (None). The error names the part at fault.
 pub fn parse_map(text: &str) -> Result<Option<[MapAxis; 2]>, String> {
-    let t = text.trim();
-    if t.is_empty() || t == "off" {
+    let Some([a, b]) = two_parts(text, "off", "KEYX:FROM:TO,KEYY:FROM:TO")? else {
         return Ok(None);
-    }
-    let parts: Vec<&str> = t.split(',').collect();
-    let [a, b] = parts[..] else {
-        return Err("expected KEYX:FROM:TO,KEYY:FROM:TO, or `off`".into());
     };
     let axis = |text: &str, which: &str| -> Result<MapAxis, String> {
         let f: Vec<&str> = text.split(':').map(str::trim).collect();
@@ -1159,13 +1166,21 @@ mod tests {
         );
     }
 
-    /// The text of a decode's (first) invalid-value notice.
-    fn invalid_notice(d: &Decoded) -> String {
-        d.notices
+    /// Asserts that a decode's (first) invalid-value notice names `key`,
+    /// says `says` and keeps `kept`: "key = value: …says…; kept …kept".
+    fn assert_named(d: &Decoded, key: &str, says: &str, kept: &str) {
+        let n = d
+            .notices
             .iter()
             .find(|n| matches!(n, Notice::Invalid { .. }))
             .expect("an invalid-value notice")
-            .to_string()
+            .to_string();
+        assert!(
+            n.starts_with(&format!("{key} = "))
+                && n.contains(says)
+                && n.ends_with(&format!("kept {kept}")),
+            "{n}"
+        );
     }
 
     #[test]
@@ -1197,11 +1212,7 @@ mod tests {
                 Some("l_opp"),
                 "{bad}: the good value kept"
             );
-            let n = invalid_notice(&d);
-            assert!(
-                n.starts_with("theta_p = ") && n.contains(says) && n.ends_with("kept l_opp"),
-                "{n}"
-            );
+            assert_named(&d, "theta_p", says, "l_opp");
         }
     }
 
@@ -1277,13 +1288,7 @@ mod tests {
                 ("h_a0", 0.1, "h_p0", 1.0),
                 "{bad}"
             );
-            let n = invalid_notice(&d);
-            assert!(
-                n.starts_with("map = ")
-                    && n.contains(says)
-                    && n.ends_with("kept h_a0:0.1:0.9,h_p0:0.2:1"),
-                "{bad}: {n}"
-            );
+            assert_named(&d, "map", says, "h_a0:0.1:0.9,h_p0:0.2:1");
         }
         for (bad, kept) in [
             ("map_out=theta", "kept theta_deg"),
@@ -1335,11 +1340,7 @@ mod tests {
         ] {
             let d = decode(&format!("zoom=1:2,3:4&zoom={bad}"));
             assert_eq!(d.state.view.zoom, Some([1.0, 2.0, 3.0, 4.0]), "{bad}");
-            let n = invalid_notice(&d);
-            assert!(
-                n.starts_with("zoom = ") && n.contains(says) && n.ends_with("kept 1:2,3:4"),
-                "{bad}: {n}"
-            );
+            assert_named(&d, "zoom", says, "1:2,3:4");
         }
     }
 

@@ -64,10 +64,6 @@ use crate::solver::Options;
 
 /// The chart is redrawn at most this often while computing, ms.
 const PUBLISH_MS: f64 = 200.0;
-/// Grid sizes offered (per axis).
-pub const SIZES: [usize; 5] = MAP_SIZES;
-/// Default grid size per axis.
-pub const DEFAULT_N: usize = 100;
 
 /// One axis as chosen: a key and its range (as the link carries it).
 type AxisSel = MapAxis;
@@ -594,7 +590,7 @@ pub fn MapPanel() -> impl IntoView {
             if out.get() != l.out {
                 out.set(l.out);
             }
-            if n.get() != l.n && SIZES.contains(&l.n) {
+            if n.get() != l.n {
                 n.set(l.n);
             }
             let want = l.map.is_some();
@@ -995,13 +991,13 @@ pub fn MapPanel() -> impl IntoView {
                         prop:value=move || n.get().to_string()
                         on:change=move |ev| {
                             if let Ok(v) = event_target_value(&ev).parse::<usize>() {
-                                if SIZES.contains(&v) {
+                                if MAP_SIZES.contains(&v) {
                                     n.set(v);
                                 }
                             }
                         }
                     >
-                        {SIZES
+                        {MAP_SIZES
                             .into_iter()
                             .map(|s| view! { <option value=s.to_string()>{format!("{s} × {s}")}</option> })
                             .collect_view()}
