@@ -1,7 +1,7 @@
 //! Material presets for the active layer: a hyperelastic model with its
 //! constants, ε_r, the breakdown field and its stretch exponent, the
 //! density, and the bending modulus Y. Every value carries its source
-//! (README, "Materials"); values marked representative stand for a
+//! (docs/model.md, "Material presets"); values marked representative stand for a
 //! literature that spreads, not a measurement of a particular batch.
 //!
 //! Link key `material`. Choosing a preset sets its values; later keys in a

@@ -242,7 +242,7 @@ mod tests {
         assert_eq!(t.entries[1].deg, None, "Cheng et al. [2]: N/A");
         let this = t.entries.last().unwrap();
         assert!(this.this && this.label == THIS_DESIGN);
-        // README (dea table1): 176.9° at Table 2, limited by breakdown at 9.775 kV.
+        // docs/cli.md (`dea table1`): 176.9° at Table 2, limited by breakdown at 9.775 kV.
         assert_eq!(this.text, "176.9 at 9.775 kV, breakdown");
         assert_eq!(t.axis_max(), 250.0);
     }

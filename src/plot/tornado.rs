@@ -194,7 +194,7 @@ mod tests {
         let t = table2_tornado();
         let mags: Vec<f64> = t.bars.iter().map(|b| b.relative.abs()).collect();
         assert!(mags.windows(2).all(|w| w[0] >= w[1]), "{mags:?}");
-        // README (dea sensitivity at Table 2, 5 kV): V +2.07, h_a0 −2.01.
+        // docs/cli.md (`dea sensitivity` at Table 2, 5 kV): V +2.07, h_a0 −2.01.
         assert_eq!(t.bars[0].key, "V");
         assert_eq!(t.bars[1].key, "h_a0");
         assert!(t.bars[0].relative > 2.0 && t.bars[1].relative < -2.0);

@@ -231,7 +231,7 @@ impl LinkSignals {
 /// the whole design: with a memo of its own per field (and per field's
 /// `Show`), each of the ~80 subscribers of `Design` was marked, rerun and
 /// compared on every V input, although only V's field had changed
-/// (README "Latency"). This is the one place a derived value is copied by
+/// (docs/benchmarks.md, "Page latency"). This is the one place a derived value is copied by
 /// hand; it is a projection of `Design`, never written from elsewhere.
 #[derive(Clone, Copy)]
 pub struct FieldValues(StoredValue<Vec<(RwSignal<f64>, RwSignal<bool>)>>);

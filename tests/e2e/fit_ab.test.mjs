@@ -156,7 +156,7 @@ test('a larger fit (a 301-point sweep export, three keys) is timed', async () =>
   // In slices (src/ui/slices.rs): no task holds the fit, whatever its size.
   assert.equal(await app.byId('fit-progress').getAttribute('data-state'), 'done');
   checkSlices(sl, ms);
-  // Not the freeze budget: the README reports this size; bounded so a
+  // Not the freeze budget: docs/benchmarks.md reports this size; bounded so a
   // regression (a fit in seconds) fails.
   assert.ok(ms < 2000, `fit took ${ms} ms`);
 });

@@ -267,11 +267,11 @@ test('V-slider latency while the map computes stays within budget, with no long 
   assert.ok(p1 >= p0 && p1 > 0, `a V drag does not restart a limit_kV map (${p0} → ${p1} %)`);
   // What this test holds the map to is its own cost: the same drag with
   // the map closed is the baseline (the page's absolute latency is a
-  // benchmark, tests/e2e/latency.mjs and README "Latency", not a timed
+  // benchmark, tests/e2e/latency.mjs and docs/benchmarks.md, not a timed
   // test). The typical input waits for at most one slice (CHUNK_MS ≈ 4 ms,
   // plus its redraw): median within the closed median + 8 ms. The p95 is
-  // logged, not asserted (the closed page alone is at 11–14 ms on a quiet
-  // machine, README "Latency"). Every engine step is bounded (a cell, one
+  // logged, not asserted (wall time on a shared machine moves between
+  // runs; docs/benchmarks.md, "Page latency"). Every engine step is bounded (a cell, one
   // continuation step, one seed-line candidate), so no slice runs past
   // CHUNK_BOUND_MS (drag.mjs: a 4 ms slice, one step, one preemption on a
   // 2-core VM): the 95th percentile always. The longest slice is the one

@@ -137,7 +137,7 @@ test('a target past the fold, or above breakdown, shows the refusal', async () =
   assert.equal(await out.getAttribute('data-value'), null, 'no voltage shown as an answer');
   assert.match(await app.text('target-v'), /^Impossible: past the fold/);
   assert.equal(await app.byId('theta-v-target').getAttribute('display'), 'none');
-  // In the limits scene, 200° needs more than breakdown (README: 10.30 > 9.77 kV).
+  // In the limits scene, 200° needs more than breakdown (docs/cli.md, `dea inverse`: 10.30 > 9.77 kV).
   const lim = await open('?ver=1&V=5&scene=limits');
   await typeInto(lim, 'target-theta', '200');
   const cliB = dea('inverse', `theta_deg=200&${linkQuery(lim)}`);
