@@ -48,6 +48,50 @@ pub struct Model {
     /// and how its solve stopped.
     theta0: f64,
     rest_stop: crate::solver::Stop,
+    /// Why there is no rest state, when the search for one ran into the
+    /// end of the θ range (None: found, or nothing restores θ = 0).
+    rest_bound: Option<RestAtBound>,
+}
+
+/// What ends the θ range a model is followed in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ThetaBound {
+    /// The numerical stretch guard (λ1 = `LAMBDA1_MAX` or `LAMBDA1_MIN`).
+    StretchGuard,
+    /// Bent backwards, where the followed root of Eq. 4 ends (λ1 = λ*,
+    /// [`super::kinematics::lambda1_arc_end`]).
+    ArcEnd,
+    /// An effect's bound: the elastomer locks (Gent).
+    Locking,
+}
+
+impl ThetaBound {
+    /// Words for a user, with the stretch there.
+    pub fn describe(self, lambda1: f64) -> String {
+        match self {
+            ThetaBound::StretchGuard => format!("λ1 reaches {lambda1:.3}, the stretch guard"),
+            ThetaBound::ArcEnd => {
+                format!("the arc kinematics end (λ1 = {lambda1:.3}: Eq. 4 has no root past it)")
+            }
+            ThetaBound::Locking => {
+                format!("the elastomer locks (Gent limit, λ1 = {lambda1:.3})")
+            }
+        }
+    }
+}
+
+/// The rest-state search reached the end of the θ range with the
+/// V-independent force still pushing the same way: nothing holds the
+/// actuator before that bound.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct RestAtBound {
+    /// The bound's angle, rad.
+    pub theta_rad: f64,
+    /// The stretch there.
+    pub lambda1: f64,
+    /// Which bound it is.
+    pub bound: ThetaBound,
 }
 
 /// Every enabled term at one θ; `None` for a disabled effect.
@@ -133,9 +177,10 @@ impl Model {
             load: false,
             theta0: 0.0,
             rest_stop: crate::solver::Stop::Converged,
+            rest_bound: None,
         };
         m.load = m.probe_load();
-        (m.theta0, m.rest_stop) = m.find_rest();
+        (m.theta0, m.rest_stop, m.rest_bound) = m.find_rest();
         m
     }
 
@@ -172,7 +217,13 @@ impl Model {
         self.rest_stop
     }
 
-    fn find_rest(&self) -> (f64, crate::solver::Stop) {
+    /// When there is no rest state because the V-independent force pushes
+    /// the actuator all the way to a bound of the θ range: that bound.
+    pub fn rest_at_bound(&self) -> Option<RestAtBound> {
+        self.rest_bound
+    }
+
+    fn find_rest(&self) -> (f64, crate::solver::Stop, Option<RestAtBound>) {
         use crate::solver::{find_root, Options, Probe, Stop};
         let f = |theta: f64| {
             let mut p = Probe::root(0.0, 0.0, 0.0);
@@ -185,15 +236,15 @@ impl Model {
         };
         let f0 = f(0.0);
         if f0.f == 0.0 {
-            return (0.0, Stop::Converged);
+            return (0.0, Stop::Converged, None);
         }
         // Walk away from 0, in the direction F′ pushes, doubling the step
         // from 1e-9 of the λ1 = 2 angle, until F′ changes sign.
         let dir = -f0.f.signum();
-        let bound = if dir < 0.0 {
-            self.theta_min()
+        let (bound, kind) = if dir < 0.0 {
+            self.theta_min_bound()
         } else {
-            self.theta_max()
+            self.theta_max_bound()
         };
         let theta_ref = super::kinematics::theta_at_stretch(&self.design.geometry, 2.0);
         let mut near = 0.0;
@@ -212,10 +263,18 @@ impl Model {
                     ..Options::default()
                 };
                 let r = find_root(f, lo, hi, 0.5 * (lo + hi), &tight);
-                return (r.x, r.stop);
+                return (r.x, r.stop, None);
             }
-            if far == bound || !p.f.is_finite() {
-                return (f64::NAN, Stop::Converged);
+            if !p.f.is_finite() {
+                return (f64::NAN, Stop::Converged, None);
+            }
+            if far == bound {
+                let at = RestAtBound {
+                    theta_rad: bound,
+                    lambda1: Kinematics::at(&self.design.geometry, bound).lambda1,
+                    bound: kind,
+                };
+                return (f64::NAN, Stop::Converged, Some(at));
             }
             near = far;
             h *= 2.0;

@@ -30,8 +30,8 @@ use num_dual::Dual3_64;
 use serde::Serialize;
 
 use super::effects::{Check, Effect, N_EFFECTS};
-use super::energy::{count, Model, Slope};
-use super::kinematics::{theta_at_stretch, tip, Kinematics};
+use super::energy::{count, Model, RestAtBound, Slope, ThetaBound};
+use super::kinematics::{theta_at_compression, theta_at_stretch, tip, Kinematics};
 use crate::solver::{self, find_root, Probe};
 
 /// Largest stretch the arc kinematics are followed to: a numerical guard,
@@ -53,6 +53,10 @@ pub enum BranchEnd {
     Fold { theta_rad: f64, v_kv: f64 },
     /// Nothing restores θ = 0 (no stiffness): the branch ends at V = 0.
     Unrestrained,
+    /// At V = 0 the V-independent force (a tip load, weight) pushes the
+    /// actuator to the end of the θ range it is followed in without
+    /// anything holding it: no rest state, so no branch.
+    RestAtBound(RestAtBound),
     /// s(θ) still rises at λ1 = LAMBDA1_MAX; V approached there.
     StretchLimit { theta_rad: f64, v_kv: f64 },
     /// s(θ) still rises where the material locks (Gent: I1 − 3 → J_m);
@@ -70,7 +74,7 @@ impl BranchEnd {
             BranchEnd::Fold { v_kv, .. }
             | BranchEnd::StretchLimit { v_kv, .. }
             | BranchEnd::Locking { v_kv, .. } => v_kv,
-            BranchEnd::Unrestrained => 0.0,
+            BranchEnd::Unrestrained | BranchEnd::RestAtBound(_) => 0.0,
             BranchEnd::NoLoad => f64::INFINITY,
         }
     }
@@ -81,6 +85,7 @@ impl BranchEnd {
             BranchEnd::Fold { theta_rad, .. }
             | BranchEnd::StretchLimit { theta_rad, .. }
             | BranchEnd::Locking { theta_rad, .. } => theta_rad,
+            BranchEnd::RestAtBound(r) => r.theta_rad,
             BranchEnd::Unrestrained | BranchEnd::NoLoad => 0.0,
         }
     }
@@ -96,6 +101,17 @@ impl BranchEnd {
                 "nothing restores the actuator at θ = 0 (no positive stiffness): no equilibrium"
                     .into()
             }
+            BranchEnd::RestAtBound(r) => format!(
+                "at 0 kV the load bends the actuator {} with nothing to hold it before \
+                 θ = {:.1}°, where {}: no equilibrium",
+                if r.theta_rad < 0.0 {
+                    "backwards"
+                } else {
+                    "forwards"
+                },
+                r.theta_rad.to_degrees(),
+                r.bound.describe(r.lambda1)
+            ),
             BranchEnd::StretchLimit { v_kv, .. } => format!(
                 "the branch runs away towards {v_kv:.2} kV: λ1 reaches {LAMBDA1_MAX} without a fold"
             ),
@@ -272,31 +288,63 @@ impl Model {
     /// Largest θ followed: where λ1 = LAMBDA1_MAX, or the lowest bound an
     /// enabled effect sets.
     pub fn theta_max(&self) -> f64 {
-        self.scene
+        self.theta_max_bound().0
+    }
+
+    /// [`Model::theta_max`] and what sets it.
+    pub fn theta_max_bound(&self) -> (f64, ThetaBound) {
+        let guard = theta_at_stretch(&self.design.geometry, LAMBDA1_MAX);
+        let theta = self
+            .scene
             .effects()
             .map(|e| e.theta_max(&self.design))
-            .fold(
-                theta_at_stretch(&self.design.geometry, LAMBDA1_MAX),
-                f64::min,
-            )
+            .fold(guard, f64::min);
+        let kind = if theta < guard {
+            ThetaBound::Locking
+        } else {
+            ThetaBound::StretchGuard
+        };
+        (theta, kind)
     }
 
     /// Whether [`Model::theta_max`] is an effect's bound (a locking
     /// stretch) rather than the kinematic guard.
     fn bound_is_locking(&self) -> bool {
-        self.theta_max() < theta_at_stretch(&self.design.geometry, LAMBDA1_MAX)
+        self.theta_max_bound().1 == ThetaBound::Locking
     }
 
-    /// Smallest θ followed (θ < 0: compression): where λ1 = LAMBDA1_MIN,
-    /// or the highest bound an enabled effect sets.
+    /// Why the branch has no start when there is no rest state: the
+    /// search ran into a bound of the θ range, or nothing restores θ = 0.
+    fn no_rest_end(&self) -> BranchEnd {
+        match self.rest_at_bound() {
+            Some(r) => BranchEnd::RestAtBound(r),
+            None => BranchEnd::Unrestrained,
+        }
+    }
+
+    /// Smallest θ followed (θ < 0: compression): where λ1 = LAMBDA1_MIN on
+    /// the root the kinematics follow, or where that root ends if it never
+    /// compresses so far, or the highest bound an enabled effect sets.
     pub fn theta_min(&self) -> f64 {
-        self.scene
+        self.theta_min_bound().0
+    }
+
+    /// [`Model::theta_min`] and what sets it.
+    pub fn theta_min_bound(&self) -> (f64, ThetaBound) {
+        let guard = theta_at_compression(&self.design.geometry, LAMBDA1_MIN);
+        let theta = self
+            .scene
             .effects()
             .map(|e| e.theta_min(&self.design))
-            .fold(
-                theta_at_stretch(&self.design.geometry, LAMBDA1_MIN),
-                f64::max,
-            )
+            .fold(guard.theta, f64::max);
+        let kind = if theta > guard.theta {
+            ThetaBound::Locking
+        } else if guard.arc_end {
+            ThetaBound::ArcEnd
+        } else {
+            ThetaBound::StretchGuard
+        };
+        (theta, kind)
     }
 
     /// Marches from the rest state until s ≥ `target` or the branch ends.
@@ -315,7 +363,7 @@ impl Model {
         let theta_max = self.theta_max();
         let theta0 = self.rest_theta();
         if !theta0.is_finite() {
-            return March::End(BranchEnd::Unrestrained);
+            return March::End(self.no_rest_end());
         }
         // Natural angle scale: θ at which λ1 = 2.
         let theta_ref = theta_at_stretch(&self.design.geometry, 2.0);
@@ -454,7 +502,7 @@ impl Model {
         let theta0 = self.rest_theta();
         if !theta0.is_finite() {
             return Solution::NoEquilibrium {
-                end: BranchEnd::Unrestrained,
+                end: self.no_rest_end(),
                 iterations: cost.iterations,
                 evaluations: cost.evaluations,
             };

@@ -118,7 +118,9 @@ impl Model {
         let end = self.branch_end(opts);
         let theta0 = self.rest_theta();
         let theta_end = match end {
-            BranchEnd::Unrestrained => return refuse(Refusal::Unrestrained, None, None),
+            BranchEnd::Unrestrained | BranchEnd::RestAtBound(_) => {
+                return refuse(Refusal::Unrestrained, None, None)
+            }
             BranchEnd::NoLoad => return refuse(Refusal::NoLoad, None, None),
             e => e.theta_rad(),
         };

@@ -15,6 +15,12 @@
 //!   so ε = λ1 − 1 keeps full relative precision down to θ ~ 1e-300.
 //! * I1 − 3 = (λ1 − 1/λ1)² = (ε(2 + ε)/(1 + ε))².
 //!
+//! Bent backwards (θ < 0) the discriminant shrinks and vanishes at a finite
+//! angle, where the two roots of Eq. 4 meet (λ1 = λ*, [`lambda1_arc_end`]):
+//! the followed root reaches no stretch below λ*, so a compression bound
+//! is placed with [`theta_at_compression`], never by inverting the second
+//! line alone.
+//!
 //! All of it is generic over dual numbers, so derivatives in θ come exactly
 //! from the same expressions (num-dual).
 
@@ -25,7 +31,8 @@ use super::params::Geometry;
 /// Kinematic state at one θ. `D` is f64 or a dual number carrying dθ-derivatives.
 #[derive(Clone, Copy, Debug)]
 pub struct Kinematics<D> {
-    /// Bending angle θ, rad (θ ≥ 0).
+    /// Bending angle θ, rad (θ < 0: bent backwards, the active layer
+    /// compressed; down to where the arc kinematics end, [`lambda1_arc_end`]).
     pub theta: D,
     /// Deformed active-layer length l, m.
     pub l: D,
@@ -38,7 +45,9 @@ pub struct Kinematics<D> {
 }
 
 impl<D: DualNum<f64> + Copy> Kinematics<D> {
-    /// Solves Eq. 4 at angle `theta` (θ ≥ 0).
+    /// Solves Eq. 4 at angle `theta`, on the root that is l_opp at θ = 0
+    /// (the larger one). For θ < 0 it exists down to the angle of
+    /// [`lambda1_arc_end`]; past it the result is NaN.
     pub fn at(g: &Geometry, theta: D) -> Self {
         let l0 = g.l0();
         let b = theta * g.h_b0() + g.l_opp;
@@ -65,8 +74,75 @@ impl<D: DualNum<f64> + Copy> Kinematics<D> {
 /// Inverse of Eq. 4: the angle at which the active layer reaches stretch
 /// `lambda1` ≥ 1. From the second line of Eq. 4 with l = λ1 l_0:
 /// θ = (l − l_opp)/(h_B0 + ½ h_a0 / λ1).
+///
+/// Only for λ1 ≥ 1: in compression the same formula can land on the root
+/// of Eq. 4 that [`Kinematics::at`] does not follow (see
+/// [`theta_at_compression`]).
 pub fn theta_at_stretch(g: &Geometry, lambda1: f64) -> f64 {
+    debug_assert!(
+        lambda1 >= 1.0,
+        "theta_at_stretch is for λ1 ≥ 1, got {lambda1}"
+    );
+    theta_on_line2(g, lambda1)
+}
+
+/// θ(λ1) = (λ1 − 1) l_0 / (h_B0 + ½ h_a0/λ1), the second line of Eq. 4
+/// solved for θ, on either root.
+fn theta_on_line2(g: &Geometry, lambda1: f64) -> f64 {
     (lambda1 - 1.0) * g.l0() / (g.h_b0() + 0.5 * g.h_a0 / lambda1)
+}
+
+/// The smallest stretch the followed root of Eq. 4 reaches, λ*: where its
+/// discriminant (l_opp + h_B0 θ)² + 2 h_a0 l_0 θ vanishes, the two roots
+/// meet and, past it (more negative θ), Eq. 4 has no real root: the arc
+/// kinematics end. On the followed root l ≥ (l_opp + h_B0 θ)/2, which with
+/// l = λ l_0 and θ = θ(λ) reads 2λ² h_B0 + 2λ h_a0 − h_a0 ≥ 0; λ* is its
+/// positive root, written without cancellation:
+///
+///   λ* = h_a0 / (h_a0 + √(h_a0² + 2 h_a0 h_B0)),   0 < λ* ≤ ½.
+///
+/// θ(λ) of the second line has its minimum there (dθ/dλ ∝ 2λ²h_B0 +
+/// 2λh_a0 − h_a0), so θ(λ*) is the most negative angle the kinematics
+/// reach.
+pub fn lambda1_arc_end(g: &Geometry) -> f64 {
+    g.h_a0 / (g.h_a0 + (g.h_a0 * (g.h_a0 + 2.0 * g.h_b0())).sqrt())
+}
+
+/// How far inside the arc's end a compression bound is kept, relative in
+/// λ1. θ(λ) is flat at λ* (its minimum), so this gives up only ~1e-8 of
+/// the angle, while the discriminant at the bound stays ~1e-8 of its
+/// scale: √ of it, and the derivatives through it, keep ~8 digits instead
+/// of dividing by rounding noise.
+pub const ARC_END_MARGIN: f64 = 1e-4;
+
+/// A compression bound λ1 < 1 placed on the root of Eq. 4 that
+/// [`Kinematics::at`] follows.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CompressionBound {
+    /// The bound's angle, rad (≤ 0).
+    pub theta: f64,
+    /// The stretch there, on the followed root.
+    pub lambda1: f64,
+    /// The asked stretch lies past the arc's end (λ1 < λ*): the bound is
+    /// where the kinematics end instead.
+    pub arc_end: bool,
+}
+
+/// The angle at which the followed root of Eq. 4 compresses the active
+/// layer to `lambda1` (< 1), or, when that stretch is never reached on it
+/// (λ1 < λ*, [`lambda1_arc_end`]), the angle where the kinematics end
+/// (kept [`ARC_END_MARGIN`] inside). The second line of Eq. 4 alone maps a
+/// λ1 < λ* to an angle on the other root, where the followed stretch is
+/// much larger.
+pub fn theta_at_compression(g: &Geometry, lambda1: f64) -> CompressionBound {
+    let end = lambda1_arc_end(g) * (1.0 + ARC_END_MARGIN);
+    let arc_end = !(lambda1 >= end);
+    let lambda1 = if arc_end { end } else { lambda1 };
+    CompressionBound {
+        theta: theta_on_line2(g, lambda1),
+        lambda1,
+        arc_end,
+    }
 }
 
 /// Tip of the OPP film for a film clamped at the origin, initially along +x,
@@ -152,6 +228,63 @@ mod tests {
         for &lam in &[1.0, 1.001, 2.0, 50.0] {
             let th = theta_at_stretch(&g, lam);
             assert_relative_eq!(Kinematics::at(&g, th).lambda1, lam, max_relative = 1e-13);
+        }
+    }
+
+    /// Short and thick (the design of a backward-bending report), Table 2,
+    /// and a thin active layer under a thick top: λ* from 0.07 to 0.5.
+    fn geometries() -> [Geometry; 3] {
+        let mut short = geom();
+        (short.l_opp, short.h_p0, short.h_c0, short.h_a0) =
+            (5.14332e-3, 1.4745e-6, 3.34792e-6, 0.496186e-3);
+        let mut thin = geom();
+        (thin.h_p0, thin.h_a0) = (4.0e-3, 0.05e-3);
+        [short, geom(), thin]
+    }
+
+    #[test]
+    fn the_arc_ends_where_the_roots_of_eq4_meet() {
+        for g in geometries() {
+            let lam = lambda1_arc_end(&g);
+            assert!(lam > 0.0 && lam <= 0.5, "λ* = {lam}");
+            // λ* solves 2λ² h_B0 + 2λ h_a0 − h_a0 = 0 (to rounding of its terms).
+            let q = 2.0 * lam * lam * g.h_b0() + 2.0 * lam * g.h_a0 - g.h_a0;
+            assert!(q.abs() <= 1e-15 * g.h_a0, "{q}");
+            // The discriminant vanishes there, relative to b², to rounding.
+            let th = theta_on_line2(&g, lam);
+            let b = g.l_opp + g.h_b0() * th;
+            let disc = b * b + 2.0 * g.h_a0 * g.l0() * th;
+            assert!(disc.abs() <= 1e-14 * b * b, "{disc} vs {}", b * b);
+            // θ(λ) is smallest there: stretches either side map to larger θ.
+            for f in [0.99, 1.01] {
+                assert!(theta_on_line2(&g, lam * f) > th);
+            }
+            // Past it Eq. 4 has no root; just inside it does.
+            assert!(Kinematics::at(&g, th * (1.0 + 1e-6)).l.is_nan());
+            assert!(Kinematics::at(&g, th * (1.0 - 1e-6)).l.is_finite());
+        }
+    }
+
+    #[test]
+    fn compression_bounds_lie_on_the_followed_root() {
+        for g in geometries() {
+            let end = lambda1_arc_end(&g);
+            for lam in [0.999, 0.9, 0.7, 0.55, 0.3, 0.1, 0.0562] {
+                let b = theta_at_compression(&g, lam);
+                let k = Kinematics::at(&g, b.theta);
+                assert!(b.theta < 0.0);
+                // The bound's stretch is the followed root's stretch there
+                // (to the ~1e-8 the discriminant keeps at the arc's end).
+                assert_relative_eq!(k.lambda1, b.lambda1, max_relative = 1e-6);
+                if lam > end * (1.0 + ARC_END_MARGIN) {
+                    assert!(!b.arc_end);
+                    assert_relative_eq!(k.lambda1, lam, max_relative = 1e-12);
+                } else {
+                    // Never reached on this root: the bound is the arc's end.
+                    assert!(b.arc_end);
+                    assert_relative_eq!(b.lambda1, end, max_relative = 2.0 * ARC_END_MARGIN);
+                }
+            }
         }
     }
 

@@ -47,6 +47,7 @@ impl Gap {
             Gap::Invalid(_) => "invalid",
             Gap::NoEquilibrium(BranchEnd::Fold { .. }) => "pull-in",
             Gap::NoEquilibrium(BranchEnd::Unrestrained) => "unrestrained",
+            Gap::NoEquilibrium(BranchEnd::RestAtBound(_)) => "no rest state",
             Gap::NoEquilibrium(BranchEnd::StretchLimit { .. }) => "stretch limit",
             Gap::NoEquilibrium(BranchEnd::Locking { .. }) => "locking",
             Gap::NoEquilibrium(BranchEnd::NoLoad) => "no load",

@@ -155,7 +155,7 @@ impl Model {
                 ds: f64::NAN,
                 dds: f64::NAN,
             }),
-            BranchEnd::NoLoad | BranchEnd::Unrestrained => None,
+            BranchEnd::NoLoad | BranchEnd::Unrestrained | BranchEnd::RestAtBound(_) => None,
         };
         let ratio_at_end = end_point.map_or(0.0, |p| ratio(d, lam(p.theta), p.s.sqrt()));
         let mut points: Vec<LoadPoint> = trail.to_vec();

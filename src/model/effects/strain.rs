@@ -14,7 +14,7 @@ use num_dual::DualNum;
 
 use super::hyperelastic::{gent, mooney_rivlin, neo_hookean, yeoh, Hyperelastic};
 use super::{EffectDef, Term};
-use crate::model::kinematics::{theta_at_stretch, Kinematics};
+use crate::model::kinematics::{theta_at_compression, theta_at_stretch, Kinematics};
 use crate::model::params::{
     choice_index, field_spec, slot_index, slot_spec, ChoiceSpec, Design, ParamSpec,
 };
@@ -171,8 +171,10 @@ impl EffectDef for Strain {
 
     fn theta_min(d: &Design) -> f64 {
         match Strain::model(d) {
+            // On the root the kinematics follow: a λ− below the arc's
+            // end is never reached, and the arc's end bounds θ instead.
             Hyperelastic::Gent => {
-                theta_at_stretch(&d.geometry, gent::locking_stretches(d.fx[JM]).1)
+                theta_at_compression(&d.geometry, gent::locking_stretches(d.fx[JM]).1).theta
             }
             _ => f64::NEG_INFINITY,
         }
