@@ -53,13 +53,21 @@ pub fn sweep_row<O: Out>(out: &mut O, scene: &Scene, v: f64, p: Option<&State>) 
             out.put_f64(s.u_total_j);
             out.put_str(",");
             out.put_f64(s.field_v_per_m);
+            // A state past a limit (the field over breakdown) is an
+            // equilibrium of the model the actuator does not survive: its
+            // status names the limit's effect (`breakdown`), not `ok`.
+            let mut status = "ok";
             for e in scene.effects().filter(|e| !e.check_key().is_empty()) {
                 out.put_str(",");
                 if let Some(c) = s.check(e) {
                     out.put_f64(c.value);
+                    if c.exceeded() && status == "ok" {
+                        status = e.key();
+                    }
                 }
             }
-            out.put_str(",ok");
+            out.put_str(",");
+            out.put_str(status);
         }
         None => {
             let n = 5
@@ -77,8 +85,10 @@ pub fn sweep_row<O: Out>(out: &mut O, scene: &Scene, v: f64, p: Option<&State>) 
 }
 
 /// One row per voltage of a sweep. Points past the end of the branch have
-/// empty values and status `no_equilibrium`. Numbers are in shortest
-/// round-trip form.
+/// empty values and status `no_equilibrium`; a point past a limit that an
+/// effect checks has that effect's key as its status (`breakdown`: the
+/// field is at or over the breakdown field), else `ok`. Numbers are in
+/// shortest round-trip form.
 pub fn sweep_csv(sweep: &Sweep) -> String {
     let mut out = String::with_capacity(64 + 160 * sweep.points.len());
     out.push_str(&sweep_header(&sweep.scene));
@@ -170,6 +180,32 @@ mod tests {
     use super::*;
     use crate::model::{Params, Scene};
     use crate::solver::Options;
+
+    #[test]
+    fn sweep_rows_past_breakdown_say_so() {
+        // The limits scene at Table 2 breaks down near 9.8 kV, before the
+        // fold (20 kV): rows past it are equilibria of the model, and the
+        // status must not call them `ok`.
+        let m = Params::default().model(Scene::LIMITS).unwrap();
+        let csv = sweep_csv(&m.sweep(0.0, 15.0, 61, &Options::default()));
+        let mut lines = csv.lines();
+        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let col = |k: &str| header.iter().position(|h| *h == k).unwrap();
+        let (ratio, status) = (col("field_over_breakdown"), col("status"));
+        let (mut ok, mut past) = (0, 0);
+        for line in lines {
+            let row: Vec<&str> = line.split(',').collect();
+            let r: f64 = row[ratio].parse().unwrap();
+            let want = if r >= 1.0 { "breakdown" } else { "ok" };
+            assert_eq!(row[status], want, "{line}");
+            if r >= 1.0 {
+                past += 1;
+            } else {
+                ok += 1;
+            }
+        }
+        assert!(ok > 0 && past > 0, "{ok} ok rows, {past} past breakdown");
+    }
 
     #[test]
     fn map_rows_say_each_status() {

@@ -48,7 +48,8 @@ use std::fmt;
 use crate::model::map::MapOut;
 use crate::model::materials::{material, MATERIALS};
 use crate::model::params::{
-    choice, clip_echo as clip, fmt_num, spec, BendLength, Group, Params, CHOICES, SPECS, TABLE2,
+    choice, clip_echo as clip, fmt_num, spec, why_not_a_number, BendLength, Group, Params, CHOICES,
+    SPECS, TABLE2,
 };
 use crate::model::{Scene, SceneKind};
 use crate::solver::{self, Method};
@@ -742,7 +743,7 @@ fn apply(state: &mut LinkState, key: &str, value: &str) -> Result<(), Notice> {
     Ok(())
 }
 
-fn parse_f64_in(text: &str, (lo, hi): (f64, f64), unit: &str) -> Result<f64, String> {
+pub fn parse_f64_in(text: &str, (lo, hi): (f64, f64), unit: &str) -> Result<f64, String> {
     let unit = if unit.is_empty() {
         String::new()
     } else {
@@ -752,7 +753,7 @@ fn parse_f64_in(text: &str, (lo, hi): (f64, f64), unit: &str) -> Result<f64, Str
     match text.trim().parse::<f64>() {
         Ok(v) if v.is_finite() && v >= lo && v <= hi => Ok(v),
         Ok(_) => Err(range),
-        Err(_) => Err(format!("not a number; {range}")),
+        Err(_) => Err(format!("{}; {range}", why_not_a_number(text))),
     }
 }
 
@@ -760,9 +761,13 @@ fn parse_f64_in(text: &str, (lo, hi): (f64, f64), unit: &str) -> Result<f64, Str
 /// `nth`, shared with the page's fields). The error names the range.
 pub fn parse_count(text: &str, (lo, hi): (usize, usize)) -> Result<usize, String> {
     let range = format!("must be a whole number ≥ {lo} and ≤ {hi}");
-    match text.trim().parse::<usize>() {
+    let t = text.trim();
+    match t.parse::<usize>() {
         Ok(v) if v >= lo && v <= hi => Ok(v),
-        _ => Err(range),
+        Ok(_) => Err(range),
+        // Why, before the range: a fraction, or not a number at all.
+        Err(_) if t.parse::<f64>().is_ok() => Err(format!("not a whole number; {range}")),
+        Err(_) => Err(format!("{}; {range}", why_not_a_number(t))),
     }
 }
 
@@ -1021,6 +1026,63 @@ mod tests {
             "::///",
         ] {
             assert_eq!(query_of(q), old(q), "{q:?}");
+        }
+    }
+
+    #[test]
+    fn every_number_says_why_it_is_not_one() {
+        // A decimal comma gets the hint that fixes it, in a design key and
+        // in the view's number keys alike; a fraction where a count goes
+        // says so.
+        for (q, want) in [
+            (
+                "V=5,5",
+                "V = 5,5: not a number: use a point for decimals; must be",
+            ),
+            (
+                "vmax=5,5",
+                "vmax = 5,5: not a number: use a point for decimals; must be",
+            ),
+            (
+                "npts=5,5",
+                "npts = 5,5: not a number: use a point for decimals; must be",
+            ),
+            (
+                "tol=1,5e-6",
+                "tol = 1,5e-6: not a number: use a point for decimals; must be",
+            ),
+            (
+                "npts=2.5",
+                "npts = 2.5: not a whole number; must be a whole number",
+            ),
+            ("V=abc", "V = abc: not a number; must be"),
+        ] {
+            let d = decode(&format!("ver=1&{q}"));
+            let t = d.notices[0].to_string();
+            assert!(t.starts_with(want), "{q}: {t}");
+        }
+    }
+
+    #[test]
+    fn notices_escape_control_and_bidi_characters() {
+        // U+202E (right-to-left override) in a key would print the rest of
+        // the notice backwards; a newline or U+2066 (isolate) in a value
+        // would break or hide it.
+        let d = decode("ver=1&%E2%80%AE=1&V=5%0A%E2%81%A6x");
+        let texts: Vec<String> = d.notices.iter().map(|n| n.to_string()).collect();
+        assert_eq!(texts[0], "unknown key `\\u{202e}` ignored");
+        assert!(
+            texts[1].starts_with("V = 5\\u{a}\\u{2066}x: "),
+            "{}",
+            texts[1]
+        );
+        for t in &texts {
+            assert!(
+                !t.chars().any(|c| c.is_control()
+                    || ('\u{2066}'..='\u{2069}').contains(&c)
+                    || c == '\u{202e}'),
+                "{t:?}"
+            );
         }
     }
 

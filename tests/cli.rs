@@ -484,3 +484,41 @@ fn inverse_and_sensitivity_from_the_command_line() {
     assert!((rel["l_opp"].as_f64().unwrap() - 1.0).abs() < 1e-6);
     assert!(s["sigma_theta_deg"].as_f64().unwrap() > 0.0);
 }
+
+/// `dea sweep` writes the page's CSV: a row at or past breakdown has status
+/// `breakdown`, not `ok` (the limits scene at Table 2 breaks down at
+/// 9.775 kV, its fold is at 20 kV).
+#[test]
+fn sweep_rows_past_breakdown_have_status_breakdown() {
+    let out = dea(&[
+        "sweep",
+        "scene=limits",
+        "--from",
+        "9",
+        "--to",
+        "11",
+        "--steps",
+        "21",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let ratio = header
+        .iter()
+        .position(|h| *h == "field_over_breakdown")
+        .unwrap();
+    let status = header.iter().position(|h| *h == "status").unwrap();
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 21);
+    for r in &rows {
+        let over = r[ratio].parse::<f64>().unwrap() >= 1.0;
+        assert_eq!(r[status], if over { "breakdown" } else { "ok" }, "{r:?}");
+    }
+    assert_eq!(rows[0][status], "ok");
+    assert_eq!(rows[20][status], "breakdown");
+}

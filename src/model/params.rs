@@ -319,9 +319,21 @@ impl ParamSpec {
             Err(_) => Err(ParamError::new(
                 self.key,
                 t,
-                format!("not a number; {}", self.range_text()),
+                format!("{}; {}", why_not_a_number(t), self.range_text()),
             )),
         }
+    }
+}
+
+/// Why `text` is not a number, in words for a field's or a link's
+/// message: a decimal comma ("5,5", as many locales write it) gets the
+/// hint that fixes it.
+pub fn why_not_a_number(text: &str) -> &'static str {
+    let t = text.trim();
+    if t.contains(',') && t.replacen(',', ".", 1).parse::<f64>().is_ok() {
+        "not a number: use a point for decimals"
+    } else {
+        "not a number"
     }
 }
 
@@ -329,12 +341,33 @@ impl ParamSpec {
 /// a huge value or cell cannot flood the page; numbers the program prints
 /// go through [`fmt_num`] instead.
 pub fn clip_echo(s: &str) -> String {
-    const MAX: usize = 40;
-    if s.chars().count() <= MAX {
-        s.to_string()
-    } else {
-        format!("{}…", s.chars().take(MAX).collect::<String>())
+    clip_escaped(s, 40)
+}
+
+/// `s` cut to `max` characters (then "…"), with every control or
+/// bidirectional-formatting character written as `\u{…}`, so text echoed
+/// from a link or a field cannot reverse or hide what is around it
+/// (U+202E would print the rest of a notice backwards).
+pub fn clip_escaped(s: &str, max: usize) -> String {
+    let mut out = String::with_capacity(s.len().min(4 * max));
+    let long = s.chars().count() > max;
+    for c in s.chars().take(max) {
+        if c.is_control() || is_bidi_control(c) {
+            out.push_str(&format!("\\u{{{:x}}}", c as u32));
+        } else {
+            out.push(c);
+        }
     }
+    if long {
+        out.push('…');
+    }
+    out
+}
+
+/// The Unicode bidirectional formatting characters (UAX #9): marks,
+/// embeddings, overrides and isolates.
+fn is_bidi_control(c: char) -> bool {
+    matches!(c, '\u{061c}' | '\u{200e}' | '\u{200f}' | '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}')
 }
 
 /// Shortest text that parses back to the same f64.

@@ -37,14 +37,17 @@ pub fn sig(x: f64, digits: usize) -> String {
 /// Text a user typed (or a link carried), shortened for echoing in a
 /// message: at most `max` characters, with "…" where it was cut, so a
 /// 309-digit number cannot widen a panel.
+///
+/// Control and bidirectional-formatting characters are escaped
+/// ([`crate::model::params::clip_escaped`]).
 pub fn clip(text: &str, max: usize) -> String {
     let t = text.trim();
-    if t.chars().count() <= max {
-        t.to_string()
+    let keep = if t.chars().count() <= max {
+        max
     } else {
-        let keep = max.saturating_sub(1).max(1);
-        format!("{}…", t.chars().take(keep).collect::<String>())
-    }
+        max.saturating_sub(1).max(1)
+    };
+    crate::model::params::clip_escaped(t, keep)
 }
 
 /// `x` in `unit` with an SI prefix so the mantissa lies in [1, 1000),

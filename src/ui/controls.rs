@@ -532,19 +532,13 @@ pub fn VMaxField() -> impl IntoView {
     });
     let on_input = move |ev: leptos::ev::Event| {
         let t = event_target_value(&ev);
-        // The same range a link may set (one schema for both).
-        let (lo, hi) = crate::share::VMAX_RANGE;
-        match t.trim().parse::<f64>() {
-            Ok(v) if (lo..=hi).contains(&v) => {
+        // The same rule and words a link's vmax gets (one schema for both).
+        match crate::share::parse_f64_in(&t, crate::share::VMAX_RANGE, "kV") {
+            Ok(v) => {
                 error.set(None);
                 v_max.set(v);
             }
-            _ => error.set(Some(format!(
-                "V_max = {}: must be ≥ {} and ≤ {} kV",
-                clip(&t, 24),
-                fmt_num(lo),
-                fmt_num(hi)
-            ))),
+            Err(why) => error.set(Some(format!("V_max = {}: {why}", clip(&t, 24)))),
         }
         text.set(t);
     };

@@ -15,8 +15,11 @@ struct Row {
     show: fn(&State) -> String,
 }
 
-fn energy(u: Option<f64>) -> String {
-    u.map_or_else(|| "off".to_string(), |u| eng(u, "J", 4))
+/// An energy's symbol, as its effect's legend names its ΔU series
+/// (`U_strain`, `U_bend`, `U_load`, …): the readout's label, and its test
+/// id as `u-strain`, `u-bend`, `u-load`.
+pub fn energy_symbol(e: Effect) -> &'static str {
+    e.legend().trim_start_matches('Δ')
 }
 
 const ROWS: &[Row] = &[
@@ -53,37 +56,7 @@ const ROWS: &[Row] = &[
         label: "C",
         show: |s| eng(s.capacitance_f, "F", 4),
     },
-    Row {
-        testid: "u-strain",
-        label: "U_strain",
-        show: |s| energy(s.energy(Effect::Strain)),
-    },
-    Row {
-        testid: "u-electric",
-        label: "U_electric",
-        show: |s| energy(s.energy(Effect::Electric)),
-    },
-    Row {
-        testid: "u-bend",
-        label: "U_bend",
-        show: |s| energy(s.energy(Effect::Bending)),
-    },
-    Row {
-        testid: "u-total",
-        label: "U_total",
-        show: |s| eng(s.u_total_j, "J", 4),
-    },
 ];
-
-/// The effect an energy readout belongs to: shown only while it is on.
-fn owner(testid: &str) -> Option<Effect> {
-    match testid {
-        "u-strain" => Some(Effect::Strain),
-        "u-electric" => Some(Effect::Electric),
-        "u-bend" => Some(Effect::Bending),
-        _ => None,
-    }
-}
 
 /// The status line and the grid of readouts.
 #[component]
@@ -144,23 +117,62 @@ pub fn Readouts() -> impl IntoView {
                     _ => None,
                 })
             });
-            let Effects(scene) = expect_context::<Effects>();
-            let owner = owner(r.testid);
-            let off = move || owner.is_some_and(|e| scene.with(|s| !s.has(e)));
             view! {
-                <div class="readout" hidden=off>
+                <div class="readout">
                     <dt>{r.label}</dt>
                     <dd data-testid=r.testid data-value=exact>{value}</dd>
                 </div>
             }
         })
         .collect_view();
+    // One readout per energy of the registry (shown while its effect is
+    // on), then the total: the terms on the page are the terms summed.
+    let Effects(scene) = expect_context::<Effects>();
+    let energy_row = move |testid: String, label: &'static str, of: Option<Effect>| {
+        let u = move || {
+            sol.with(|s| match s {
+                Ok(Solution::Ok(st)) => Some(match of {
+                    Some(e) => st.energy(e),
+                    None => Some(st.u_total_j),
+                }),
+                _ => None,
+            })
+        };
+        let value = move || match u() {
+            Some(Some(u)) => eng(u, "J", 4),
+            Some(None) => "off".to_string(),
+            None => "no equilibrium".to_string(),
+        };
+        // The exact value in J (shortest round-trip form), as θ has.
+        let exact = move || u().flatten().map(|u| format!("{u}"));
+        let off = move || of.is_some_and(|e| scene.with(|s| !s.has(e)));
+        view! {
+            <div class="readout" hidden=off>
+                <dt>{label}</dt>
+                <dd data-testid=testid data-value=exact>{value}</dd>
+            </div>
+        }
+    };
+    let energies = Effect::ALL
+        .into_iter()
+        .filter(|e| e.has_energy())
+        .map(|e| {
+            let symbol = energy_symbol(e);
+            let id = format!("u-{}", symbol.trim_start_matches("U_"));
+            energy_row(id, symbol, Some(e))
+        })
+        .chain(std::iter::once(energy_row(
+            "u-total".into(),
+            "U_total",
+            None,
+        )))
+        .collect_view();
     view! {
         <section class="readouts" aria-label="Equilibrium">
             <p class="status" class:warn=move || !ok() || past().is_some() data-testid="status" data-past-limit=move || past().is_some().then_some("1") role="status">
                 {status}
             </p>
-            <dl class="readout-grid">{rows}</dl>
+            <dl class="readout-grid">{rows} {energies}</dl>
         </section>
     }
 }

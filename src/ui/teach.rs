@@ -5,7 +5,10 @@
 use leptos::prelude::*;
 
 use super::charts::on_screen;
+use super::readouts::energy_symbol;
 use super::state::Derived;
+use crate::model::effects::hyperelastic::Hyperelastic;
+use crate::model::effects::strain::Strain;
 use crate::model::kinematics::Kinematics;
 use crate::model::params::{BendLength, EPS0};
 use crate::model::{Effect as PhysEffect, Model, Solution, State};
@@ -21,6 +24,7 @@ fn mpa(x_pa: f64) -> String {
 }
 
 /// The equations shown: number and the formula as printed in the SI.
+/// Eq. 6 and Eq. 17 depend on the design ([`formula`]).
 const EQS: [(&str, &str); 5] = [
     (
         "Eq. 4",
@@ -37,6 +41,28 @@ const EQS: [(&str, &str); 5] = [
     ("Eq. 16", "U_bend = ½ K θ² = ½ (Y I_U / L) θ²"),
     ("Eq. 17", "U_total = U_strain + U_electric + U_bend"),
 ];
+
+/// Equation `i` of [`EQS`] as it holds for model `m`: Eq. 6 with the
+/// chosen strain model's W, Eq. 17 summing every energy the scene has
+/// (a tip load or weight adds its term), in registry order.
+fn formula(i: usize, m: &Model) -> String {
+    match EQS[i].0 {
+        "Eq. 6" => {
+            let (name, w) = Strain::model(&m.design).formula();
+            format!("U_strain = l_0 w_c0 h_a0 W(I1), {name}: {w},  I1 = λ1² + λ2² + λ3²")
+        }
+        "Eq. 17" => {
+            let terms: Vec<&str> = m.scene.energies().map(energy_symbol).collect();
+            let sum = if terms.is_empty() {
+                "0".to_string()
+            } else {
+                terms.join(" + ")
+            };
+            format!("U_total = {sum}")
+        }
+        _ => EQS[i].1.to_string(),
+    }
+}
 
 /// The substituted lines of each of [`EQS`] for model `m` at state `st`,
 /// one string per equation (lines separated by newlines).
@@ -76,18 +102,29 @@ fn substitutions(m: &Model, st: &State) -> Vec<String> {
         .join("\n"),
         [
                 format!("I1 − 3 = λ1² + 1 + λ3² − 3 = {}", sig(j, 5)),
-                format!(
-                    "U_strain = {} × {} × {} × ({} × {} + ({}) × ({})² + {} × ({})³)",
-                    mm(g.l0()),
-                    mm(g.w_c0),
-                    mm(g.h_a0),
-                    mpa(c1),
-                    sig(j, 4),
-                    mpa(c2),
-                    sig(j, 4),
-                    mpa(c3),
-                    sig(j, 4)
-                ),
+                match Strain::model(d) {
+                    // The SI's model, with its constants substituted.
+                    Hyperelastic::Yeoh => format!(
+                        "U_strain = {} × {} × {} × ({} × {} + ({}) × ({})² + {} × ({})³)",
+                        mm(g.l0()),
+                        mm(g.w_c0),
+                        mm(g.h_a0),
+                        mpa(c1),
+                        sig(j, 4),
+                        mpa(c2),
+                        sig(j, 4),
+                        mpa(c3),
+                        sig(j, 4)
+                    ),
+                    other => format!(
+                        "U_strain = {} × {} × {} × W({}), W of the {} model",
+                        mm(g.l0()),
+                        mm(g.w_c0),
+                        mm(g.h_a0),
+                        sig(j, 4),
+                        other.formula().0
+                    ),
+                },
                 format!("U_strain = {}", off(st.energy(PhysEffect::Strain))),
         ]
         .join("\n"),
@@ -136,13 +173,25 @@ fn substitutions(m: &Model, st: &State) -> Vec<String> {
         ]
         .join("\n"),
         [
-                format!(
-                    "U_total = {} + ({}) + {} = {}",
-                    st.energy(PhysEffect::Strain).map_or("0".into(), |u| eng(u, "J", 4)),
-                    st.energy(PhysEffect::Electric).map_or("0".into(), |u| eng(u, "J", 4)),
-                    st.energy(PhysEffect::Bending).map_or("0".into(), |u| eng(u, "J", 4)),
-                    eng(st.u_total_j, "J", 4)
-                ),
+                {
+                    // Every energy of the scene, negative ones in
+                    // parentheses: the sum shown is the sum the model makes.
+                    let terms: Vec<String> = m
+                        .scene
+                        .energies()
+                        .map(|e| {
+                            let u = st.energy(e).unwrap_or(0.0);
+                            let t = eng(u, "J", 4);
+                            if u < 0.0 {
+                                format!("({t})")
+                            } else {
+                                t
+                            }
+                        })
+                        .collect();
+                    let sum = if terms.is_empty() { "0".to_string() } else { terms.join(" + ") };
+                    format!("U_total = {sum} = {}", eng(st.u_total_j, "J", 4))
+                },
                 format!(
                     "at the minimum (Eq. 18): dU/dθ = {} J/rad (scale {} J/rad), d²U/dθ² = {} J/rad² > 0",
                     sig(st.residual, 2),
@@ -183,12 +232,19 @@ pub fn TeachingPanel() -> impl IntoView {
     let blocks = EQS
         .iter()
         .enumerate()
-        .map(|(i, (eq, formula))| {
+        .map(|(i, (eq, printed))| {
             let text = move || lines.with(|l| l.as_ref().map(|l| l[i].clone()).unwrap_or_default());
+            // The formula for this design (a scene's terms, a strain model).
+            let shown = move || {
+                derived.model.with(|m| {
+                    m.as_ref()
+                        .map_or_else(|_| printed.to_string(), |m| formula(i, m))
+                })
+            };
             view! {
                 <div class="eq">
                     <h3>{*eq}</h3>
-                    <p class="formula">{*formula}</p>
+                    <p class="formula" data-testid=format!("formula-{}", &eq[4..])>{shown}</p>
                     <p class="subst" data-testid=format!("eq-{}", &eq[4..])>{text}</p>
                 </div>
             }

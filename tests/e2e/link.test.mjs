@@ -151,17 +151,19 @@ test('resolution fields: npts and nth apply, show their cost, and flag bad value
   const energy = (await download(app, 'export-energy-csv')).body.toString();
   assert.equal(energy.trim().split('\n').length, 27, 'link comment + header + nth = 25 rows');
 
-  // Out of range or not a whole number: flagged with the range, not applied.
-  for (const [key, bad, kept, range] of [
-    ['npts', '1', '40', '≥ 2 and ≤ 5000'],
-    ['npts', '2.5', '40', '≥ 2 and ≤ 5000'],
-    ['nth', '9999', '25', '≥ 10 and ≤ 5000'],
-    ['nth', 'abc', '25', '≥ 10 and ≤ 5000'],
+  // Out of range or not a whole number: flagged with why and the range,
+  // not applied.
+  for (const [key, bad, kept, why, range] of [
+    ['npts', '1', '40', '', '≥ 2 and ≤ 5000'],
+    ['npts', '2.5', '40', 'not a whole number; ', '≥ 2 and ≤ 5000'],
+    ['npts', '5,5', '40', 'not a number: use a point for decimals; ', '≥ 2 and ≤ 5000'],
+    ['nth', '9999', '25', '', '≥ 10 and ≤ 5000'],
+    ['nth', 'abc', '25', 'not a number; ', '≥ 10 and ≤ 5000'],
   ]) {
     await app.type(key, bad);
     assert.equal(await app.byId(`param-${key}`).getAttribute('aria-invalid'), 'true', `${key}=${bad}`);
     assert.equal(await app.byId(`error-${key}`).isVisible(), true);
-    assert.equal(await app.text(`error-${key}`), `${key} = ${bad}: must be a whole number ${range}`);
+    assert.equal(await app.text(`error-${key}`), `${key} = ${bad}: ${why}must be a whole number ${range}`);
     await new Promise((ok) => setTimeout(ok, 400));
     assert.equal(new URL(app.page.url()).searchParams.get(key), kept, `${key}=${bad} not applied`);
     // Escape restores the applied value.
@@ -241,6 +243,26 @@ test('a link with bad values names each in a notice and applies the rest', async
   await app.byId('dismiss-notices').click();
   await app.settle();
   assert.equal(await area.isHidden(), true);
+});
+
+test('every number field says why "5,5" is not a number', async () => {
+  const app = await open();
+  for (const [key, testid] of [['V', 'param-V'], ['V_max', 'param-V_max'], ['h_a0', 'param-h_a0']]) {
+    await app.byId(testid).fill('5,5');
+    await app.byId(testid).press('Tab');
+    await app.settle();
+    assert.equal(await app.byId(testid).getAttribute('aria-invalid'), 'true', key);
+    const text = await app.page.locator(`#err-${key}`).textContent();
+    assert.ok(text.startsWith(`${key} = 5,5: not a number: use a point for decimals; must be`), `${key}: ${text}`);
+  }
+});
+
+test('a link cannot reverse or hide a notice with control or bidi characters', async () => {
+  const app = await open('?ver=1&%E2%80%AE=1&V=5%E2%81%A6x');
+  const texts = await notices(app);
+  assert.equal(texts[0], 'unknown key `\\u{202e}` ignored');
+  assert.ok(texts[1].startsWith('V = 5\\u{2066}x: not a number'), texts[1]);
+  for (const t of texts) assert.ok(!/[\u202a-\u202e\u2066-\u2069\u200e\u200f\u061c]|[\x00-\x1f]/.test(t), JSON.stringify(t));
 });
 
 test('a link with <script> in a value shows it as text and runs nothing', async () => {

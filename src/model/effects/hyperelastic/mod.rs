@@ -27,6 +27,20 @@ pub enum Hyperelastic {
 }
 
 impl Hyperelastic {
+    /// The model's name and its W(I1) as its file gives it (here I2 = I1),
+    /// for the teaching panel's Eq. 6.
+    pub const fn formula(self) -> (&'static str, &'static str) {
+        match self {
+            Hyperelastic::Yeoh => ("Yeoh", "W = Σ C_i (I1 − 3)^i"),
+            Hyperelastic::NeoHookean => ("neo-Hookean", "W = ½ μ (I1 − 3)"),
+            Hyperelastic::MooneyRivlin => (
+                "Mooney–Rivlin",
+                "W = C10 (I1 − 3) + C01 (I2 − 3) = (C10 + C01)(I1 − 3)",
+            ),
+            Hyperelastic::Gent => ("Gent", "W = −½ μ J_m ln(1 − (I1 − 3)/J_m)"),
+        }
+    }
+
     /// From the option index of the `model` choice.
     pub fn from_index(i: u8) -> Self {
         match i {
