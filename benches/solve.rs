@@ -11,9 +11,10 @@
 //! * `scene_sweep_1000/<effects>`: a 0–10 kV sweep with only those effects.
 
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
-use dea::model::accuracy::TOLS;
-use dea::model::{Effect, Fill, Params, Scene};
-use dea::solver::{Method, Options};
+use dea::analysis::accuracy::TOLS;
+use dea::analysis::Fill;
+use dea::model::{Effect, Params, Scene};
+use dea::numerics::solver::{Method, Options};
 use std::time::Duration;
 
 fn benches(c: &mut Criterion) {
@@ -26,7 +27,7 @@ fn benches(c: &mut Criterion) {
     // One chunk of `dea sweep --steps 1000000` (4096 warm points from a
     // cold start near 10 kV), without formatting, filled as `dea sweep`
     // fills it (`Fill::Row`): the model's share of a CSV row.
-    let grid = dea::model::Grid {
+    let grid = dea::analysis::Grid {
         from_kv: 0.0,
         to_kv: 20.0,
         steps: 1_000_000,

@@ -3,12 +3,13 @@
 
 use std::fmt::Write;
 
+use crate::analysis::stability::Direction;
+use crate::analysis::{State, Sweep};
 use crate::decimal::Out;
-use crate::model::effects::stability::Direction;
-use crate::model::map::{Cell, MapOut};
-use crate::model::sensitivity::{default_uncertainty, Sensitivity};
+use crate::design::map::{Cell, MapOut};
+use crate::design::sensitivity::{default_uncertainty, Sensitivity};
 use crate::model::Model;
-use crate::model::{Scene, State, Sweep};
+use crate::model::Scene;
 use crate::plot::energy::EnergyCurves;
 
 /// Header of [`sweep_csv`] for the SI scene.
@@ -169,11 +170,11 @@ pub fn push_map_row(csv: &mut String, c: &Cell) {
 mod tests {
     use super::*;
     use crate::model::{Params, Scene};
-    use crate::solver::Options;
+    use crate::numerics::solver::Options;
 
     #[test]
     fn map_rows_say_each_status() {
-        use crate::model::map::cell;
+        use crate::design::map::cell;
         let base = Params {
             v_kv: 8.0,
             ..Params::default()

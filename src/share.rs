@@ -45,13 +45,13 @@
 use std::borrow::Cow;
 use std::fmt;
 
-use crate::model::map::MapOut;
+use crate::design::map::MapOut;
 use crate::model::materials::{material, MATERIALS};
 use crate::model::params::{
     choice, clip_echo as clip, fmt_num, spec, BendLength, Group, Params, CHOICES, SPECS, TABLE2,
 };
 use crate::model::{Scene, SceneKind};
-use crate::solver::{self, Method};
+use crate::numerics::solver::{self, Method};
 
 /// Current link format version.
 pub const FORMAT_VERSION: u32 = 1;

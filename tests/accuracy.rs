@@ -2,9 +2,10 @@
 //! within its tolerance on Table 2 and the hard cases, golden's documented
 //! √ε floor, and pinned costs (a slowdown fails as a wrong answer does).
 
-use dea::model::accuracy::{options, rel_error, TOLS};
-use dea::model::{Model, Params, Scene, Solution, State};
-use dea::solver::{Method, Stop};
+use dea::analysis::accuracy::{options, rel_error, TOLS};
+use dea::analysis::{Solution, State};
+use dea::model::{Model, Params, Scene};
+use dea::numerics::solver::{Method, Stop};
 
 fn model(p: Params) -> Model {
     p.model(Scene::SI).unwrap()
@@ -21,7 +22,9 @@ fn ok(m: &Model, v: f64, method: Method, tol: f64) -> State {
 /// an equilibrium.
 fn cases() -> Vec<(&'static str, Params)> {
     let d = Params::default();
-    let fold = model(d).branch_end(&dea::solver::Options::default()).v_kv();
+    let fold = model(d)
+        .branch_end(&dea::numerics::solver::Options::default())
+        .v_kv();
     vec![
         ("Table 2, 5 kV", d),
         ("1 V", Params { v_kv: 1e-3, ..d }),

@@ -3,10 +3,10 @@
 //! of the branch march for pull-in, the breakdown root on the branch),
 //! and the map's boundary lines against the map's own cells.
 
-use dea::model::boundary::{map_boundaries, trace_v, v_at, Curve, Kind};
-use dea::model::map::{map, Axis, CellStatus, MapOut};
+use dea::design::boundary::{map_boundaries, trace_v, v_at, Curve, Kind};
+use dea::design::map::{map, Axis, CellStatus, MapOut};
 use dea::model::{BendLength, Params, Scene};
-use dea::solver::Options;
+use dea::numerics::solver::Options;
 
 fn axis(key: &str, from: f64, to: f64, n: usize) -> Axis {
     Axis::parse(&format!("{key}:{from}:{to}:{n}")).unwrap()
@@ -173,7 +173,7 @@ fn map_boundaries_are_the_limit_voltage_and_separate_the_cells() {
                         "no pull-in between {a:?} and {b:?}"
                     );
                 }
-                let over = |c: &dea::model::map::Cell| c.value.is_some_and(|v| v >= 1.0);
+                let over = |c: &dea::design::map::Cell| c.value.is_some_and(|v| v >= 1.0);
                 if fb[k].value.is_some() && fb[l].value.is_some() {
                     if over(&fb[k]) != over(&fb[l]) {
                         flips_b += 1;

@@ -1,10 +1,11 @@
 //! Inverse design and sensitivities (issue: design tools).
 
-use dea::model::inverse::{Refusal, Target};
+use dea::analysis::Solution;
+use dea::design::inverse::{Refusal, Target};
+use dea::design::sensitivity::theta_of;
 use dea::model::kinematics::tip;
-use dea::model::sensitivity::theta_of;
-use dea::model::{Model, Params, Scene, SceneKind, Solution};
-use dea::solver::Options;
+use dea::model::{Model, Params, Scene, SceneKind};
+use dea::numerics::solver::Options;
 
 fn theta(m: &Model, v: f64) -> f64 {
     match m.solve(

@@ -4,8 +4,9 @@ mod common;
 
 use approx::assert_relative_eq;
 use common::{model, reference_theta};
-use dea::model::{BendLength, BranchEnd, Effect, Params, Scene, Solution, State};
-use dea::solver::{Method, Options};
+use dea::analysis::{BranchEnd, Solution, State};
+use dea::model::{BendLength, Effect, Params, Scene};
+use dea::numerics::solver::{Method, Options};
 
 fn solve(p: Params) -> Solution {
     model(p).solve(p.v_kv, &Options::default())

@@ -5,9 +5,10 @@
 
 use std::process::Command;
 
-use dea::model::fit::{fit, parse_csv, FitOptions, Point};
-use dea::model::{Params, Scene, Solution};
-use dea::solver::Options;
+use dea::analysis::Solution;
+use dea::design::fit::{fit, parse_csv, FitOptions, Point};
+use dea::model::{Params, Scene};
+use dea::numerics::solver::Options;
 
 fn truth() -> Params {
     let mut p = Params::default();

@@ -4,12 +4,13 @@
 mod common;
 
 use approx::assert_relative_eq;
+use dea::analysis::stability::{fold_newton, Direction, NoneReason};
+use dea::analysis::{LimitedBy, Solution, State};
 use dea::model::effects::breakdown::ratio;
-use dea::model::effects::stability::{fold_newton, Direction, NoneReason};
 use dea::model::energy::{counts, reset_counts};
 use dea::model::kinematics::Kinematics;
-use dea::model::{BendLength, Effect, LimitedBy, Model, Params, Scene, Solution, State};
-use dea::solver::{Options, Stop};
+use dea::model::{BendLength, Effect, Model, Params, Scene};
+use dea::numerics::solver::{Options, Stop};
 
 fn with(p: Params, key: &str, v: f64) -> Params {
     let mut p = p;

@@ -13,8 +13,8 @@
 use std::time::{Duration, Instant};
 
 use dea::model::params::{spec, SPECS};
+use dea::numerics::solver::Method;
 use dea::share::{decode, encode, LinkState, View, MAX_LINK_LEN};
-use dea::solver::Method;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
 

@@ -3,10 +3,11 @@
 
 use std::process::Command;
 
+use dea::analysis::Solution;
+use dea::design::map::{map, Axis, CellStatus, MapOut};
 use dea::model::effects::Effect;
-use dea::model::map::{map, Axis, CellStatus, MapOut};
-use dea::model::{Params, Scene, Solution};
-use dea::solver::Options;
+use dea::model::{Params, Scene};
+use dea::numerics::solver::Options;
 
 /// The single solve of one design, built independently of `model::map`.
 fn single(p: &Params, out: MapOut) -> Option<f64> {

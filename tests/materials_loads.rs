@@ -2,13 +2,14 @@
 //! work curve, θ < 0) and weight with buoyancy.
 
 use approx::assert_relative_eq;
+use dea::analysis::{BranchEnd, Solution, State};
 use dea::model::effects::hyperelastic::gent;
 use dea::model::effects::weight::line_weight;
 use dea::model::kinematics::Kinematics;
 use dea::model::materials::MATERIALS;
 use dea::model::params::EPS0;
-use dea::model::{BranchEnd, Effect, Model, Params, Scene, Solution, State};
-use dea::solver::Options;
+use dea::model::{Effect, Model, Params, Scene};
+use dea::numerics::solver::Options;
 
 fn set(mut p: Params, kv: &[(&str, f64)]) -> Params {
     for &(k, v) in kv {

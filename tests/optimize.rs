@@ -3,12 +3,12 @@
 
 use std::process::Command;
 
-use dea::model::optimize::{
+use dea::design::optimize::{
     bounds, objective, optimize, Bound, Limiter, OptStatus, OptimizeOptions, Optimum,
 };
 use dea::model::params::spec;
 use dea::model::{Params, Scene};
-use dea::solver::Options;
+use dea::numerics::solver::Options;
 
 fn theta(p: &Params, cap: Option<f64>) -> Option<f64> {
     objective(p, Scene::LIMITS, cap, &Options::default()).map(|o| o.theta_rad)

@@ -7,10 +7,10 @@
 use std::process::Command;
 use std::time::Instant;
 
-use dea::model::param_sweep::{theta_over, Gap};
+use dea::design::param_sweep::{theta_over, Gap};
 use dea::model::{Params, Scene};
+use dea::numerics::solver::Options;
 use dea::share::decode;
-use dea::solver::Options;
 use serde_json::Value;
 
 /// `dea solve QUERY`: its JSON, and a field's number read from the text

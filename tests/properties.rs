@@ -5,11 +5,12 @@
 //! moduli), because failures hide at the extremes, not in the middle.
 //! Case counts are bounded so the suite stays under a few seconds.
 
-use dea::model::map::MapOut;
+use dea::analysis::Solution;
+use dea::design::map::MapOut;
 use dea::model::params::SPECS;
-use dea::model::{BendLength, Effect, Params, Scene, Solution};
+use dea::model::{BendLength, Effect, Params, Scene};
+use dea::numerics::solver::{Method, Options};
 use dea::share::{decode, encode, is_map_key, LinkState, MapAxis, View, MAP_SIZES};
-use dea::solver::{Method, Options};
 use proptest::prelude::*;
 
 fn log_uniform(lo: f64, hi: f64) -> impl Strategy<Value = f64> {
@@ -155,7 +156,7 @@ proptest! {
                 prop_assert!(pushed || (st.theta_rad >= 0.0 && st.lambda1 >= 1.0), "{st:?}");
                 prop_assert!(st.lambda1 > 0.0);
                 prop_assert!(st.stiffness > 0.0, "{st:?}");
-                if st.stop == dea::solver::Stop::BracketCollapsed {
+                if st.stop == dea::numerics::solver::Stop::BracketCollapsed {
                     // f64 can do no better (a single term: |f| ≤ tol·|f| is
                     // out of reach); it is a minimum if dU/dθ changes sign
                     // from − to + across the state.
@@ -263,7 +264,7 @@ proptest! {
         let m = p.model(Scene::LIMITS).unwrap();
         let o = Options::default();
         let l = m.limits(&o);
-        prop_assert!(l.end.v_kv().is_finite() || matches!(l.end, dea::model::BranchEnd::NoLoad));
+        prop_assert!(l.end.v_kv().is_finite() || matches!(l.end, dea::analysis::BranchEnd::NoLoad));
         let b = l.breakdown.unwrap();
         if let (Some(v), Some(t)) = (b.v_kv, b.theta_rad) {
             prop_assert!(v.is_finite() && v > 0.0 && t.is_finite() && t >= 0.0);
@@ -279,7 +280,7 @@ proptest! {
         if let Some(h) = &l.hysteresis {
             for st in [h.snap.as_ref().ok(), h.ret.as_ref().ok()].into_iter().flatten() {
                 prop_assert!(st.stiffness > 0.0 && st.theta_rad.is_finite(), "{st:?}");
-                if st.stop == dea::solver::Stop::BracketCollapsed {
+                if st.stop == dea::numerics::solver::Stop::BracketCollapsed {
                     // f64 could not reach tol (a term cancelling inside
                     // itself, e.g. C2 = −1 MPa): it is still a minimum if
                     // dU/dθ changes sign from − to + across it.

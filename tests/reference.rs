@@ -3,9 +3,10 @@
 
 mod common;
 
-use dea::model::dd::Dd;
-use dea::model::{BendLength, Model, Params, Scene, SceneKind, Solution};
-use dea::solver::Options;
+use dea::analysis::Solution;
+use dea::model::{BendLength, Model, Params, Scene, SceneKind};
+use dea::numerics::dd::Dd;
+use dea::numerics::solver::Options;
 use twofloat::TwoFloat;
 
 fn tf(x: f64) -> TwoFloat {

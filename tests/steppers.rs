@@ -17,12 +17,13 @@
 //!   interruptions (a clone taken mid-run and finished separately) gives
 //!   the same result as the one-shot function.
 
-use dea::model::boundary::{map_boundaries, trace_v, BoundaryTracer, Kind};
-use dea::model::fit::{fit, FitOptions, Fitter, Point};
-use dea::model::map::Axis;
-use dea::model::optimize::{optimize, OptimizeOptions, Optimizer};
-use dea::model::{Params, Scene, Solution};
-use dea::solver::Options;
+use dea::analysis::Solution;
+use dea::design::boundary::{map_boundaries, trace_v, BoundaryTracer, Kind};
+use dea::design::fit::{fit, FitOptions, Fitter, Point};
+use dea::design::map::Axis;
+use dea::design::optimize::{optimize, OptimizeOptions, Optimizer};
+use dea::model::{Params, Scene};
+use dea::numerics::solver::Options;
 
 fn fnv(s: &str) -> u64 {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;

@@ -5,7 +5,7 @@ use std::io::{BufRead, BufReader};
 use std::process::{Command, Output, Stdio};
 
 use dea::model::{Params, Scene};
-use dea::solver::Options;
+use dea::numerics::solver::Options;
 
 fn dea(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_dea"))

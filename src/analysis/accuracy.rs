@@ -8,9 +8,9 @@
 //! θ–V curve's interpolation error against exact solves at the midpoints,
 //! the energy chart's plotted minimum against the solved equilibrium.
 
-use super::energy::Model;
 use super::equilibrium::{Cost, Solution};
-use crate::solver::{Method, Options};
+use crate::model::energy::Model;
+use crate::numerics::solver::{Method, Options};
 
 /// Tolerances of the accuracy table: 1e-2, 1e-4, …, 1e-14.
 pub const TOLS: [f64; 7] = [1e-2, 1e-4, 1e-6, 1e-8, 1e-10, 1e-12, 1e-14];

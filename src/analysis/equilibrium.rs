@@ -1,6 +1,6 @@
 //! The equilibrium the actuator reaches, followed from θ = 0 at V = 0.
 //!
-//! With U = F(θ) + s P(θ) and s = V² (see [`super::energy`]), and P' < 0
+//! With U = F(θ) + s P(θ) and s = V² (see [`crate::model::energy`]), and P' < 0
 //! for θ ≥ 0 (capacitance grows as the layer stretches), the equilibria
 //! dU/dθ = 0 form one curve parametrised by θ:
 //!
@@ -29,10 +29,11 @@
 use num_dual::Dual3_64;
 use serde::Serialize;
 
-use super::effects::{Check, Effect, N_EFFECTS};
-use super::energy::{count, Model, Slope};
-use super::kinematics::{theta_at_stretch, tip, Kinematics};
-use crate::solver::{self, find_root, Probe};
+use super::stream::Sweep;
+use crate::model::effects::{Check, Effect, N_EFFECTS};
+use crate::model::energy::{count, Model, Slope};
+use crate::model::kinematics::{theta_at_stretch, tip, Kinematics};
+use crate::numerics::solver::{self, find_root, Probe};
 
 /// Largest stretch the arc kinematics are followed to: a numerical guard,
 /// not a material property (past it the model, and any real elastomer, is
@@ -266,7 +267,7 @@ impl Model {
     /// (tests/golden). Without it a fold pair narrower than one march step
     /// can be stepped over.
     fn careful(&self) -> bool {
-        self.scene != super::Scene::SI
+        self.scene != crate::model::Scene::SI
     }
 
     /// Largest θ followed: where λ1 = LAMBDA1_MAX, or the lowest bound an
@@ -561,7 +562,7 @@ impl Model {
     #[inline(never)]
     fn tip_and_capacitance(&self, theta: f64, k: &Kinematics<f64>) -> (f64, f64, f64, f64) {
         let (x, y, d) = tip(&self.design.geometry, theta);
-        (x, y, d, super::effects::capacitance(&self.design, k))
+        (x, y, d, crate::model::effects::capacitance(&self.design, k))
     }
 
     /// [`Model::state`], the fields filled as `fill` says (the same bits
@@ -673,47 +674,6 @@ pub(crate) fn ds_may_change_sign(a: &LoadPoint, b: &LoadPoint) -> bool {
     roots
         .iter()
         .any(|&t| t > 0.0 && t < 1.0 && sign * p(t) <= 0.0)
-}
-
-/// A voltage sweep following the branch by continuation.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Sweep {
-    /// The scene it was solved in (its columns).
-    pub scene: super::Scene,
-    /// One entry per voltage; None past the end of the branch.
-    pub points: Vec<(f64, Option<State>)>,
-    /// Where the branch ends.
-    pub end: BranchEnd,
-    pub iterations: u32,
-    pub evaluations: u32,
-}
-
-impl Model {
-    /// Equilibria at `steps` voltages from `from_kv` to `to_kv` (both ends
-    /// included; either direction). Each point starts from the previous one
-    /// (tangent predictor dθ/ds = −P'/U'' and a bracket between it and the
-    /// branch end), so a point costs a few Newton steps. The loop is
-    /// [`Model::sweep_each`] over the whole grid, collected.
-    pub fn sweep(&self, from_kv: f64, to_kv: f64, steps: usize, opts: &solver::Options) -> Sweep {
-        let end = self.branch_end(opts);
-        let grid = super::stream::Grid {
-            from_kv,
-            to_kv,
-            steps,
-        };
-        let mut points = Vec::with_capacity(steps);
-        let cost = self.sweep_each(grid, 0..steps, end, opts, |v, st| {
-            points.push((v, st.cloned()))
-        });
-        Sweep {
-            scene: self.scene,
-            points,
-            end,
-            // Counts of a sweep that fits in memory fit in u32.
-            iterations: u32::try_from(cost.iterations).unwrap_or(u32::MAX),
-            evaluations: u32::try_from(cost.evaluations).unwrap_or(u32::MAX),
-        }
-    }
 }
 
 /// States closing in on the end of the branch, for drawing its steep last

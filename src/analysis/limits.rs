@@ -5,12 +5,12 @@
 
 use serde::Serialize;
 
-use super::effects::breakdown::BreakdownLimit;
-use super::effects::stability::Hysteresis;
-use super::effects::Effect;
-use super::energy::Model;
 use super::equilibrium::{BranchEnd, Cost, March};
-use crate::solver;
+use super::stability::Hysteresis;
+use crate::analysis::breakdown::BreakdownLimit;
+use crate::model::effects::Effect;
+use crate::model::energy::Model;
+use crate::numerics::solver;
 
 /// What limits a design first.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -134,7 +134,7 @@ impl Model {
 #[cfg(test)]
 mod tests {
     use crate::model::{Params, Scene};
-    use crate::solver::Options;
+    use crate::numerics::solver::Options;
 
     /// The limits-only entry gives the same limit, bit for bit, as the
     /// full one, without the hysteresis loop, and costs less (the loop's

@@ -3,7 +3,7 @@
 //! effects' own generic energy code.
 //!
 //! [`Model::reference`] runs Newton on dU/dθ = F′ + V²P′, safeguarded by
-//! bisection, with dU/dθ and d²U/dθ² from `Dual2<Dd, f64>` ([`super::dd`])
+//! bisection, with dU/dθ and d²U/dθ² from `Dual2<Dd, f64>` ([`crate::numerics::dd`])
 //! evaluated by the unchanged [`Model::evaluate`]. It starts from an f64
 //! solution, brackets it within ±1e-6 relative (widened tenfold as often as
 //! needed, never past [`Model::theta_min`]/[`Model::theta_max`]) and stops
@@ -51,7 +51,7 @@
 //! * **Functions.** The effects use `sqrt`, division and reciprocal
 //!   (Newton-corrected, ~1e-32), `sin` (tip load and weight, |θ| ≥ 0.25
 //!   rad) and `ln_1p` (Gent). twofloat's own `sin`/`ln_1p` are only
-//!   ~1e-21/1e-12 accurate, so [`super::dd`] implements them (and `exp`,
+//!   ~1e-21/1e-12 accurate, so [`crate::numerics::dd`] implements them (and `exp`,
 //!   `ln`, `cos`); measured ≤ 1e-31 there against independent series, not
 //!   proven. A new effect calling an inverse trigonometric or hyperbolic
 //!   function would get twofloat's unmeasured one.
@@ -63,12 +63,12 @@
 //! steps): ~4.1 on average over the SI cases of `tests/reference.rs`, in
 //! ~2.5× the time of a cold f64 solve (release build; both printed by
 //! its tests). The evaluations count in
-//! the effect counters of [`super::energy::counts`] like any other.
+//! the effect counters of [`crate::model::energy::counts`] like any other.
 
 use num_dual::Dual2;
 
-use super::dd::Dd;
-use super::energy::Model;
+use crate::model::energy::Model;
+use crate::numerics::dd::Dd;
 
 /// The double-double equilibrium θ (see the module docs).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -149,7 +149,7 @@ impl Model {
         let unit = if near_theta != 0.0 {
             near_theta.abs()
         } else {
-            super::kinematics::theta_at_stretch(&self.design.geometry, 2.0)
+            crate::model::kinematics::theta_at_stretch(&self.design.geometry, 2.0)
         };
         let mut w = 1e-6;
         let (mut lo, mut hi) = loop {

@@ -35,20 +35,13 @@ use nalgebra::{Matrix2, Vector2};
 use num_dual::Dual3_64;
 use serde::Serialize;
 
-use super::{Effect, EffectDef};
-use crate::model::energy::Model;
-use crate::model::equilibrium::{
+use crate::analysis::equilibrium::{
     ds_may_change_sign, may_dip, BranchEnd, Cost, LoadPoint, Solution, State,
 };
+use crate::model::energy::Model;
 use crate::model::kinematics::theta_at_stretch;
-use crate::solver::{self, find_root, Probe};
-
-pub struct Stability;
-
-impl EffectDef for Stability {
-    const KEY: &'static str = "stability";
-    const LABEL: &'static str = "Stability (folds of V²(θ): pull-in, snap, release)";
-}
+use crate::model::Effect;
+use crate::numerics::solver::{self, find_root, Probe};
 
 /// A fold of s(θ).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -378,7 +371,7 @@ impl Model {
         let mut prev_theta = f64::NAN;
         // The grid of `dea sweep`: exact decimals (Grid::voltage).
         let grid = |i: usize, from_kv: f64, to_kv: f64| {
-            crate::model::stream::Grid {
+            crate::analysis::stream::Grid {
                 from_kv,
                 to_kv,
                 steps,

@@ -13,9 +13,9 @@
 
 use std::ops::Range;
 
-use super::energy::Model;
 use super::equilibrium::{BranchEnd, Cost, Fill, Solution, State};
-use crate::solver;
+use crate::model::energy::Model;
+use crate::numerics::solver;
 
 /// The voltages of a sweep: `steps` points from `from_kv` to `to_kv` (kV),
 /// both ends included, in either direction, evenly spaced.
@@ -292,6 +292,47 @@ impl Model {
             }
         }
         cost
+    }
+}
+
+/// A voltage sweep following the branch by continuation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sweep {
+    /// The scene it was solved in (its columns).
+    pub scene: crate::model::Scene,
+    /// One entry per voltage; None past the end of the branch.
+    pub points: Vec<(f64, Option<State>)>,
+    /// Where the branch ends.
+    pub end: BranchEnd,
+    pub iterations: u32,
+    pub evaluations: u32,
+}
+
+impl Model {
+    /// Equilibria at `steps` voltages from `from_kv` to `to_kv` (both ends
+    /// included; either direction). Each point starts from the previous one
+    /// (tangent predictor dθ/ds = −P'/U'' and a bracket between it and the
+    /// branch end), so a point costs a few Newton steps. The loop is
+    /// [`Model::sweep_each`] over the whole grid, collected.
+    pub fn sweep(&self, from_kv: f64, to_kv: f64, steps: usize, opts: &solver::Options) -> Sweep {
+        let end = self.branch_end(opts);
+        let grid = Grid {
+            from_kv,
+            to_kv,
+            steps,
+        };
+        let mut points = Vec::with_capacity(steps);
+        let cost = self.sweep_each(grid, 0..steps, end, opts, |v, st| {
+            points.push((v, st.cloned()))
+        });
+        Sweep {
+            scene: self.scene,
+            points,
+            end,
+            // Counts of a sweep that fits in memory fit in u32.
+            iterations: u32::try_from(cost.iterations).unwrap_or(u32::MAX),
+            evaluations: u32::try_from(cost.evaluations).unwrap_or(u32::MAX),
+        }
     }
 }
 

@@ -41,12 +41,13 @@ use std::io::{self, BufWriter, Write};
 static ALLOC: mimalloc::MiMalloc = mimalloc::MiMalloc;
 use std::process::ExitCode;
 
-use dea::model::effects::stability::NoneReason;
+use dea::analysis::stability::NoneReason;
+use dea::analysis::{Fill, Grid, Limits, Solution, State, SweepCost};
 use dea::model::effects::Effect;
 use dea::model::energy::{counts, reset_counts};
 use dea::model::params::{fmt_num, SPECS};
 use dea::model::scene::SCENES;
-use dea::model::{Fill, Grid, Limits, Model, Solution, State, SweepCost};
+use dea::model::Model;
 use dea::share::{decode, Decoded, LinkState, Notice};
 use json::{Obj, Val};
 use serde_json::{json, Map, Value};
@@ -309,10 +310,10 @@ fn energy_key(e: Effect) -> &'static str {
     &KEYS.get_or_init(|| Effect::ALL.iter().map(|e| e.energy_key()).collect())[e as usize]
 }
 
-/// How a solve stopped, as serde writes [`dea::solver::Stop`] (a test
+/// How a solve stopped, as serde writes [`dea::numerics::solver::Stop`] (a test
 /// compares the two).
-fn stop_key(s: dea::solver::Stop) -> &'static str {
-    use dea::solver::Stop;
+fn stop_key(s: dea::numerics::solver::Stop) -> &'static str {
+    use dea::numerics::solver::Stop;
     match s {
         Stop::Converged => "converged",
         Stop::BracketCollapsed => "bracket_collapsed",
@@ -644,7 +645,7 @@ mod tests {
 
     #[test]
     fn stop_keys_are_what_serde_writes() {
-        use dea::solver::Stop;
+        use dea::numerics::solver::Stop;
         for s in [Stop::Converged, Stop::BracketCollapsed, Stop::MaxIterations] {
             assert_eq!(json!(s), Value::from(stop_key(s)));
         }

@@ -54,7 +54,7 @@
 //! it; the tests compare the traced curves with the per-design limits at
 //! grid values of p to show where they agree.
 //!
-//! **Seeds.** V(p): [`Model::limit_only`](super::energy::Model::limit_only) at the design's value of p (or the
+//! **Seeds.** V(p): [`Model::limit_only`](crate::model::energy::Model::limit_only) at the design's value of p (or the
 //! first of 11 values along the axis that has the limit), refined at that
 //! p. Map lines: V(p_x) traced along three lines y = const (the map's edges
 //! and the design's y) and V(p_y) along three lines x = const, and every
@@ -72,12 +72,12 @@ use std::collections::VecDeque;
 use nalgebra::{Matrix3, RowVector3, Vector3};
 use num_dual::{Dual3_64, Dual64};
 
-use super::effects::breakdown::ratio;
-use super::kinematics::{theta_at_stretch, Kinematics};
 use super::map::{Axis, MapOut};
-use super::params::{ParamSpec, Params};
-use super::scene::Scene;
-use crate::solver;
+use crate::model::effects::breakdown::ratio;
+use crate::model::kinematics::{theta_at_stretch, Kinematics};
+use crate::model::params::{ParamSpec, Params};
+use crate::model::scene::Scene;
+use crate::numerics::solver;
 
 /// Which limit a boundary is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

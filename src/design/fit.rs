@@ -61,11 +61,11 @@
 
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
 
-use super::energy::Model;
-use super::equilibrium::Solution;
-use super::params::{clip_echo as clip, fmt_num, spec, ParamSpec, Params};
-use super::scene::Scene;
-use crate::solver;
+use crate::analysis::equilibrium::Solution;
+use crate::model::energy::Model;
+use crate::model::params::{clip_echo as clip, fmt_num, spec, ParamSpec, Params};
+use crate::model::scene::Scene;
+use crate::numerics::solver;
 
 /// One measured point.
 #[derive(Clone, Copy, Debug, PartialEq)]

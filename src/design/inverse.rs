@@ -17,11 +17,11 @@
 use num_dual::Dual2_64;
 use serde::Serialize;
 
-use super::effects::Effect;
-use super::energy::Model;
-use super::equilibrium::BranchEnd;
-use super::kinematics::tip;
-use crate::solver::{self, find_root, Probe};
+use crate::analysis::equilibrium::BranchEnd;
+use crate::model::effects::Effect;
+use crate::model::energy::Model;
+use crate::model::kinematics::tip;
+use crate::numerics::solver::{self, find_root, Probe};
 
 /// What to reach.
 #[derive(Clone, Copy, Debug, PartialEq)]

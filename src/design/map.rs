@@ -5,8 +5,8 @@
 //! Outputs ([`MapOut`]):
 //! - `theta_deg`: θ of [`Model::solve`](crate::model::Model::solve) at the design's V, in its scene;
 //! - `field_over_breakdown`: the `breakdown` check of that state
-//!   ([`State::check`](crate::model::State::check)), the scene with `breakdown` added;
-//! - `limit_kV`: [`Limits::limit`](crate::model::Limits::limit) of [`Model::limit_only`](crate::model::Model::limit_only) (no hysteresis
+//!   ([`State::check`](crate::analysis::State::check)), the scene with `breakdown` added;
+//! - `limit_kV`: [`Limits::limit`](crate::analysis::Limits::limit) of [`Model::limit_only`](crate::model::Model::limit_only) (no hysteresis
 //!   loop: the limit does not need it), the scene with
 //!   `breakdown` and `stability` added (as the `limits` scene has them:
 //!   `stability` makes the march look for narrow fold pairs, so pull-in is
@@ -16,11 +16,11 @@
 //! neighbour), so cells computed on any number of threads equal single
 //! solves bit for bit (tests/map.rs).
 
-use super::effects::Effect;
-use super::equilibrium::Solution;
-use super::params::{spec, ParamError, ParamSpec, Params};
-use super::scene::Scene;
-use crate::solver;
+use crate::analysis::equilibrium::Solution;
+use crate::model::effects::Effect;
+use crate::model::params::{spec, ParamError, ParamSpec, Params};
+use crate::model::scene::Scene;
+use crate::numerics::solver;
 
 /// What a map shows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]

@@ -4,7 +4,7 @@
 //! **Objective.** θ at V_use = min(V_lim, cap), where V_lim =
 //! min(V_breakdown, V_pull-in) from [`Model::limits`](crate::model::Model::limits) (so the scene must
 //! have `breakdown`; [`scene_for`] takes `limits` otherwise). Uncapped (or
-//! cap ≥ V_lim) it is [`Limits::limit_theta`](crate::model::Limits::limit_theta); with the cap below the limit
+//! cap ≥ V_lim) it is [`Limits::limit_theta`](crate::analysis::Limits::limit_theta); with the cap below the limit
 //! it is the equilibrium at the cap ([`Model::solve`](crate::model::Model::solve)).
 //!
 //! **Why finite differences, not [`super::sensitivity`].** The
@@ -39,12 +39,12 @@
 //! [`Optimizer::step`]; [`optimize`] runs it to the end (the same
 //! evaluations in the same order, the same bits: tests/steppers.rs).
 
-use super::equilibrium::Solution;
-use super::limits::LimitedBy;
-use super::params::{spec, ParamSpec, Params};
-use super::scene::Scene;
-use super::Effect;
-use crate::solver;
+use crate::analysis::equilibrium::Solution;
+use crate::analysis::limits::LimitedBy;
+use crate::model::params::{spec, ParamSpec, Params};
+use crate::model::scene::Scene;
+use crate::model::Effect;
+use crate::numerics::solver;
 
 /// What sets the voltage the objective is taken at.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

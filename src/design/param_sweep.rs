@@ -23,11 +23,11 @@
 //! branch (pull-in, …: `BranchEnd::describe`), or an effect's check is
 //! exceeded (breakdown: `field_over_breakdown` ≥ 1, the limits scene).
 
-use super::equilibrium::{BranchEnd, Solution, State};
-use super::params::{spec, ParamError, ParamSpec, Params};
-use super::scene::Scene;
-use super::stream::Grid;
-use crate::solver;
+use crate::analysis::equilibrium::{BranchEnd, Solution, State};
+use crate::analysis::stream::Grid;
+use crate::model::params::{spec, ParamError, ParamSpec, Params};
+use crate::model::scene::Scene;
+use crate::numerics::solver;
 
 /// Why a point of the sweep has no θ to draw.
 #[derive(Clone, Debug, PartialEq)]

@@ -21,10 +21,10 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use super::energy::Model;
-use super::params::{spec, Group, Params, SPECS};
-use super::Solution;
-use crate::solver;
+use crate::analysis::Solution;
+use crate::model::energy::Model;
+use crate::model::params::{spec, Group, Params, SPECS};
+use crate::numerics::solver;
 
 /// Default relative standard uncertainty of a parameter: thicknesses 5 %,
 /// lengths and widths 2 %, moduli and material constants 10 %, ε_r 5 %,

@@ -8,33 +8,13 @@
 //! Every evaluation of an effect is counted ([`counts`]), so a test or the
 //! CLI can show that a disabled effect costs nothing.
 
-use std::cell::Cell;
-
 use num_dual::{Dual2_64, DualNum};
 
-use super::effects::{Effect, Term, N_EFFECTS};
+pub use super::effects::{count, counts, reset_counts};
+use super::effects::{Effect, Term, COUNTS, N_EFFECTS};
 use super::kinematics::Kinematics;
 use super::params::Design;
 use super::scene::Scene;
-
-thread_local! {
-    static COUNTS: [Cell<u64>; N_EFFECTS] = const { [const { Cell::new(0) }; N_EFFECTS] };
-}
-
-/// Records `n` evaluations of `e` on this thread.
-pub fn count(e: Effect, n: u64) {
-    COUNTS.with(|c| c[e as usize].set(c[e as usize].get() + n));
-}
-
-/// Evaluations of each effect on this thread since the last [`reset_counts`].
-pub fn counts() -> [u64; N_EFFECTS] {
-    COUNTS.with(|c| std::array::from_fn(|i| c[i].get()))
-}
-
-/// Zeroes this thread's evaluation counters.
-pub fn reset_counts() {
-    COUNTS.with(|c| c.iter().for_each(|x| x.set(0)));
-}
 
 /// A validated design together with the effects to simulate. It holds no
 /// voltage: V is the load the model is solved at.
@@ -47,7 +27,7 @@ pub struct Model {
     /// The rest state at V = 0 (NaN: none; see [`Model::rest_theta`]),
     /// and how its solve stopped.
     theta0: f64,
-    rest_stop: crate::solver::Stop,
+    rest_stop: crate::numerics::solver::Stop,
 }
 
 /// Every enabled term at one θ; `None` for a disabled effect.
@@ -132,7 +112,7 @@ impl Model {
             scene,
             load: false,
             theta0: 0.0,
-            rest_stop: crate::solver::Stop::Converged,
+            rest_stop: crate::numerics::solver::Stop::Converged,
         };
         m.load = m.probe_load();
         (m.theta0, m.rest_stop) = m.find_rest();
@@ -168,12 +148,12 @@ impl Model {
     }
 
     /// How the rest state's solve stopped (Converged when it is θ = 0).
-    pub fn rest_stop(&self) -> crate::solver::Stop {
+    pub fn rest_stop(&self) -> crate::numerics::solver::Stop {
         self.rest_stop
     }
 
-    fn find_rest(&self) -> (f64, crate::solver::Stop) {
-        use crate::solver::{find_root, Options, Probe, Stop};
+    fn find_rest(&self) -> (f64, crate::numerics::solver::Stop) {
+        use crate::numerics::solver::{find_root, Options, Probe, Stop};
         let f = |theta: f64| {
             let mut p = Probe::root(0.0, 0.0, 0.0);
             self.each_term(Dual2_64::from_re(theta).derivative(), |_, t| {

@@ -20,7 +20,7 @@
 
 use num_dual::DualNum;
 
-use super::params::Geometry;
+use super::geometry::Geometry;
 
 /// Kinematic state at one θ. `D` is f64 or a dual number carrying dθ-derivatives.
 #[derive(Clone, Copy, Debug)]

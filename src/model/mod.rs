@@ -1,40 +1,28 @@
-//! The actuator model of Supplementary Note 1, in SI units.
+//! The actuator model of Supplementary Note 1, in SI units: the physics
+//! layer (schema, geometry, section, kinematics, effects and their
+//! registry, scenes, the energy of a scene).
 //!
 //! Start here: [`Params`] (user units, validated) → [`Design`] (SI) +
-//! [`Scene`] (enabled effects) → [`Model`], whose [`Model::solve`] finds
-//! the equilibrium at a voltage, whose [`Model::sweep`] traces the branch
-//! in V and whose [`Model::limits`] finds what limits the design. V is the
-//! load the model is solved at, never part of it. Knows nothing of any UI.
+//! [`Scene`] (enabled effects) → [`Model`], the energy U(θ; V) and its
+//! derivatives. The analyses on it ([`Model::solve`], [`Model::sweep`],
+//! [`Model::limits`], …) are in [`crate::analysis`]. V is the load the
+//! model is solved at, never part of it. Imports only `crate::numerics`;
+//! knows nothing of any analysis, tool or UI.
 
-pub mod accuracy;
-pub mod boundary;
-pub mod dd;
 pub mod effects;
 pub mod energy;
-pub mod equilibrium;
-pub mod fit;
-pub mod inverse;
+pub mod geometry;
 pub mod kinematics;
-pub mod limits;
-pub mod map;
 pub mod materials;
-pub mod optimize;
-pub mod param_sweep;
 pub mod params;
-pub mod reference;
 pub mod scene;
+pub mod schema;
 pub mod section;
-pub mod sensitivity;
-pub mod stream;
-pub mod table1;
 
 pub use effects::Effect;
 pub use energy::Model;
-pub use equilibrium::{BranchEnd, Fill, Solution, State, Sweep};
-pub use limits::{LimitedBy, Limits};
 pub use params::{BendLength, Design, ParamError, Params};
 pub use scene::{Scene, SceneKind};
-pub use stream::{Grid, SweepCost};
 
 impl Params {
     /// Validates and builds the model for `scene` (without V: solve it at

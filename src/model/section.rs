@@ -5,7 +5,7 @@
 //! h_B0 = h_p0 + h_c0), with the water in the chamber counted as elastomer.
 //! Heights are measured from the top (OPP side). Units: m, m², m⁴.
 
-use super::params::Geometry;
+use super::geometry::Geometry;
 
 /// Section properties of the U-shape, SI units.
 #[derive(Clone, Copy, Debug, PartialEq)]

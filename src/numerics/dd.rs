@@ -1,7 +1,7 @@
 //! Double-double numbers (~106 bits, ~32 digits) as a `num_dual` scalar,
 //! so the model's generic energy code runs unchanged in high precision:
 //! `Dual2<Dd, f64>` gives U, dU/dθ and d²U/dθ² each to ~1e-30 relative.
-//! Used by [`super::reference`]; knows nothing of the model.
+//! Used by [`crate::analysis::reference`]; knows nothing of the model.
 //!
 //! [`Dd`] wraps `twofloat::TwoFloat` and forwards every operation to its
 //! double-double routine, with three repairs measured in the tests below:

@@ -15,7 +15,7 @@ use plotters::prelude::*;
 use plotters::style::RGBColor;
 
 use super::{palette, Scale, FONT, GRID, INK};
-use crate::solver::Method;
+use crate::numerics::solver::Method;
 
 /// Where an exact (zero) error is drawn.
 pub const ERROR_FLOOR: f64 = 1e-17;
@@ -234,7 +234,7 @@ mod tests {
     fn chart() -> AccuracyChart {
         let mut points = Vec::new();
         for (k, m) in Method::ALL.into_iter().enumerate() {
-            for (j, tol) in crate::model::accuracy::TOLS.into_iter().enumerate() {
+            for (j, tol) in crate::analysis::accuracy::TOLS.into_iter().enumerate() {
                 points.push(Point {
                     method: m,
                     tol,

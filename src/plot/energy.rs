@@ -14,7 +14,8 @@ use super::format::sig;
 use super::layout::{place, plot_rect, text_height, text_width, y_label_area, Label, Layout, Rect};
 use super::palette::{BLACK, BLUE, BLUISH_GREEN, VERMILLION};
 use super::{energy_unit, legend, tick, Scale, FONT, GRID, INK};
-use crate::model::{BranchEnd, Effect, Model, State};
+use crate::analysis::{BranchEnd, State};
+use crate::model::{Effect, Model};
 use plotters::style::RGBColor;
 
 /// One plotted energy series.
@@ -486,8 +487,8 @@ pub fn draw_compare<DB: DrawingBackend>(
 mod tests {
     use super::*;
     use crate::model::{Params, Scene};
+    use crate::numerics::solver::Options;
     use crate::plot::test_util::svg;
-    use crate::solver::Options;
 
     #[test]
     fn the_pinned_designs_total_is_drawn_dashed() {

@@ -1,7 +1,7 @@
 //! The design map: one output over a grid of two parameters as a heatmap
 //! with contour lines and a colour legend, the current design marked, the
 //! boundary lines (pull-in = V, breakdown = V, traced by continuation in
-//! [`crate::model::boundary`]) and an optimiser's path drawn on top.
+//! [`crate::design::boundary`]) and an optimiser's path drawn on top.
 //!
 //! The grid may be partly computed (the page fills it row by row): rows
 //! not yet computed are left blank. A cell without a value (no

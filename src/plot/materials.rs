@@ -8,9 +8,10 @@ use plotters::prelude::*;
 
 use super::palette::{BLACK, BLUE, BLUISH_GREEN, ORANGE, REDDISH_PURPLE, SKY_BLUE, VERMILLION};
 use super::{nice_ceil, tick, DrawResult, Scale, FONT, GRID, INK};
+use crate::analysis::LimitedBy;
 use crate::model::materials::MATERIALS;
-use crate::model::{LimitedBy, Params, Scene};
-use crate::solver::Options;
+use crate::model::{Params, Scene};
+use crate::numerics::solver::Options;
 
 /// Colours of the presets, in [`MATERIALS`] order (Okabe–Ito).
 const COLOURS: [RGBColor; 7] = [

@@ -12,8 +12,8 @@ use super::format::sig;
 use super::layout::{text_height, text_width};
 use super::palette::{BLUE, VERMILLION};
 use super::{nice_ceil, tick, DrawResult, Scale, FONT, GRID, INK};
-use crate::model::optimize::Objective;
-use crate::model::table1::{TABLE1, THIS_DESIGN};
+use crate::design::optimize::Objective;
+use crate::design::table1::{TABLE1, THIS_DESIGN};
 
 /// One bar.
 #[derive(Clone, Debug, PartialEq)]
@@ -217,7 +217,7 @@ pub fn draw<DB: DrawingBackend>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::optimize::{objective, scene_for};
+    use crate::design::optimize::{objective, scene_for};
     use crate::model::{Params, Scene};
 
     /// Whether the SVG has a text element reading exactly `t`.

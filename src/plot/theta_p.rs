@@ -1,5 +1,5 @@
 //! θ against one design parameter at the current V (from
-//! [`crate::model::param_sweep`]): the curve over the parameter's slider
+//! [`crate::design::param_sweep`]): the curve over the parameter's slider
 //! range, its gaps (no equilibrium, past a limit, invalid) shaded and
 //! named, and the current design marked (dashed line at its value, ring
 //! at its θ). A range of two decades or more is drawn on a log axis.
@@ -12,7 +12,7 @@ use super::format::sig;
 use super::layout::text_width;
 use super::palette::{BLUE, VERMILLION};
 use super::{nice_ceil, tick, DrawResult, Scale, FONT, GRID, INK};
-use crate::model::param_sweep::ParamSweep;
+use crate::design::param_sweep::ParamSweep;
 
 /// What the chart shows: the sweep and the current design.
 #[derive(Clone, Debug, PartialEq)]
@@ -228,15 +228,15 @@ pub fn draw_with<DB: DrawingBackend>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::param_sweep::theta_over;
+    use crate::design::param_sweep::theta_over;
     use crate::model::{Params, Scene};
-    use crate::solver::Options;
+    use crate::numerics::solver::Options;
 
     fn chart(v_kv: f64) -> ThetaP {
         let p = Params::default();
         let sweep = theta_over(&p, Scene::SI, "h_a0", v_kv, 61, &Options::default()).unwrap();
         let current = match p.model(Scene::SI).unwrap().solve(v_kv, &Options::default()) {
-            crate::model::Solution::Ok(st) => Some(st.theta_deg),
+            crate::analysis::Solution::Ok(st) => Some(st.theta_deg),
             _ => None,
         };
         ThetaP {

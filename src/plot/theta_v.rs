@@ -17,8 +17,9 @@ use super::layout::{
 };
 use super::palette::{BLUE, VERMILLION};
 use super::{nice_ceil, tick, DrawResult, Scale, FONT, GRID, INK};
-use crate::model::{BranchEnd, Model};
-use crate::solver::Options;
+use crate::analysis::BranchEnd;
+use crate::model::Model;
+use crate::numerics::solver::Options;
 
 /// Points of the θ–V curve, in the units shown (kV, degrees).
 #[derive(Clone, Debug, PartialEq)]

@@ -14,7 +14,7 @@ use super::format::sig;
 use super::layout::{text_height, text_width};
 use super::palette::{BLUE, VERMILLION};
 use super::{nice_ceil, tick, DrawResult, Scale, FONT, GRID, INK};
-use crate::model::sensitivity::Sensitivity;
+use crate::design::sensitivity::Sensitivity;
 
 /// One bar: a parameter's key and ∂ln θ/∂ln p.
 #[derive(Clone, Debug, PartialEq)]

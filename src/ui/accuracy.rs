@@ -11,7 +11,7 @@
 //! (`data-state` is `running`, `done` or `paused`; `data-longest-chunk`
 //! is the longest chunk so far, ms).
 //!
-//! What is measured (errors by [`crate::model::accuracy`], times here with
+//! What is measured (errors by [`crate::analysis::accuracy`], times here with
 //! the page clock, `performance.now()`, median of [`ROUNDS`] batches of
 //! repeats, each batch ≥ [`BATCH_MS`] as the clock ticks in 0.1 ms):
 //!
@@ -38,9 +38,11 @@ use super::controls::FieldError;
 use super::state::{
     now_ms, Accuracy, Debounce, Derived, EnergyPoints, SweepPoints, VMax, Viewport,
 };
-use crate::model::accuracy::{self, options, CurveError, Row, TOLS};
-use crate::model::reference::Reference;
-use crate::model::{BranchEnd, Model, Solution};
+use crate::analysis::accuracy::{self, options, CurveError, Row, TOLS};
+use crate::analysis::reference::Reference;
+use crate::analysis::{BranchEnd, Solution};
+use crate::model::Model;
+use crate::numerics::solver::{Method, Options};
 use crate::plot;
 use crate::plot::accuracy::{AccuracyChart, Hits, Point};
 use crate::plot::energy::EnergyCurves;
@@ -48,7 +50,6 @@ use crate::plot::format::{sig, tol as fmt_tol};
 use crate::plot::theta_v::{Axes, ThetaCurve, Window};
 use crate::plot::Scale;
 use crate::share::{self, NPTS_RANGE, NTH_RANGE};
-use crate::solver::{Method, Options};
 
 /// Work per chunk before yielding to the browser, ms.
 const CHUNK_MS: f64 = 3.0;

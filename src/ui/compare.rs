@@ -17,11 +17,12 @@
 use leptos::prelude::*;
 
 use super::state::{Accuracy, Design, Effects, PinnedDesign};
+use crate::analysis::Solution;
 use crate::model::params::{fmt_num, BendLength, CHOICES, SPECS};
-use crate::model::{Effect as PhysEffect, Params, Scene, Solution};
+use crate::model::{Effect as PhysEffect, Params, Scene};
+use crate::numerics::solver::Options;
 use crate::plot::format::sig;
 use crate::share::Pinned;
-use crate::solver::Options;
 
 /// One row of the difference table.
 #[derive(Clone, Debug, PartialEq)]

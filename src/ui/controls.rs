@@ -333,7 +333,7 @@ pub fn ParamGroup(
         .map(|s| (s, values.used(s)))
         .collect();
     let enabled = move |s: &ParamSpec, used: ReadSignal<bool>| {
-        scene.with(|sc| s.owner.is_none_or(|e| sc.has(e))) && used.get()
+        scene.with(|sc| s.owner().is_none_or(|e| sc.has(e))) && used.get()
     };
     let fields = specs
         .iter()
@@ -361,7 +361,7 @@ pub fn ChoiceFields() -> impl IntoView {
     CHOICES
         .iter()
         .map(|c| {
-            let on = move || scene.with(|sc| c.owner.is_none_or(|e| sc.has(e)));
+            let on = move || scene.with(|sc| c.owner().is_none_or(|e| sc.has(e)));
             view! { <Show when=on><ChoiceField spec=c /></Show> }
         })
         .collect_view()

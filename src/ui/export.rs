@@ -14,7 +14,7 @@ use wasm_bindgen_futures::JsFuture;
 
 use super::link::{NoticeList, Notices};
 use super::state::{Derived, Design, LinkSignals};
-use crate::model::Solution;
+use crate::analysis::Solution;
 use crate::plot::meta;
 use crate::plot::record::{self, Picture};
 use crate::{export, plot, share};

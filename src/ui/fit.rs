@@ -1,7 +1,7 @@
 //! Fitting to measurements on the page (issue 10, item 3): paste or upload
 //! measured points (CSV `V_kV,theta_deg[,sigma_deg]`, the same reader as
 //! `dea fit --data`), tick the parameters to fit, and Fit runs
-//! [`crate::model::fit::fit`] (Levenberg–Marquardt, the CLI's function)
+//! [`crate::design::fit::fit`] (Levenberg–Marquardt, the CLI's function)
 //! on the current design and scene. The results table gives each fitted
 //! value with its standard error, the residual RMS and the iterations
 //! (each with its exact number in `data-value`), the residual plot shows
@@ -11,7 +11,7 @@
 //!
 //! The fit runs on the main thread in time slices ([`super::slices`]):
 //! [`Fitter`] steps (a block of at most
-//! [`FIT_BLOCK`](crate::model::fit::FIT_BLOCK) solves each) for
+//! [`FIT_BLOCK`](crate::design::fit::FIT_BLOCK) solves each) for
 //! about 4 ms per `setTimeout` task, so the page stays responsive while a
 //! long fit runs (the 301-point, three-key fit is ~30 000 solves, ~100 ms
 //! of work). While it runs the button says "Fitting…" and
@@ -34,12 +34,12 @@ use wasm_bindgen_futures::JsFuture;
 use super::charts::keep_painted;
 use super::slices::{drive, Slice};
 use super::state::{now_ms, Accuracy, Design, DesignNoV, Effects, Viewport};
-use crate::model::fit::{parse_csv, Data, Fit, FitOptions, FitProgress, Fitter};
+use crate::design::fit::{parse_csv, Data, Fit, FitOptions, FitProgress, Fitter};
 use crate::model::params::{fmt_num, Group, Params, SPECS};
 use crate::model::Scene;
+use crate::numerics::solver::Options;
 use crate::plot;
 use crate::plot::residuals::Residuals;
-use crate::solver::Options;
 
 /// Most data points a fit on the page takes (a `dea sweep` export of the
 /// default 301 voltages fits; larger sets go to `dea fit`).

@@ -15,9 +15,10 @@ use leptos::prelude::*;
 use super::state::{
     theta_with, Accuracy, Derived, Design, Effects, PinnedDesign, SweepPoints, VMax,
 };
+use crate::analysis::Solution;
 use crate::model::kinematics::Kinematics;
 use crate::model::scene::Chart;
-use crate::model::{Effect as PhysEffect, Model, Scene, Solution};
+use crate::model::{Effect as PhysEffect, Model, Scene};
 use crate::plot::energy::EnergyCurves;
 use crate::plot::force::ForceCurve;
 use crate::plot::shape::Shape;

@@ -2,7 +2,7 @@
 //! (`theta_deg`, `limit_kV`, `field_over_breakdown`) over a grid of two
 //! parameters at the design's V, as a heatmap with contours
 //! ([`crate::plot::map`]), the boundary lines where pull-in and breakdown
-//! equal V ([`crate::model::boundary`], by continuation), the current
+//! equal V ([`crate::design::boundary`], by continuation), the current
 //! design marked, and the optimiser's path. Clicking a cell sets both
 //! parameters to that cell's values. The axes' ranges are fields, as
 //! `dea map --x KEY:FROM:TO:N` takes them, and the open map is in the
@@ -19,7 +19,7 @@
 //! scene, which Trunk builds only as a separate worker target; the cells
 //! are independent and small (one solve each, tens of µs), so slicing
 //! them costs nothing in speed and keeps one code path. Each cell is
-//! [`crate::model::map::cell`], so it equals `dea map` bit for bit.
+//! [`crate::design::map::cell`], so it equals `dea map` bit for bit.
 //! The cells come first, row by row, then the boundaries (one seed line
 //! or one curve per slice). `data-testid="map-progress"` shows
 //! the share of cells done (`data-value`, %), the `<details>` its
@@ -52,15 +52,15 @@ use super::slices::{drive, next_slice, slice_budget, ChunkStats, CHUNK_MS};
 use super::state::{
     now_ms, Accuracy, Derived, Design, DesignNoV, Effects, MapLink, MapLinkView, Viewport,
 };
-use crate::model::boundary::{BoundaryTracer, Curve, MapBoundaries};
-use crate::model::map::{cell, Axis, Cell as MapCell, MapOut};
-use crate::model::optimize::{check_keys, OptProgress, OptimizeOptions, Optimizer};
+use crate::design::boundary::{BoundaryTracer, Curve, MapBoundaries};
+use crate::design::map::{cell, Axis, Cell as MapCell, MapOut};
+use crate::design::optimize::{check_keys, OptProgress, OptimizeOptions, Optimizer};
 use crate::model::params::{clip_echo, fmt_num, spec, ParamSpec, Params, SPECS};
 use crate::model::Scene;
+use crate::numerics::solver::Options;
 use crate::plot::format::sig;
 use crate::plot::map::{MapChart, MapHits};
 use crate::share::{is_map_key, MapAxis, MAP_SIZES};
-use crate::solver::Options;
 
 /// The chart is redrawn at most this often while computing, ms.
 const PUBLISH_MS: f64 = 200.0;

@@ -5,7 +5,8 @@
 use leptos::prelude::*;
 
 use super::state::{Derived, Effects};
-use crate::model::{Effect, Solution, State};
+use crate::analysis::{Solution, State};
+use crate::model::Effect;
 use crate::plot::format::{eng, sig};
 
 /// One readout: test id, label, and how to show it from a state.

@@ -1,16 +1,17 @@
 //! Scenes on the page: the scene picker, the design-limit readouts
 //! (breakdown, pull-in, release and what limits the design, in words), the
 //! limits drawn over the θ–V chart, and the teaching text on pull-in and
-//! snap-through. Every number is the model's ([`crate::model::Limits`],
+//! snap-through. Every number is the model's ([`crate::analysis::Limits`],
 //! computed once per design); nothing here depends on V except the
 //! past-the-limit warning.
 
 use leptos::prelude::*;
 
 use super::state::{Accuracy, Derived, Effects, VMax};
-use crate::model::effects::stability::{Direction, Hysteresis};
+use crate::analysis::stability::{Direction, Hysteresis};
+use crate::analysis::{LimitedBy, Limits};
 use crate::model::scene::{Chart, SceneKind, SCENES};
-use crate::model::{Effect as PhysEffect, LimitedBy, Limits, Scene};
+use crate::model::{Effect as PhysEffect, Scene};
 use crate::plot::format::sig;
 use crate::plot::limits::{limits_px, polyline_px, LimitMarks};
 use crate::plot::theta_v::{Axes, Window};

@@ -1,6 +1,6 @@
 //! Long computations on the main thread in time slices (issue 10: the
 //! design tools must not freeze the page). A job is a resumable stepper
-//! ([`crate::model::fit::Fitter`], [`crate::model::optimize::Optimizer`])
+//! ([`crate::design::fit::Fitter`], [`crate::design::optimize::Optimizer`])
 //! whose single step is a small, bounded piece of work; [`drive`] runs
 //! steps for at most [`CHUNK_MS`] per task and then yields, so an input
 //! waits for at most one slice plus one step. The map's engine

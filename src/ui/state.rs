@@ -4,21 +4,22 @@
 
 use leptos::prelude::*;
 
+use crate::analysis::{Limits, Solution, State};
 use crate::model::kinematics::Kinematics;
 use crate::model::params::ParamSpec;
 use crate::model::scene::Chart;
-use crate::model::{Effect as PhysEffect, Limits, Model, Params, Scene, Solution, State};
+use crate::model::{Effect as PhysEffect, Model, Params, Scene};
 
 /// θ–V sweeps run since the page loaded (shown to tests as `data-sweeps`
 /// on the θ–V chart: a change of V must not rerun the sweep).
 pub static SWEEPS: std::sync::atomic::AtomicU32 = std::sync::atomic::AtomicU32::new(0);
+use crate::numerics::solver::Options;
 use crate::plot::energy::EnergyCurves;
 use crate::plot::force::ForceCurve;
 use crate::plot::materials::Overlay;
 use crate::plot::shape::Shape;
 use crate::plot::theta_v::{Axes, ThetaCurve};
 use crate::share::{LinkState, Pinned, View};
-use crate::solver::Options;
 
 /// The design being edited, in user units (kV, mm, MPa).
 #[derive(Clone, Copy)]
@@ -81,7 +82,7 @@ pub struct MapLink(pub RwSignal<MapLinkView>);
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MapLinkView {
     pub map: Option<[crate::share::MapAxis; 2]>,
-    pub out: crate::model::map::MapOut,
+    pub out: crate::design::map::MapOut,
     pub n: usize,
 }
 
@@ -503,7 +504,7 @@ impl Derived {
                     Solution::Ok(st) => (Some(st), None),
                     Solution::NoEquilibrium { end, .. } => (None, Some(*end)),
                 };
-                let end = end.unwrap_or(crate::model::BranchEnd::NoLoad);
+                let end = end.unwrap_or(crate::analysis::BranchEnd::NoLoad);
                 let hi = EnergyCurves::range_rad(state, &end);
                 let t0 = now_ms();
                 let value =

@@ -6,9 +6,10 @@ use leptos::prelude::*;
 
 use super::charts::on_screen;
 use super::state::Derived;
+use crate::analysis::{Solution, State};
 use crate::model::kinematics::Kinematics;
 use crate::model::params::{BendLength, EPS0};
-use crate::model::{Effect as PhysEffect, Model, Solution, State};
+use crate::model::{Effect as PhysEffect, Model};
 use crate::plot::format::{eng, sig};
 
 /// Millimetres, 4 significant figures.

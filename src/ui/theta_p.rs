@@ -2,7 +2,7 @@
 //! a chart option under the θ–V chart. Choose the parameter (the
 //! geometry, the material and limit settings the scene uses); its whole
 //! slider range is swept, each point a cold solve of that design at V
-//! ([`crate::model::param_sweep`], the same numbers as `dea solve`), gaps
+//! ([`crate::design::param_sweep`], the same numbers as `dea solve`), gaps
 //! shaded and named, the current design marked.
 //!
 //! Hidden, it computes nothing and does not depend on V; shown, it
@@ -18,7 +18,7 @@ use leptos::prelude::*;
 
 use super::charts::keep_painted;
 use super::state::{now_ms, Accuracy, Derived, Design, DesignNoV, Effects, ThetaPView, Timed};
-use crate::model::param_sweep::theta_over;
+use crate::design::param_sweep::theta_over;
 use crate::model::params::{spec, Group, SPECS};
 use crate::plot;
 use crate::plot::theta_p::ThetaP;

@@ -6,9 +6,9 @@
 use std::process::ExitCode;
 use std::time::Instant;
 
-use dea::model::accuracy::{options, rel_error, TOLS};
-use dea::model::Solution;
-use dea::solver::Method;
+use dea::analysis::accuracy::{options, rel_error, TOLS};
+use dea::analysis::Solution;
+use dea::numerics::solver::Method;
 use serde_json::{json, Value};
 
 use super::{emit_invalid, invalid, read_query, Flags};

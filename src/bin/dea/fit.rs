@@ -1,6 +1,6 @@
 //! `dea fit QUERY --data FILE.csv --fit c1,Y [--max-iter N]`: fits the
 //! listed parameters of the query's design to measured θ–V points
-//! (`dea::model::fit`). One JSON object on stdout: `status`, `fitted`,
+//! (`dea::design::fit`). One JSON object on stdout: `status`, `fitted`,
 //! `std_error`, `residual_rms_deg`, `iterations`, and more; bad input is
 //! an `invalid` object naming the `key` and, for data, the `line`
 //! (exit code 2). `--data -` reads stdin.
@@ -8,7 +8,7 @@
 use std::io::Read;
 use std::process::ExitCode;
 
-use dea::model::fit::{fit, parse_csv, FitError, FitOptions};
+use dea::design::fit::{fit, parse_csv, FitError, FitOptions};
 use dea::share::{encode, LinkState};
 use serde_json::{json, Map, Value};
 

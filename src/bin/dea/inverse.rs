@@ -5,7 +5,7 @@
 
 use std::process::ExitCode;
 
-use dea::model::inverse::Target;
+use dea::design::inverse::Target;
 use serde_json::{json, Value};
 
 use super::{emit_invalid, invalid, read_query};

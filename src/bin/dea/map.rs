@@ -1,7 +1,7 @@
 //! `dea map QUERY --x KEY:FROM:TO:N --y KEY:FROM:TO:N
 //! [--out theta_deg|limit_kV|field_over_breakdown] [--jobs N]`: a design
 //! map as CSV, columns `KEYX,KEYY,<out>,status`, row-major (y outer, x
-//! inner), each cell a single solve (`dea::model::map::cell`). Rows are
+//! inner), each cell a single solve (`dea::design::map::cell`). Rows are
 //! computed on `--jobs` threads and written in order; the output does not
 //! depend on `--jobs`.
 //!
@@ -12,7 +12,7 @@
 use std::io::{self, BufWriter, Write};
 use std::process::ExitCode;
 
-use dea::model::map::{row, Axis, CellStatus, MapOut};
+use dea::design::map::{row, Axis, CellStatus, MapOut};
 use serde_json::Value;
 
 use super::{emit_invalid, finish_output, invalid, jobs_flag, read_query, Flags};

@@ -1,14 +1,14 @@
 //! `dea optimize QUERY --vary h_a0,h_p0 [--cap KV] [--max-iter N]`:
 //! maximises θ at the design's limit voltage, min(V_breakdown, V_pull-in)
 //! (and the cap, if given), over the listed parameters within their valid
-//! ranges (`dea::model::optimize`). One JSON object on stdout: `status`,
+//! ranges (`dea::design::optimize`). One JSON object on stdout: `status`,
 //! `optimum`, `theta_deg`, `limit_kV`, `V_kV`, `limited_by`, `iterations`,
 //! `projected_gradient`, `at_bound`, the start's θ and the optimum's
 //! `query`; bad input is an `invalid` object naming the `key` (exit 2).
 
 use std::process::ExitCode;
 
-use dea::model::optimize::{optimize, scene_for, OptimizeOptions};
+use dea::design::optimize::{optimize, scene_for, OptimizeOptions};
 use dea::share::{encode, LinkState};
 use serde_json::{json, Map, Value};
 

@@ -4,7 +4,7 @@
 
 use std::process::ExitCode;
 
-use dea::model::Solution;
+use dea::analysis::Solution;
 
 use super::{emit_invalid, invalid, read_query};
 

@@ -5,8 +5,8 @@
 
 use std::process::ExitCode;
 
-use dea::model::optimize::{objective, scene_for};
-use dea::model::table1::{TABLE1, THIS_DESIGN};
+use dea::design::optimize::{objective, scene_for};
+use dea::design::table1::{TABLE1, THIS_DESIGN};
 use serde_json::{json, Value};
 
 use super::{emit_invalid, invalid, read_query};

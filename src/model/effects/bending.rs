@@ -9,9 +9,9 @@
 
 use num_dual::DualNum;
 
-use super::{EffectDef, Term};
+use super::def::{EffectDef, Term};
 use crate::model::kinematics::Kinematics;
-use crate::model::params::{field_spec, BendLength, Design, ParamSpec};
+use crate::model::schema::{field_spec, BendLength, Design, ParamSpec};
 
 pub struct Bending;
 

@@ -10,9 +10,9 @@
 
 use num_dual::DualNum;
 
-use super::{EffectDef, Term};
+use super::def::{EffectDef, Term};
 use crate::model::kinematics::Kinematics;
-use crate::model::params::{field_spec, Design, ParamSpec, EPS0};
+use crate::model::schema::{field_spec, Design, ParamSpec, EPS0};
 
 pub struct Electric;
 

@@ -33,97 +33,16 @@ pub mod strain;
 pub mod tip_load;
 pub mod weight;
 
+mod def;
+pub use def::{choice_index, slot_index, Check, EffectDef, Placed, Term};
+
+use std::cell::Cell;
+
 use num_dual::DualNum;
 use serde::{Deserialize, Serialize};
 
 use super::kinematics::Kinematics;
-use super::params::{ChoiceSpec, Design, ParamSpec};
-
-/// One effect's energy at θ: U = fixed + V² · per_v2, J (per_v2 in J/V²).
-#[derive(Clone, Copy, Debug)]
-pub struct Term<D> {
-    pub fixed: D,
-    pub per_v2: D,
-}
-
-impl<D: DualNum<f64> + Copy> Term<D> {
-    /// A V-independent energy.
-    pub fn fixed(u: D) -> Self {
-        Term {
-            fixed: u,
-            per_v2: D::from(0.0),
-        }
-    }
-    /// An energy proportional to V².
-    pub fn per_v2(u: D) -> Self {
-        Term {
-            fixed: D::from(0.0),
-            per_v2: u,
-        }
-    }
-    /// The energy at load s = V², J.
-    pub fn at(&self, s: f64) -> D {
-        self.fixed + self.per_v2 * s
-    }
-}
-
-/// A per-state quantity an effect reports and bounds, e.g. the field over
-/// the breakdown field. The limit is reached at `value` = 1.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct Check {
-    /// Output key (`field_over_breakdown`).
-    #[serde(skip)]
-    pub key: &'static str,
-    pub value: f64,
-}
-
-impl Check {
-    /// Past the limit.
-    pub fn exceeded(&self) -> bool {
-        self.value >= 1.0
-    }
-}
-
-/// What an effect file declares. Defaults describe an effect that adds
-/// nothing: no settings, no energy, no check, no bound on θ.
-pub trait EffectDef {
-    /// Key in links (`effects=`), JSON and CLI output.
-    const KEY: &'static str;
-    /// Human label with the equation it implements.
-    const LABEL: &'static str;
-    /// Legend of its ΔU series on the energy chart.
-    const LEGEND: &'static str = "";
-    /// The settings it owns (in display order).
-    const SETTINGS: &'static [ParamSpec] = &[];
-    /// The choices it owns (`model`, `medium`).
-    const CHOICES: &'static [ChoiceSpec] = &[];
-    /// Whether it contributes an energy term to U_total.
-    const HAS_ENERGY: bool = false;
-    /// Output key of its per-state check ("" if it has none).
-    const CHECK_KEY: &'static str = "";
-    /// Output key of its energy ("": `U_<KEY>_J`).
-    const ENERGY_KEY: &'static str = "";
-
-    /// Its energy at the kinematic state `k` (only called if `HAS_ENERGY`).
-    fn energy<D: DualNum<f64> + Copy>(_d: &Design, _k: &Kinematics<D>) -> Term<D> {
-        Term::fixed(D::from(0.0))
-    }
-
-    /// A per-state check at voltage `v` (V).
-    fn check(_d: &Design, _k: &Kinematics<f64>, _v: f64) -> Option<Check> {
-        None
-    }
-
-    /// Largest θ this effect allows, rad.
-    fn theta_max(_d: &Design) -> f64 {
-        f64::INFINITY
-    }
-
-    /// Smallest (most negative) θ this effect allows, rad.
-    fn theta_min(_d: &Design) -> f64 {
-        f64::NEG_INFINITY
-    }
-}
+use super::schema::{Access, ChoiceSpec, Design, ParamSpec};
 
 /// The registry: one line per effect, `Variant => module::Type`, in the
 /// order the SI sums the energies (Eq. 17), then the limits.
@@ -185,9 +104,14 @@ macro_rules! effects {
                 match self { $(Effect::$variant => <$ty as EffectDef>::energy(d, k),)+ }
             }
 
-            /// Its check at voltage `v`, V.
+            /// Its check at voltage `v`, V (counted as one evaluation of
+            /// the effect when it has one).
             pub fn check(self, d: &Design, k: &Kinematics<f64>, v: f64) -> Option<Check> {
-                match self { $(Effect::$variant => <$ty as EffectDef>::check(d, k, v),)+ }
+                let c = match self { $(Effect::$variant => <$ty as EffectDef>::check(d, k, v),)+ };
+                if c.is_some() {
+                    count(self, 1);
+                }
+                c
             }
 
             /// Largest θ it allows, rad.
@@ -200,6 +124,11 @@ macro_rules! effects {
                 match self { $(Effect::$variant => <$ty as EffectDef>::theta_min(d),)+ }
             }
         }
+
+        $(impl Placed for $ty {
+            const FX0: usize = fx0(Effect::$variant);
+            const CX0: usize = cx0(Effect::$variant);
+        })+
     };
 }
 
@@ -223,6 +152,67 @@ effects! {
 
 /// Number of effects.
 pub const N_EFFECTS: usize = Effect::ALL.len();
+
+/// Slot settings of `e`; an effect numbers them `Slot(0)`, `Slot(1)`, … in
+/// order, so its k-th is slot [`Placed::FX0`] + k (checked at compile time).
+const fn slot_count(e: Effect) -> usize {
+    let s = e.settings();
+    let mut n = 0;
+    let mut j = 0;
+    while j < s.len() {
+        if let Access::Slot(k) = s[j].access {
+            assert!(
+                k == n,
+                "an effect numbers its slot settings 0, 1, … in order"
+            );
+            n += 1;
+        }
+        j += 1;
+    }
+    n
+}
+
+/// First `fx` slot of `e`: the slot settings of the effects before it.
+const fn fx0(e: Effect) -> usize {
+    let mut n = 0;
+    let mut i = 0;
+    while (Effect::ALL[i] as usize) < e as usize {
+        n += slot_count(Effect::ALL[i]);
+        i += 1;
+    }
+    n
+}
+
+/// First `cx` slot of `e`: the choices of the effects before it.
+const fn cx0(e: Effect) -> usize {
+    let mut n = 0;
+    let mut i = 0;
+    while (Effect::ALL[i] as usize) < e as usize {
+        n += Effect::ALL[i].choices().len();
+        i += 1;
+    }
+    n
+}
+
+thread_local! {
+    /// Evaluations of each effect on this thread (read with [`counts`]).
+    pub(crate) static COUNTS: [Cell<u64>; N_EFFECTS] = const { [const { Cell::new(0) }; N_EFFECTS] };
+}
+
+/// Records `n` evaluations of `e` on this thread.
+pub fn count(e: Effect, n: u64) {
+    COUNTS.with(|c| c[e as usize].set(c[e as usize].get() + n));
+}
+
+/// Evaluations of each effect on this thread since the last [`reset_counts`].
+pub fn counts() -> [u64; N_EFFECTS] {
+    COUNTS.with(|c| std::array::from_fn(|i| c[i].get()))
+}
+
+/// Zeroes this thread's evaluation counters.
+pub fn reset_counts() {
+    COUNTS.with(|c| c.iter().for_each(|x| x.set(0)));
+}
 
 impl Effect {
     /// Parses a key.

@@ -12,20 +12,18 @@
 
 use num_dual::DualNum;
 
+use super::def::{choice_index, slot_index, EffectDef, Term};
 use super::hyperelastic::{gent, mooney_rivlin, neo_hookean, yeoh, Hyperelastic};
-use super::{EffectDef, Term};
 use crate::model::kinematics::{theta_at_stretch, Kinematics};
-use crate::model::params::{
-    choice_index, field_spec, slot_index, slot_spec, ChoiceSpec, Design, ParamSpec,
-};
+use crate::model::schema::{field_spec, slot_spec, ChoiceSpec, Design, ParamSpec};
 
 pub struct Strain;
 
-const MU: usize = slot_index("mu");
-const C10: usize = slot_index("c10");
-const C01: usize = slot_index("c01");
-const JM: usize = slot_index("Jm");
-const MODEL: usize = choice_index("model");
+const MU: usize = slot_index::<Strain>("mu");
+const C10: usize = slot_index::<Strain>("c10");
+const C01: usize = slot_index::<Strain>("c01");
+const JM: usize = slot_index::<Strain>("Jm");
+const MODEL: usize = choice_index::<Strain>("model");
 
 const YEOH: Option<(&str, &[&str])> = Some(("model", &["yeoh"]));
 
@@ -52,7 +50,7 @@ impl EffectDef for Strain {
         ],
         default: 0,
         slot: 0,
-        owner: None,
+        owner_ix: None,
     }];
     const SETTINGS: &'static [ParamSpec] = &[
         ParamSpec {

@@ -22,19 +22,19 @@
 //!
 //!   F_b = 2 ε0 ε_r w_c0 V² (h_p0 + h_c0 + h_a0/2) / (h_a0 l_opp).
 //!
-//! The model computes it from its own derivatives ([`crate::model::Model::blocked_force`]),
+//! The model computes it from its own derivatives ([`crate::analysis::blocked_force`]),
 //! so other V-independent terms with a slope at θ = 0 (weight) count too;
 //! the closed form is the test.
 
 use num_dual::DualNum;
 
-use super::{EffectDef, Term};
+use super::def::{slot_index, EffectDef, Term};
 use crate::model::kinematics::Kinematics;
-use crate::model::params::{slot_index, slot_spec, Design, ParamSpec};
+use crate::model::schema::{slot_spec, Design, ParamSpec};
 
 pub struct TipLoad;
 
-const F_TIP: usize = slot_index("F_tip");
+const F_TIP: usize = slot_index::<TipLoad>("F_tip");
 
 /// (1 − cos θ)/θ, exact near θ = 0 (series) and generic over duals.
 ///
@@ -97,62 +97,3 @@ impl EffectDef for TipLoad {
 /// Energy key used in outputs: `U_load_J` (the name), not
 /// `U_tip_load_J`.
 pub const ENERGY_KEY: &str = "U_load_J";
-
-use crate::model::effects::Effect;
-use crate::model::energy::Model;
-use num_dual::Dual2_64;
-
-impl Model {
-    /// F′ of every V-independent term except the tip load, and P′, at θ.
-    fn slopes_without_load(&self, theta: f64) -> (f64, f64) {
-        let ev = self.evaluate(Dual2_64::from_re(theta).derivative());
-        let (mut f1, mut p1) = (0.0, 0.0);
-        for e in self.scene.energies().filter(|&e| e != Effect::TipLoad) {
-            if let Some(t) = ev.terms[e as usize] {
-                f1 += t.fixed.v1;
-                p1 += t.per_v2.v1;
-            }
-        }
-        (f1, p1)
-    }
-
-    /// The blocked force as F_b(V) = a + V² b: (a mN, b mN/V²), None
-    /// unless the scene has `tip_load`.
-    pub fn blocked_force_parts(&self) -> Option<(f64, f64)> {
-        if !self.scene.has(Effect::TipLoad) {
-            return None;
-        }
-        let (f1, p1) = self.slopes_without_load(0.0);
-        let y1 = 0.5 * self.design.geometry.l_opp;
-        Some((-f1 / y1 * 1e3, -p1 / y1 * 1e3))
-    }
-
-    /// The tip force that holds θ = 0 at voltage `v_kv`, mN (None unless
-    /// the scene has `tip_load`): F_b = −(F′(0) + V² P′(0))/y_tip′(0), with
-    /// y_tip′(0) = l_opp/2 and F′ every other V-independent term.
-    pub fn blocked_force(&self, v_kv: f64) -> Option<f64> {
-        if !self.scene.has(Effect::TipLoad) {
-            return None;
-        }
-        let s = (v_kv * 1e3).powi(2);
-        let (f1, p1) = self.slopes_without_load(0.0);
-        Some(-(f1 + s * p1) / (0.5 * self.design.geometry.l_opp) * 1e3)
-    }
-
-    /// The work curve at voltage `v_kv`: the tip force F(θ) that holds each
-    /// θ, from the blocked force at θ = 0 to F = 0 at the free angle
-    /// `theta_free` (rad), `n` ≥ 2 points as (F mN, θ rad). On the arc the
-    /// equilibrium F y′(θ) + F′(θ) + V² P′(θ) = 0 is explicit in F.
-    pub fn force_curve(&self, v_kv: f64, theta_free: f64, n: usize) -> Vec<(f64, f64)> {
-        let s = (v_kv * 1e3).powi(2);
-        let l = self.design.geometry.l_opp;
-        (0..n.max(2))
-            .map(|i| {
-                let theta = theta_free * i as f64 / (n.max(2) - 1) as f64;
-                let (f1, p1) = self.slopes_without_load(theta);
-                let dy = one_minus_cos_over(Dual2_64::from_re(theta).derivative()).v1 * l;
-                (-(f1 + s * p1) / dy * 1e3, theta)
-            })
-            .collect()
-    }
-}

@@ -20,9 +20,9 @@
 
 use num_dual::DualNum;
 
-use super::{EffectDef, Term};
+use super::def::{choice_index, slot_index, EffectDef, Term};
 use crate::model::kinematics::Kinematics;
-use crate::model::params::{choice_index, slot_index, slot_spec, ChoiceSpec, Design, ParamSpec};
+use crate::model::schema::{slot_spec, ChoiceSpec, Design, ParamSpec};
 
 pub struct Weight;
 
@@ -33,10 +33,10 @@ pub const RHO_WATER: f64 = 997.0;
 /// Air at 20 °C and 1 atm, kg/m³.
 pub const RHO_AIR: f64 = 1.204;
 
-const RHO_E: usize = slot_index("rho_e");
-const RHO_OPP: usize = slot_index("rho_opp");
-const H_OPP: usize = slot_index("h_opp");
-const MEDIUM: usize = choice_index("medium");
+const RHO_E: usize = slot_index::<Weight>("rho_e");
+const RHO_OPP: usize = slot_index::<Weight>("rho_opp");
+const H_OPP: usize = slot_index::<Weight>("h_opp");
+const MEDIUM: usize = choice_index::<Weight>("medium");
 
 /// (θ − sin θ)/θ², exact near θ = 0 (series) and generic over duals.
 ///
@@ -96,7 +96,7 @@ impl EffectDef for Weight {
         options: &[("water", "water (997 kg/m³)"), ("air", "air (1.204 kg/m³)")],
         default: 0,
         slot: 0,
-        owner: None,
+        owner_ix: None,
     }];
     const SETTINGS: &'static [ParamSpec] = &[
         // VHB 4905/4910: 0.96 g/cm³ (3M data sheet).

@@ -1,0 +1,423 @@
+//! The schema of a design: [`Params`] (user units), the [`ParamSpec`] and
+//! [`ChoiceSpec`] an effect declares its settings with, [`Design`] (SI
+//! units) and [`ParamError`]. Knows no effect: the registry
+//! ([`crate::model::params`]) builds `SPECS` from the core specs and each
+//! effect's settings, and validates a `Params` into a `Design`.
+
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+use super::geometry::Geometry;
+use super::section::Section;
+
+/// Room for the effects' slot settings in [`Params::fx`] and
+/// [`Design::fx`]: the registry uses the first
+/// [`N_SLOTS`](crate::model::params::N_SLOTS) and checks at compile time
+/// that they fit (raise this if an added effect needs more).
+pub const MAX_SLOTS: usize = 16;
+
+/// Room for the effects' choices in [`Params::cx`] and [`Design::cx`] (as
+/// [`MAX_SLOTS`]).
+pub const MAX_CHOICES: usize = 8;
+
+/// Permittivity of free space as given in Supplementary Table 2, F/m.
+pub const EPS0: f64 = 8.85e-12;
+
+/// Which length divides the rotational stiffness K = Y·I_U / l of Eq. 16.
+///
+/// The SI prints `l`, the deformed length l(θ) of the active layer
+/// ([`BendLength::Deformed`], the default). Reading it as the fixed film
+/// length l_opp ([`BendLength::Opp`]) makes U_bend an exact quadratic in θ;
+/// with l(θ) the stiffness softens as the layer stretches, and for large θ
+/// U_bend grows only linearly in θ.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum BendLength {
+    #[default]
+    Deformed,
+    Opp,
+}
+
+impl BendLength {
+    /// What the choice sets, in words (its field's description).
+    pub const LABEL: &'static str = "Length in K = Y·I_U / L (Eq. 16)";
+
+    /// The link/CLI spelling.
+    pub fn key(self) -> &'static str {
+        match self {
+            BendLength::Deformed => "deformed",
+            BendLength::Opp => "opp",
+        }
+    }
+
+    /// Parses the link/CLI spelling.
+    pub fn parse(s: &str) -> Result<Self, ParamError> {
+        match s {
+            "deformed" => Ok(BendLength::Deformed),
+            "opp" => Ok(BendLength::Opp),
+            _ => Err(ParamError::new(
+                "bend_len",
+                s,
+                "must be `deformed` or `opp`".to_string(),
+            )),
+        }
+    }
+}
+
+/// A design in user units (kV, mm, MPa), with the voltage it is driven at.
+/// Serializes as a map from the link keys (see [`crate::model::params::SPECS`]) to values.
+///
+/// V is the load, not part of the design: [`Params::model`] builds a model
+/// without it, and the model is solved at V (`Model::solve(v_kv, …)`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Params {
+    /// Applied voltage, kV.
+    pub v_kv: f64,
+    /// OPP film length, mm. Also the initial active length l_0 (flat start).
+    pub l_opp: f64,
+    /// Top elastomer layer thickness, mm.
+    pub h_p0: f64,
+    /// Intermediate (chamber) layer thickness, mm.
+    pub h_c0: f64,
+    /// Bottom (active) layer thickness, mm.
+    pub h_a0: f64,
+    /// Chamber width, mm.
+    pub w_c0: f64,
+    /// Margin width on each side of the chamber, mm.
+    pub w_m0: f64,
+    /// Relative permittivity, dimensionless.
+    pub eps_r: f64,
+    /// Yeoh constant C_1, MPa.
+    pub c1: f64,
+    /// Yeoh constant C_2, MPa.
+    pub c2: f64,
+    /// Yeoh constant C_3, MPa.
+    pub c3: f64,
+    /// Young's modulus used for bending, MPa.
+    pub y: f64,
+    /// Length in the bending stiffness of Eq. 16.
+    pub bend_len: BendLength,
+    /// Settings of the effects added after the SI, by slot (see
+    /// [`Access::Slot`]); read them through
+    /// [`crate::model::params::SPECS`] (slots past the registry's
+    /// [`N_SLOTS`](crate::model::params::N_SLOTS) stay 0).
+    pub fx: [f64; MAX_SLOTS],
+    /// The effects' choices, by slot (option index; see
+    /// [`crate::model::params::CHOICES`]).
+    pub cx: [u8; MAX_CHOICES],
+    /// The material preset last chosen (index into
+    /// [`super::materials::MATERIALS`]; 0 = VHB 4905, Table 2).
+    pub material: u8,
+}
+
+/// Which control group a parameter belongs to in the UI.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Group {
+    Drive,
+    Geometry,
+    Material,
+    /// Settings of the design limits (breakdown).
+    Limits,
+}
+
+/// Where a parameter's value lives in [`Params`].
+#[derive(Clone, Copy, Debug)]
+pub enum Access {
+    /// A named field (the SI's parameters, which ver=1 links name).
+    Field {
+        get: fn(&Params) -> f64,
+        set: fn(&mut Params, f64),
+    },
+    /// Slot `i` of [`Params::fx`]: the settings of effects added after the
+    /// SI. An effect file declares `Slot(k)` for its k-th setting; the
+    /// registry renumbers them globally (see [`SPECS`]).
+    Slot(usize),
+}
+
+/// Schema of one numeric parameter.
+#[derive(Clone, Copy, Debug)]
+pub struct ParamSpec {
+    /// Key used in links, JSON and the CLI.
+    pub key: &'static str,
+    /// Human description.
+    pub label: &'static str,
+    /// Unit as shown to users ("" for dimensionless).
+    pub unit: &'static str,
+    pub group: Group,
+    /// Lowest valid value; `min_exclusive` says whether it is itself invalid.
+    pub min: f64,
+    pub min_exclusive: bool,
+    /// Highest valid value (inclusive).
+    pub max: f64,
+    /// Slider range and step. The slider's range may be narrower than the
+    /// valid range: typed values outside it are still accepted.
+    pub slider_min: f64,
+    pub slider_max: f64,
+    pub step: f64,
+    /// Default value of a slot; a field's default is its value in
+    /// [`TABLE2`] (use [`ParamSpec::default_value`]).
+    pub default: f64,
+    pub access: Access,
+    /// Index in `Effect::ALL` of the effect that owns it, set by the
+    /// registry (read it as `ParamSpec::owner()`); `None` for the load V and
+    /// the geometry, which every scene has.
+    pub owner_ix: Option<usize>,
+    /// Shown and used only when choice `.0` is one of `.1` (e.g. `mu` for
+    /// `model` = `neo_hookean` or `gent`); None: always.
+    pub when: Option<(&'static str, &'static [&'static str])>,
+}
+
+/// Schema of a choice among named options (`model=gent`, `medium=air`),
+/// owned by an effect and stored in [`Params::cx`].
+#[derive(Clone, Copy, Debug)]
+pub struct ChoiceSpec {
+    pub key: &'static str,
+    pub label: &'static str,
+    /// (option key, human label), in display order.
+    pub options: &'static [(&'static str, &'static str)],
+    /// Index of the default option.
+    pub default: usize,
+    /// Slot in [`Params::cx`] (renumbered by the registry).
+    pub slot: usize,
+    /// As [`ParamSpec::owner_ix`].
+    pub owner_ix: Option<usize>,
+}
+
+impl ChoiceSpec {
+    /// The option index for `text`, or an error naming the key and the
+    /// known options.
+    pub fn parse(&self, text: &str) -> Result<usize, ParamError> {
+        let t = text.trim();
+        self.options.iter().position(|o| o.0 == t).ok_or_else(|| {
+            let known: Vec<_> = self.options.iter().map(|o| format!("`{}`", o.0)).collect();
+            ParamError::new(self.key, t, format!("must be one of {}", known.join(", ")))
+        })
+    }
+
+    /// The option key chosen in `p`.
+    pub fn value(&self, p: &Params) -> &'static str {
+        self.options[p.cx[self.slot] as usize].0
+    }
+
+    /// The option key chosen by default.
+    pub fn default_key(&self) -> &'static str {
+        self.options[self.default].0
+    }
+}
+
+impl ParamSpec {
+    /// This parameter's value in `p`.
+    pub fn value(&self, p: &Params) -> f64 {
+        match self.access {
+            Access::Field { get, .. } => get(p),
+            Access::Slot(i) => p.fx[i],
+        }
+    }
+
+    /// Sets this parameter in `p` (unchecked; see [`ParamSpec::check`]).
+    pub fn put(&self, p: &mut Params, v: f64) {
+        match self.access {
+            Access::Field { set, .. } => set(p, v),
+            Access::Slot(i) => p.fx[i] = v,
+        }
+    }
+
+    /// Checks one value against the range, naming the key on failure.
+    pub fn check(&self, v: f64) -> Result<f64, ParamError> {
+        let ok = v.is_finite()
+            && v <= self.max
+            && if self.min_exclusive {
+                v > self.min
+            } else {
+                v >= self.min
+            };
+        if ok {
+            Ok(v)
+        } else {
+            Err(ParamError::new(self.key, &fmt_num(v), self.range_text()))
+        }
+    }
+
+    /// "must be > 0 and ≤ 5 mm"
+    pub fn range_text(&self) -> String {
+        let lo = if self.min_exclusive { ">" } else { "≥" };
+        let unit = if self.unit.is_empty() {
+            String::new()
+        } else {
+            format!(" {}", self.unit)
+        };
+        format!(
+            "must be {lo} {} and ≤ {}{unit}",
+            fmt_num(self.min),
+            fmt_num(self.max)
+        )
+    }
+
+    /// Parses text (as typed or as found in a link) and checks the range.
+    pub fn parse(&self, text: &str) -> Result<f64, ParamError> {
+        let t = text.trim();
+        match t.parse::<f64>() {
+            Ok(v) => self.check(v),
+            Err(_) => Err(ParamError::new(
+                self.key,
+                t,
+                format!("not a number; {}", self.range_text()),
+            )),
+        }
+    }
+}
+
+/// Text a user gave, shortened for a message (40 characters and "…"), so
+/// a huge value or cell cannot flood the page; numbers the program prints
+/// go through [`fmt_num`] instead.
+pub fn clip_echo(s: &str) -> String {
+    const MAX: usize = 40;
+    if s.chars().count() <= MAX {
+        s.to_string()
+    } else {
+        format!("{}…", s.chars().take(MAX).collect::<String>())
+    }
+}
+
+/// Shortest text that parses back to the same f64.
+pub fn fmt_num(v: f64) -> String {
+    if v.is_nan() {
+        return "NaN".into();
+    }
+    if v.is_infinite() {
+        return if v > 0.0 { "inf".into() } else { "-inf".into() };
+    }
+    // Rust's Display and LowerExp for f64 both write the shortest digits
+    // that round-trip. The exponent form is taken when it saves more than
+    // two characters, so 1e-300 is not a 302-character decimal while 0.001
+    // and -0.00018493 stay as people write them.
+    let decimal = format!("{v}");
+    let exponent = format!("{v:e}");
+    if exponent.len() + 2 < decimal.len() {
+        exponent
+    } else {
+        decimal
+    }
+}
+
+/// The one [`ParamSpec`] constructor behind [`field_spec!`] and
+/// [`slot_spec!`], which differ only in where the value lives (`access`)
+/// and where its default comes from.
+macro_rules! param_spec {
+    ($key:literal, $label:literal, $unit:literal, $group:ident, $min:expr, $excl:expr,
+     $max:expr, $smin:expr, $smax:expr, $step:expr, $default:expr, $access:expr) => {
+        $crate::model::schema::ParamSpec {
+            key: $key,
+            label: $label,
+            unit: $unit,
+            group: $crate::model::schema::Group::$group,
+            min: $min,
+            min_exclusive: $excl,
+            max: $max,
+            slider_min: $smin,
+            slider_max: $smax,
+            step: $step,
+            default: $default,
+            access: $access,
+            owner_ix: None,
+            when: None,
+        }
+    };
+}
+pub(crate) use param_spec;
+
+/// A parameter stored in a [`Params`] field:
+/// `field_spec!(key, field, label, unit, Group, min, min_exclusive, max,
+/// slider_min, slider_max, step)`; its default is the field's value in
+/// [`TABLE2`] (read at run time: TABLE2 itself is built from these specs'
+/// slot defaults, so the spec's own default is NaN).
+macro_rules! field_spec {
+    ($key:literal, $field:ident, $label:literal, $unit:literal, $group:ident,
+     $min:expr, $excl:expr, $max:expr, $smin:expr, $smax:expr, $step:expr) => {
+        $crate::model::schema::param_spec!(
+            $key,
+            $label,
+            $unit,
+            $group,
+            $min,
+            $excl,
+            $max,
+            $smin,
+            $smax,
+            $step,
+            f64::NAN,
+            $crate::model::schema::Access::Field {
+                get: |p| p.$field,
+                set: |p, v| p.$field = v,
+            }
+        )
+    };
+}
+pub(crate) use field_spec;
+
+/// An effect's own setting, its k-th:
+/// `slot_spec!(k, key, label, unit, Group, min, min_exclusive, max,
+/// slider_min, slider_max, step, default)`.
+macro_rules! slot_spec {
+    ($k:expr, $key:literal, $label:literal, $unit:literal, $group:ident,
+     $min:expr, $excl:expr, $max:expr, $smin:expr, $smax:expr, $step:expr, $default:expr) => {
+        $crate::model::schema::param_spec!(
+            $key,
+            $label,
+            $unit,
+            $group,
+            $min,
+            $excl,
+            $max,
+            $smin,
+            $smax,
+            $step,
+            $default,
+            $crate::model::schema::Access::Slot($k)
+        )
+    };
+}
+pub(crate) use slot_spec;
+
+/// A rejected value: which key, what was given, and what is allowed.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ParamError {
+    pub key: String,
+    pub value: String,
+    pub message: String,
+}
+
+impl ParamError {
+    pub fn new(key: &str, value: &str, message: String) -> Self {
+        ParamError {
+            key: key.to_string(),
+            value: value.to_string(),
+            message,
+        }
+    }
+}
+
+impl fmt::Display for ParamError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{} = {}: {}", self.key, self.value, self.message)
+    }
+}
+
+impl std::error::Error for ParamError {}
+
+/// A validated design in SI units, with the section properties computed once.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Design {
+    pub geometry: Geometry,
+    pub section: Section,
+    pub eps_r: f64,
+    /// Yeoh constants C_1..C_3, Pa.
+    pub yeoh: [f64; 3],
+    /// Young's modulus, Pa.
+    pub y: f64,
+    pub bend_len: BendLength,
+    /// Effect settings in user units, by slot (as in [`Params::fx`]).
+    pub fx: [f64; MAX_SLOTS],
+    /// Effect choices, by slot (as in [`Params::cx`]).
+    pub cx: [u8; MAX_CHOICES],
+}
