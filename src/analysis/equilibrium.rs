@@ -29,22 +29,10 @@
 use num_dual::Dual3_64;
 use serde::Serialize;
 
-use super::stream::Sweep;
 use crate::model::effects::{Check, Effect, N_EFFECTS};
-use crate::model::energy::{count, Model, Slope};
+use crate::model::energy::{count, Model, Slope, LAMBDA1_MAX};
 use crate::model::kinematics::{theta_at_stretch, tip, Kinematics};
 use crate::numerics::solver::{self, find_root, Probe};
-
-/// Largest stretch the arc kinematics are followed to: a numerical guard,
-/// not a material property (past it the model, and any real elastomer, is
-/// meaningless). Effects may bound θ lower. A branch still rising there is
-/// reported as [`BranchEnd::StretchLimit`].
-pub const LAMBDA1_MAX: f64 = 1000.0;
-
-/// Smallest stretch followed in compression (θ < 0), the same kind of
-/// guard: a layer compressed to a tenth of its length is far outside any
-/// model here.
-pub const LAMBDA1_MIN: f64 = 0.1;
 
 /// Where the branch from θ = 0 ends.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -270,34 +258,10 @@ impl Model {
         self.scene != crate::model::Scene::SI
     }
 
-    /// Largest θ followed: where λ1 = LAMBDA1_MAX, or the lowest bound an
-    /// enabled effect sets.
-    pub fn theta_max(&self) -> f64 {
-        self.scene
-            .effects()
-            .map(|e| e.theta_max(&self.design))
-            .fold(
-                theta_at_stretch(&self.design.geometry, LAMBDA1_MAX),
-                f64::min,
-            )
-    }
-
     /// Whether [`Model::theta_max`] is an effect's bound (a locking
     /// stretch) rather than the kinematic guard.
     fn bound_is_locking(&self) -> bool {
         self.theta_max() < theta_at_stretch(&self.design.geometry, LAMBDA1_MAX)
-    }
-
-    /// Smallest θ followed (θ < 0: compression): where λ1 = LAMBDA1_MIN,
-    /// or the highest bound an enabled effect sets.
-    pub fn theta_min(&self) -> f64 {
-        self.scene
-            .effects()
-            .map(|e| e.theta_min(&self.design))
-            .fold(
-                theta_at_stretch(&self.design.geometry, LAMBDA1_MIN),
-                f64::max,
-            )
     }
 
     /// Marches from the rest state until s ≥ `target` or the branch ends.
@@ -674,6 +638,19 @@ pub(crate) fn ds_may_change_sign(a: &LoadPoint, b: &LoadPoint) -> bool {
     roots
         .iter()
         .any(|&t| t > 0.0 && t < 1.0 && sign * p(t) <= 0.0)
+}
+
+/// A voltage sweep following the branch by continuation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sweep {
+    /// The scene it was solved in (its columns).
+    pub scene: crate::model::Scene,
+    /// One entry per voltage; None past the end of the branch.
+    pub points: Vec<(f64, Option<State>)>,
+    /// Where the branch ends.
+    pub end: BranchEnd,
+    pub iterations: u32,
+    pub evaluations: u32,
 }
 
 /// States closing in on the end of the branch, for drawing its steep last

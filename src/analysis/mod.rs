@@ -16,6 +16,6 @@ pub mod reference;
 pub mod stability;
 pub mod stream;
 
-pub use equilibrium::{BranchEnd, Fill, Solution, State};
+pub use equilibrium::{BranchEnd, Fill, Solution, State, Sweep};
 pub use limits::{LimitedBy, Limits};
-pub use stream::{Grid, Sweep, SweepCost};
+pub use stream::{Grid, SweepCost};

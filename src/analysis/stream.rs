@@ -13,7 +13,7 @@
 
 use std::ops::Range;
 
-use super::equilibrium::{BranchEnd, Cost, Fill, Solution, State};
+use super::equilibrium::{BranchEnd, Cost, Fill, Solution, State, Sweep};
 use crate::model::energy::Model;
 use crate::numerics::solver;
 
@@ -293,19 +293,6 @@ impl Model {
         }
         cost
     }
-}
-
-/// A voltage sweep following the branch by continuation.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Sweep {
-    /// The scene it was solved in (its columns).
-    pub scene: crate::model::Scene,
-    /// One entry per voltage; None past the end of the branch.
-    pub points: Vec<(f64, Option<State>)>,
-    /// Where the branch ends.
-    pub end: BranchEnd,
-    pub iterations: u32,
-    pub evaluations: u32,
 }
 
 impl Model {

@@ -12,9 +12,20 @@ use num_dual::{Dual2_64, DualNum};
 
 pub use super::effects::{count, counts, reset_counts};
 use super::effects::{Effect, Term, COUNTS, N_EFFECTS};
-use super::kinematics::Kinematics;
+use super::kinematics::{theta_at_stretch, Kinematics};
 use super::params::Design;
 use super::scene::Scene;
+
+/// Largest stretch the arc kinematics are followed to: a numerical guard,
+/// not a material property (past it the model, and any real elastomer, is
+/// meaningless). Effects may bound θ lower. A branch still rising there is
+/// reported as [`BranchEnd::StretchLimit`](crate::analysis::BranchEnd::StretchLimit).
+pub const LAMBDA1_MAX: f64 = 1000.0;
+
+/// Smallest stretch followed in compression (θ < 0), the same kind of
+/// guard: a layer compressed to a tenth of its length is far outside any
+/// model here.
+pub const LAMBDA1_MIN: f64 = 0.1;
 
 /// A validated design together with the effects to simulate. It holds no
 /// voltage: V is the load the model is solved at.
@@ -273,5 +284,34 @@ impl Model {
             out.per_v2_u += t.per_v2.re;
         });
         out
+    }
+}
+
+/// The θ range a scene follows: the kinematic guards, narrowed by the
+/// enabled effects' bounds (moved here from the analyses, so the rest
+/// state below needs no analysis).
+impl Model {
+    /// Largest θ followed: where λ1 = LAMBDA1_MAX, or the lowest bound an
+    /// enabled effect sets.
+    pub fn theta_max(&self) -> f64 {
+        self.scene
+            .effects()
+            .map(|e| e.theta_max(&self.design))
+            .fold(
+                theta_at_stretch(&self.design.geometry, LAMBDA1_MAX),
+                f64::min,
+            )
+    }
+
+    /// Smallest θ followed (θ < 0: compression): where λ1 = LAMBDA1_MIN,
+    /// or the highest bound an enabled effect sets.
+    pub fn theta_min(&self) -> f64 {
+        self.scene
+            .effects()
+            .map(|e| e.theta_min(&self.design))
+            .fold(
+                theta_at_stretch(&self.design.geometry, LAMBDA1_MIN),
+                f64::max,
+            )
     }
 }

@@ -31,7 +31,7 @@ use leptos::html::Canvas;
 use leptos::prelude::*;
 use wasm_bindgen_futures::JsFuture;
 
-use super::charts::keep_painted;
+use super::paint::keep_painted;
 use super::slices::{drive, Slice};
 use super::state::{now_ms, Accuracy, Design, DesignNoV, Effects, Viewport};
 use crate::design::fit::{parse_csv, Data, Fit, FitOptions, FitProgress, Fitter};

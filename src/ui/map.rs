@@ -46,8 +46,8 @@ use std::time::Duration;
 use leptos::html::{Canvas, Details};
 use leptos::prelude::*;
 
-use super::charts::keep_painted;
 use super::export::SaveButton;
+use super::paint::keep_painted;
 use super::slices::{drive, next_slice, slice_budget, ChunkStats, CHUNK_MS};
 use super::state::{
     now_ms, Accuracy, Derived, Design, DesignNoV, Effects, MapLink, MapLinkView, Viewport,

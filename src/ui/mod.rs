@@ -16,6 +16,7 @@ pub mod later;
 pub mod link;
 pub mod loads;
 pub mod map;
+pub mod paint;
 pub mod presets;
 pub mod readouts;
 pub mod scenes;

@@ -4,7 +4,7 @@
 
 use leptos::prelude::*;
 
-use super::charts::on_screen;
+use super::paint::on_screen;
 use super::state::Derived;
 use crate::analysis::{Solution, State};
 use crate::model::kinematics::Kinematics;

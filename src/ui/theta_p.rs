@@ -16,7 +16,7 @@ use std::sync::atomic::{AtomicU32, Ordering};
 use leptos::html::Canvas;
 use leptos::prelude::*;
 
-use super::charts::keep_painted;
+use super::paint::keep_painted;
 use super::state::{now_ms, Accuracy, Derived, Design, DesignNoV, Effects, ThetaPView, Timed};
 use crate::design::param_sweep::theta_over;
 use crate::model::params::{spec, Group, SPECS};

@@ -19,8 +19,8 @@
 use leptos::html::{Canvas, Details};
 use leptos::prelude::*;
 
-use super::charts::keep_painted;
 use super::controls::FieldError;
+use super::paint::keep_painted;
 use super::state::{now_ms, Accuracy, Derived, Design, DesignNoV, Effects, Timed, VMax};
 use crate::design::inverse::{Inverse, Refusal, Target};
 use crate::design::optimize::{objective, scene_for};
