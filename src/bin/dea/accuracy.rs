@@ -11,7 +11,7 @@ use dea::analysis::Solution;
 use dea::numerics::solver::Method;
 use serde_json::{json, Value};
 
-use super::{emit_invalid, invalid, read_query, Flags};
+use super::cli::{emit_invalid, invalid, read_query, Flags};
 
 /// Median of `batches` timings of `reps` calls, ns per call.
 fn time_ns(mut f: impl FnMut(), reps: u32, batches: usize) -> f64 {

@@ -27,11 +27,11 @@ use dea::model::Effect;
 use dea::share::decode;
 use serde_json::Value;
 
-use super::json::{self, Fast, Orders};
-use super::{
+use super::cli::{
     decode_query, emit_invalid, finish_output, invalid, jobs_flag, solve_into, solve_value, Flags,
     Wanted, LIMIT_KEYS,
 };
+use super::json::{self, Fast, Orders};
 use dea::parallel::Pool;
 
 /// Longest input line read, bytes. Links are capped at 4096 characters

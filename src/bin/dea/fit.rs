@@ -12,7 +12,7 @@ use dea::design::fit::{fit, parse_csv, FitError, FitOptions};
 use dea::share::{encode, LinkState};
 use serde_json::{json, Map, Value};
 
-use super::{emit_invalid, invalid, read_query, Flags};
+use super::cli::{emit_invalid, invalid, read_query, Flags};
 
 fn fit_invalid(e: &FitError) -> Value {
     let mut v = invalid(&e.key, &e.message);

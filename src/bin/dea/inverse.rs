@@ -8,7 +8,7 @@ use std::process::ExitCode;
 use dea::design::inverse::Target;
 use serde_json::{json, Value};
 
-use super::{emit_invalid, invalid, read_query};
+use super::cli::{emit_invalid, invalid, read_query};
 
 /// The target keys, which are not link keys: taken out of the query.
 const TARGETS: [&str; 3] = ["theta_deg", "tip_mm", "blocked_force_mN"];

@@ -15,7 +15,7 @@ use std::process::ExitCode;
 use dea::design::map::{row, Axis, CellStatus, MapOut};
 use serde_json::Value;
 
-use super::{emit_invalid, finish_output, invalid, jobs_flag, read_query, Flags};
+use super::cli::{emit_invalid, finish_output, invalid, jobs_flag, read_query, Flags};
 
 pub fn run(args: &[String]) -> ExitCode {
     match parse(args) {

@@ -12,7 +12,7 @@ use dea::design::optimize::{optimize, scene_for, OptimizeOptions};
 use dea::share::{encode, LinkState};
 use serde_json::{json, Map, Value};
 
-use super::{emit_invalid, invalid, read_query, Flags};
+use super::cli::{emit_invalid, invalid, read_query, Flags};
 
 pub fn run(args: &[String]) -> ExitCode {
     let parsed = Flags::parse(args, &["--vary", "--cap", "--max-iter"], &[]).and_then(|f| {

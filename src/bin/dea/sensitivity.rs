@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use dea::analysis::Solution;
 
-use super::{emit_invalid, invalid, read_query};
+use super::cli::{emit_invalid, invalid, read_query};
 
 pub fn run(args: &[String]) -> ExitCode {
     if args.len() > 1 {

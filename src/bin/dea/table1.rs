@@ -9,7 +9,7 @@ use dea::design::optimize::{objective, scene_for};
 use dea::design::table1::{TABLE1, THIS_DESIGN};
 use serde_json::{json, Value};
 
-use super::{emit_invalid, invalid, read_query};
+use super::cli::{emit_invalid, invalid, read_query};
 
 pub fn run(args: &[String]) -> ExitCode {
     if args.len() > 1 {
