@@ -283,10 +283,7 @@ fn tree(
     if *pos < toks.len() && toks[*pos] == "::" {
         *pos += 1;
     }
-    loop {
-        let Some(t) = toks.get(*pos) else {
-            break;
-        };
+    while let Some(t) = toks.get(*pos) {
         match t.as_str() {
             "{" => {
                 *pos += 1;
