@@ -24,6 +24,7 @@
 //! every field against [`SPECS`] and yields a [`Design`] in SI units.
 
 use serde::Serialize;
+use std::fmt;
 
 use super::effects::Effect;
 pub use super::geometry::Geometry;
@@ -34,6 +35,49 @@ pub use super::schema::{
     Params, EPS0, MAX_CHOICES, MAX_SLOTS,
 };
 use super::section::Section;
+
+/// The text a derived `Debug` printed when `fx`/`cx` were arrays of
+/// exactly [`N_SLOTS`]/[`N_CHOICES`]: the slots past them (the schema's
+/// spare room, always 0) are left out, so a printed design reads as
+/// before (tests/steppers.rs digests it).
+impl fmt::Debug for Params {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Params")
+            .field("v_kv", &self.v_kv)
+            .field("l_opp", &self.l_opp)
+            .field("h_p0", &self.h_p0)
+            .field("h_c0", &self.h_c0)
+            .field("h_a0", &self.h_a0)
+            .field("w_c0", &self.w_c0)
+            .field("w_m0", &self.w_m0)
+            .field("eps_r", &self.eps_r)
+            .field("c1", &self.c1)
+            .field("c2", &self.c2)
+            .field("c3", &self.c3)
+            .field("y", &self.y)
+            .field("bend_len", &self.bend_len)
+            .field("fx", &&self.fx[..N_SLOTS])
+            .field("cx", &&self.cx[..N_CHOICES])
+            .field("material", &self.material)
+            .finish()
+    }
+}
+
+/// As for [`Params`].
+impl fmt::Debug for Design {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Design")
+            .field("geometry", &self.geometry)
+            .field("section", &self.section)
+            .field("eps_r", &self.eps_r)
+            .field("yeoh", &self.yeoh)
+            .field("y", &self.y)
+            .field("bend_len", &self.bend_len)
+            .field("fx", &&self.fx[..N_SLOTS])
+            .field("cx", &&self.cx[..N_CHOICES])
+            .finish()
+    }
+}
 
 impl Serialize for Params {
     fn serialize<S: serde::Serializer>(&self, ser: S) -> Result<S::Ok, S::Error> {

@@ -69,7 +69,9 @@ impl BendLength {
 ///
 /// V is the load, not part of the design: [`Params::model`] builds a model
 /// without it, and the model is solved at V (`Model::solve(v_kv, …)`).
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// `Debug` (in the registry, [`crate::model::params`]) prints the slots in
+/// use, as the derived `Debug` of an array of exactly that many would.
+#[derive(Clone, Copy, PartialEq)]
 pub struct Params {
     /// Applied voltage, kV.
     pub v_kv: f64,
@@ -406,7 +408,8 @@ impl fmt::Display for ParamError {
 impl std::error::Error for ParamError {}
 
 /// A validated design in SI units, with the section properties computed once.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// `Debug` as for [`Params`].
+#[derive(Clone, Copy, PartialEq)]
 pub struct Design {
     pub geometry: Geometry,
     pub section: Section,

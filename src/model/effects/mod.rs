@@ -18,9 +18,14 @@
 //! energy (f64), its slope and curvature in θ (`Dual2_64`) and, for fold
 //! location, the third derivative (`Dual3_64`).
 //!
+//! This file is the registry: the `effects!` list below names every
+//! effect (the `Effect` enum, its dispatch, each effect's [`Placed`]
+//! slots) and keeps the evaluation counters. An effect file imports
+//! [`def`](self::def) (what it implements), never this file.
+//!
 //! Adding an effect: write `effects/<name>.rs` with a unit struct that
-//! implements [`EffectDef`], then add one line to the `effects!` list
-//! below. CSV columns, JSON fields, readouts, legends, the teaching panel
+//! implements [`EffectDef`], then add its `mod` and one line to the
+//! `effects!` list below (docs/architecture.md, "Adding an effect"). CSV columns, JSON fields, readouts, legends, the teaching panel
 //! and links iterate over the registry.
 
 mod bending;
