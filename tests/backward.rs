@@ -9,11 +9,11 @@
 
 mod common;
 
+use dea::analysis::{BranchEnd, Solution};
 use dea::model::effects::Effect;
-use dea::model::energy::ThetaBound;
-use dea::model::equilibrium::{LAMBDA1_MAX, LAMBDA1_MIN};
-use dea::model::{BranchEnd, Params, Scene, Solution};
-use dea::solver::Options;
+use dea::model::energy::{ThetaBound, LAMBDA1_MAX, LAMBDA1_MIN};
+use dea::model::{Params, Scene};
+use dea::numerics::solver::Options;
 use proptest::prelude::*;
 
 /// The short, thick design of the report (l_opp ≈ 5 mm, h_a0 ≈ 0.5 mm).

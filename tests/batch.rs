@@ -198,9 +198,9 @@ fn output_does_not_depend_on_the_thread_count() {
     assert!(one.stdout == two.stdout);
 }
 
-/// The README's GNU parallel form: `parallel --pipe -k` splits stdin into
-/// blocks of lines, runs one `dea batch` per block and concatenates the
-/// outputs in input order. Equal, byte for byte, to one process. (Line
+/// The GNU parallel form of docs/cli.md ("Batch runs on many machines"):
+/// `parallel --pipe -k` splits stdin into blocks of lines, runs one
+/// `dea batch` per block and concatenates the outputs in input order. Equal, byte for byte, to one process. (Line
 /// numbers in `invalid` objects count per block, so the input is valid.)
 /// `parallel` comes from Debian via scripts/setup.sh; without it the test
 /// is skipped with a notice, except under CI, where it fails.

@@ -22,13 +22,13 @@ use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+use dea::design::map::MapOut;
 use dea::model::effects::Effect;
-use dea::model::map::MapOut;
 use dea::model::materials::MATERIALS;
 use dea::model::params::{CHOICES, SPECS};
 use dea::model::scene::SCENES;
+use dea::numerics::solver::Method;
 use dea::share::{to_json, PIN_KEY, PIN_PREFIX, V1_DEFAULTS};
-use dea::solver::Method;
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))

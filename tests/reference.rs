@@ -3,9 +3,10 @@
 
 mod common;
 
-use dea::model::dd::Dd;
-use dea::model::{BendLength, Model, Params, Scene, SceneKind, Solution};
-use dea::solver::Options;
+use dea::analysis::Solution;
+use dea::model::{BendLength, Model, Params, Scene, SceneKind};
+use dea::numerics::dd::Dd;
+use dea::numerics::solver::Options;
 use twofloat::TwoFloat;
 
 fn tf(x: f64) -> TwoFloat {
@@ -169,7 +170,7 @@ fn reference_agrees_with_independent_double_double() {
 }
 
 /// (2) The model's f64 solve at the default tolerance against the reference
-/// (the README's requirement, 1e-10).
+/// (docs/model.md, "Accuracy": 1e-10).
 #[test]
 fn f64_solve_within_1e10_of_reference() {
     let mut worst = 0.0f64;

@@ -5,7 +5,7 @@ use std::io::{BufRead, BufReader};
 use std::process::{Command, Output, Stdio};
 
 use dea::model::{Params, Scene};
-use dea::solver::Options;
+use dea::numerics::solver::Options;
 
 fn dea(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_dea"))
@@ -49,8 +49,9 @@ fn chunked_sweep_is_the_same_for_1_and_2_jobs_and_agrees_with_the_serial_sweep()
         } else {
             // Later chunks start cold: two roots of the same monotone
             // dU/dθ, each with |dU/dθ| ≤ 1e-12·scale (the default tol).
-            // 1e-10 relative is the accuracy the README promises against
-            // a double-double reference; the seams land far inside it.
+            // 1e-10 relative is the accuracy docs/model.md ("Accuracy")
+            // promises against a double-double reference; the seams land
+            // far inside it.
             let rel = (theta - st.theta_deg).abs() / st.theta_deg;
             assert!(rel <= 1e-10, "row {i}: {theta} vs {}", st.theta_deg);
             worst = worst.max(rel);

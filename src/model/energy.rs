@@ -8,33 +8,24 @@
 //! Every evaluation of an effect is counted ([`counts`]), so a test or the
 //! CLI can show that a disabled effect costs nothing.
 
-use std::cell::Cell;
-
 use num_dual::{Dual2_64, DualNum};
 
-use super::effects::{Effect, Term, N_EFFECTS};
-use super::kinematics::Kinematics;
+pub use super::effects::{count, counts, reset_counts};
+use super::effects::{Effect, Term, COUNTS, N_EFFECTS};
+use super::kinematics::{theta_at_compression, theta_at_stretch, Kinematics};
 use super::params::Design;
 use super::scene::Scene;
 
-thread_local! {
-    static COUNTS: [Cell<u64>; N_EFFECTS] = const { [const { Cell::new(0) }; N_EFFECTS] };
-}
+/// Largest stretch the arc kinematics are followed to: a numerical guard,
+/// not a material property (past it the model, and any real elastomer, is
+/// meaningless). Effects may bound θ lower. A branch still rising there is
+/// reported as [`BranchEnd::StretchLimit`](crate::analysis::BranchEnd::StretchLimit).
+pub const LAMBDA1_MAX: f64 = 1000.0;
 
-/// Records `n` evaluations of `e` on this thread.
-pub fn count(e: Effect, n: u64) {
-    COUNTS.with(|c| c[e as usize].set(c[e as usize].get() + n));
-}
-
-/// Evaluations of each effect on this thread since the last [`reset_counts`].
-pub fn counts() -> [u64; N_EFFECTS] {
-    COUNTS.with(|c| std::array::from_fn(|i| c[i].get()))
-}
-
-/// Zeroes this thread's evaluation counters.
-pub fn reset_counts() {
-    COUNTS.with(|c| c.iter().for_each(|x| x.set(0)));
-}
+/// Smallest stretch followed in compression (θ < 0), the same kind of
+/// guard: a layer compressed to a tenth of its length is far outside any
+/// model here.
+pub const LAMBDA1_MIN: f64 = 0.1;
 
 /// A validated design together with the effects to simulate. It holds no
 /// voltage: V is the load the model is solved at.
@@ -47,7 +38,7 @@ pub struct Model {
     /// The rest state at V = 0 (NaN: none; see [`Model::rest_theta`]),
     /// and how its solve stopped.
     theta0: f64,
-    rest_stop: crate::solver::Stop,
+    rest_stop: crate::numerics::solver::Stop,
     /// Why there is no rest state, when the search for one ran into the
     /// end of the θ range (None: found, or nothing restores θ = 0).
     rest_bound: Option<RestAtBound>,
@@ -176,7 +167,7 @@ impl Model {
             scene,
             load: false,
             theta0: 0.0,
-            rest_stop: crate::solver::Stop::Converged,
+            rest_stop: crate::numerics::solver::Stop::Converged,
             rest_bound: None,
         };
         m.load = m.probe_load();
@@ -213,7 +204,7 @@ impl Model {
     }
 
     /// How the rest state's solve stopped (Converged when it is θ = 0).
-    pub fn rest_stop(&self) -> crate::solver::Stop {
+    pub fn rest_stop(&self) -> crate::numerics::solver::Stop {
         self.rest_stop
     }
 
@@ -223,8 +214,8 @@ impl Model {
         self.rest_bound
     }
 
-    fn find_rest(&self) -> (f64, crate::solver::Stop, Option<RestAtBound>) {
-        use crate::solver::{find_root, Options, Probe, Stop};
+    fn find_rest(&self) -> (f64, crate::numerics::solver::Stop, Option<RestAtBound>) {
+        use crate::numerics::solver::{find_root, Options, Probe, Stop};
         let f = |theta: f64| {
             let mut p = Probe::root(0.0, 0.0, 0.0);
             self.each_term(Dual2_64::from_re(theta).derivative(), |_, t| {
@@ -352,5 +343,57 @@ impl Model {
             out.per_v2_u += t.per_v2.re;
         });
         out
+    }
+}
+
+/// The θ range a scene follows: the kinematic guards, narrowed by the
+/// enabled effects' bounds (held with the model, so the rest state above
+/// needs no analysis).
+impl Model {
+    /// Largest θ followed: where λ1 = LAMBDA1_MAX, or the lowest bound an
+    /// enabled effect sets.
+    pub fn theta_max(&self) -> f64 {
+        self.theta_max_bound().0
+    }
+
+    /// [`Model::theta_max`] and what sets it.
+    pub fn theta_max_bound(&self) -> (f64, ThetaBound) {
+        let guard = theta_at_stretch(&self.design.geometry, LAMBDA1_MAX);
+        let theta = self
+            .scene
+            .effects()
+            .map(|e| e.theta_max(&self.design))
+            .fold(guard, f64::min);
+        let kind = if theta < guard {
+            ThetaBound::Locking
+        } else {
+            ThetaBound::StretchGuard
+        };
+        (theta, kind)
+    }
+
+    /// Smallest θ followed (θ < 0: compression): where λ1 = LAMBDA1_MIN on
+    /// the root the kinematics follow, or where that root ends if it never
+    /// compresses so far, or the highest bound an enabled effect sets.
+    pub fn theta_min(&self) -> f64 {
+        self.theta_min_bound().0
+    }
+
+    /// [`Model::theta_min`] and what sets it.
+    pub fn theta_min_bound(&self) -> (f64, ThetaBound) {
+        let guard = theta_at_compression(&self.design.geometry, LAMBDA1_MIN);
+        let theta = self
+            .scene
+            .effects()
+            .map(|e| e.theta_min(&self.design))
+            .fold(guard.theta, f64::max);
+        let kind = if theta > guard.theta {
+            ThetaBound::Locking
+        } else if guard.arc_end {
+            ThetaBound::ArcEnd
+        } else {
+            ThetaBound::StretchGuard
+        };
+        (theta, kind)
     }
 }

@@ -4,14 +4,15 @@
 
 use leptos::prelude::*;
 
-use super::charts::on_screen;
+use super::paint::on_screen;
 use super::readouts::energy_symbol;
 use super::state::Derived;
+use crate::analysis::{Solution, State};
 use crate::model::effects::hyperelastic::Hyperelastic;
 use crate::model::effects::strain::Strain;
 use crate::model::kinematics::Kinematics;
 use crate::model::params::{BendLength, EPS0};
-use crate::model::{Effect as PhysEffect, Model, Solution, State};
+use crate::model::{Effect as PhysEffect, Model};
 use crate::plot::format::{eng, sig};
 
 /// Millimetres, 4 significant figures.

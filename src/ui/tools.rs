@@ -19,13 +19,13 @@
 use leptos::html::{Canvas, Details};
 use leptos::prelude::*;
 
-use super::charts::keep_painted;
 use super::controls::FieldError;
+use super::paint::keep_painted;
 use super::state::{now_ms, Accuracy, Derived, Design, DesignNoV, Effects, Timed, VMax};
-use crate::model::inverse::{Inverse, Refusal, Target};
-use crate::model::optimize::{objective, scene_for};
+use crate::design::inverse::{Inverse, Refusal, Target};
+use crate::design::optimize::{objective, scene_for};
+use crate::design::sensitivity::default_uncertainty;
 use crate::model::params::SPECS;
-use crate::model::sensitivity::default_uncertainty;
 use crate::model::{Model, Params};
 use crate::plot;
 use crate::plot::format::{clip, sig};

@@ -6,12 +6,12 @@
 use std::process::ExitCode;
 use std::time::Instant;
 
-use dea::model::accuracy::{options, rel_error, TOLS};
-use dea::model::Solution;
-use dea::solver::Method;
+use dea::analysis::accuracy::{options, rel_error, TOLS};
+use dea::analysis::Solution;
+use dea::numerics::solver::Method;
 use serde_json::{json, Value};
 
-use super::{emit_invalid, invalid, read_query, Flags};
+use super::cli::{emit_invalid, invalid, read_query, Flags};
 
 /// Median of `batches` timings of `reps` calls, ns per call.
 fn time_ns(mut f: impl FnMut(), reps: u32, batches: usize) -> f64 {

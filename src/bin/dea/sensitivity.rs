@@ -4,9 +4,9 @@
 
 use std::process::ExitCode;
 
-use dea::model::Solution;
+use dea::analysis::Solution;
 
-use super::{emit_invalid, invalid, read_query};
+use super::cli::{emit_invalid, invalid, read_query};
 
 pub fn run(args: &[String]) -> ExitCode {
     if args.len() > 1 {

@@ -1,6 +1,6 @@
 //! The equilibrium the actuator reaches, followed from θ = 0 at V = 0.
 //!
-//! With U = F(θ) + s P(θ) and s = V² (see [`super::energy`]), and P' < 0
+//! With U = F(θ) + s P(θ) and s = V² (see [`crate::model::energy`]), and P' < 0
 //! for θ ≥ 0 (capacitance grows as the layer stretches), the equilibria
 //! dU/dθ = 0 form one curve parametrised by θ:
 //!
@@ -29,21 +29,10 @@
 use num_dual::Dual3_64;
 use serde::Serialize;
 
-use super::effects::{Check, Effect, N_EFFECTS};
-use super::energy::{count, Model, RestAtBound, Slope, ThetaBound};
-use super::kinematics::{theta_at_compression, theta_at_stretch, tip, Kinematics};
-use crate::solver::{self, find_root, Probe};
-
-/// Largest stretch the arc kinematics are followed to: a numerical guard,
-/// not a material property (past it the model, and any real elastomer, is
-/// meaningless). Effects may bound θ lower. A branch still rising there is
-/// reported as [`BranchEnd::StretchLimit`].
-pub const LAMBDA1_MAX: f64 = 1000.0;
-
-/// Smallest stretch followed in compression (θ < 0), the same kind of
-/// guard: a layer compressed to a tenth of its length is far outside any
-/// model here.
-pub const LAMBDA1_MIN: f64 = 0.1;
+use crate::model::effects::{Check, Effect, N_EFFECTS};
+use crate::model::energy::{count, Model, RestAtBound, Slope, ThetaBound, LAMBDA1_MAX};
+use crate::model::kinematics::{theta_at_stretch, tip, Kinematics};
+use crate::numerics::solver::{self, find_root, Probe};
 
 /// Where the branch from θ = 0 ends.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -282,29 +271,7 @@ impl Model {
     /// (tests/golden). Without it a fold pair narrower than one march step
     /// can be stepped over.
     fn careful(&self) -> bool {
-        self.scene != super::Scene::SI
-    }
-
-    /// Largest θ followed: where λ1 = LAMBDA1_MAX, or the lowest bound an
-    /// enabled effect sets.
-    pub fn theta_max(&self) -> f64 {
-        self.theta_max_bound().0
-    }
-
-    /// [`Model::theta_max`] and what sets it.
-    pub fn theta_max_bound(&self) -> (f64, ThetaBound) {
-        let guard = theta_at_stretch(&self.design.geometry, LAMBDA1_MAX);
-        let theta = self
-            .scene
-            .effects()
-            .map(|e| e.theta_max(&self.design))
-            .fold(guard, f64::min);
-        let kind = if theta < guard {
-            ThetaBound::Locking
-        } else {
-            ThetaBound::StretchGuard
-        };
-        (theta, kind)
+        self.scene != crate::model::Scene::SI
     }
 
     /// Whether [`Model::theta_max`] is an effect's bound (a locking
@@ -320,31 +287,6 @@ impl Model {
             Some(r) => BranchEnd::RestAtBound(r),
             None => BranchEnd::Unrestrained,
         }
-    }
-
-    /// Smallest θ followed (θ < 0: compression): where λ1 = LAMBDA1_MIN on
-    /// the root the kinematics follow, or where that root ends if it never
-    /// compresses so far, or the highest bound an enabled effect sets.
-    pub fn theta_min(&self) -> f64 {
-        self.theta_min_bound().0
-    }
-
-    /// [`Model::theta_min`] and what sets it.
-    pub fn theta_min_bound(&self) -> (f64, ThetaBound) {
-        let guard = theta_at_compression(&self.design.geometry, LAMBDA1_MIN);
-        let theta = self
-            .scene
-            .effects()
-            .map(|e| e.theta_min(&self.design))
-            .fold(guard.theta, f64::max);
-        let kind = if theta > guard.theta {
-            ThetaBound::Locking
-        } else if guard.arc_end {
-            ThetaBound::ArcEnd
-        } else {
-            ThetaBound::StretchGuard
-        };
-        (theta, kind)
     }
 
     /// Marches from the rest state until s ≥ `target` or the branch ends.
@@ -609,7 +551,7 @@ impl Model {
     #[inline(never)]
     fn tip_and_capacitance(&self, theta: f64, k: &Kinematics<f64>) -> (f64, f64, f64, f64) {
         let (x, y, d) = tip(&self.design.geometry, theta);
-        (x, y, d, super::effects::capacitance(&self.design, k))
+        (x, y, d, crate::model::effects::capacitance(&self.design, k))
     }
 
     /// [`Model::state`], the fields filled as `fill` says (the same bits
@@ -727,41 +669,13 @@ pub(crate) fn ds_may_change_sign(a: &LoadPoint, b: &LoadPoint) -> bool {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Sweep {
     /// The scene it was solved in (its columns).
-    pub scene: super::Scene,
+    pub scene: crate::model::Scene,
     /// One entry per voltage; None past the end of the branch.
     pub points: Vec<(f64, Option<State>)>,
     /// Where the branch ends.
     pub end: BranchEnd,
     pub iterations: u32,
     pub evaluations: u32,
-}
-
-impl Model {
-    /// Equilibria at `steps` voltages from `from_kv` to `to_kv` (both ends
-    /// included; either direction). Each point starts from the previous one
-    /// (tangent predictor dθ/ds = −P'/U'' and a bracket between it and the
-    /// branch end), so a point costs a few Newton steps. The loop is
-    /// [`Model::sweep_each`] over the whole grid, collected.
-    pub fn sweep(&self, from_kv: f64, to_kv: f64, steps: usize, opts: &solver::Options) -> Sweep {
-        let end = self.branch_end(opts);
-        let grid = super::stream::Grid {
-            from_kv,
-            to_kv,
-            steps,
-        };
-        let mut points = Vec::with_capacity(steps);
-        let cost = self.sweep_each(grid, 0..steps, end, opts, |v, st| {
-            points.push((v, st.cloned()))
-        });
-        Sweep {
-            scene: self.scene,
-            points,
-            end,
-            // Counts of a sweep that fits in memory fit in u32.
-            iterations: u32::try_from(cost.iterations).unwrap_or(u32::MAX),
-            evaluations: u32::try_from(cost.evaluations).unwrap_or(u32::MAX),
-        }
-    }
 }
 
 /// States closing in on the end of the branch, for drawing its steep last
