@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Whole-process throughput of `dea sweep` and `dea batch` (issue 11), and
+# Whole-process throughput of `dea sweep` and `dea batch`, and
 # the scipy baseline, in one run. Prints median and p95 over R runs of
 # wall time per row (sweep) and designs per second (batch), the median CPU
 # time (user + sys of all threads: what the work costs when other

@@ -1,4 +1,4 @@
-"""The scipy baseline of issue 11: one equilibrium per `minimize_scalar`
+"""The scipy baseline: one equilibrium per `minimize_scalar`
 call, the way one would write the SI model in Python.
 
 Default design (Table 2), SI scene (strain + electric + bending, with

@@ -1427,7 +1427,7 @@ mod tests {
             decode(&many).notices[..],
             [Notice::TooLong { .. }]
         ));
-        // The two limits are named apart (issue 12).
+        // The two limits are named apart.
         let texts: Vec<String> = decode(&many)
             .notices
             .iter()

@@ -1,4 +1,4 @@
-//! A/B links (issue 10, item 6): the live design (B) keeps the plain keys,
+//! A/B links: the live design (B) keeps the plain keys,
 //! the pinned design (A) is `ab=1` plus `a.`-prefixed design keys.
 //!
 //! Properties: `decode(encode(s)) == s` bit for bit with and without a

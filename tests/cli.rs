@@ -132,7 +132,7 @@ fn sweep_csv() {
 /// The SI scene reproduces, bit for bit, what `dea` printed before effects
 /// became self-describing (tests/golden, written by commit 284d434):
 /// every solve, and every sweep row except where the grid itself was
-/// mended on purpose (issue 12, defect 11; see [`assert_sweep_as_golden`]).
+/// mended on purpose (see [`assert_sweep_as_golden`]).
 #[test]
 fn si_scene_is_bit_identical_to_the_golden_outputs() {
     let golden = include_str!("golden/si_solve.jsonl");
@@ -202,7 +202,7 @@ fn hundredths(n: i64) -> String {
 /// A sweep against its golden file (made by commit 284d434 on the old
 /// grid `from + (to − from)·(i/n)`, which put V one or two ulps off the
 /// decimal in some rows: 1.7500000000000002, 14.499999999999998). The
-/// grid is now the double nearest each decimal (issue 12, defect 11), so:
+/// grid is now the double nearest each decimal, so:
 ///
 /// * every V prints as its exact decimal, `v_text(i)`;
 /// * a row whose V and whose predecessor's V are unchanged is bit for bit

@@ -1,4 +1,4 @@
-//! Grid voltages print as the decimals asked for (issue 12, defect 11):
+//! Grid voltages print as the decimals asked for:
 //! the page's sweep CSV (301 rows, the export's own call) and `dea sweep`
 //! (100 001 rows, and the hysteresis form). Before, 68 of 301 rows read
 //! like 0.7000000000000001 or 29.799999999999997.

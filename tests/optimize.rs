@@ -1,4 +1,4 @@
-//! `dea optimize` (issue 10, item 5): θ at the limit voltage maximised
+//! `dea optimize`: θ at the limit voltage maximised
 //! over chosen parameters in their (inset) valid ranges.
 
 use std::process::Command;

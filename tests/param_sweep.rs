@@ -1,4 +1,4 @@
-//! θ against a design parameter (issue 12: the page's `chart-theta-p`):
+//! θ against a design parameter (the page's `chart-theta-p`):
 //! every point is a cold solve, so it is bit for bit what `dea solve`
 //! prints for that design; gaps carry the reason `dea solve` gives; and
 //! the cost of a 100-point sweep, the work per V input while the chart is

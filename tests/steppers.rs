@@ -1,5 +1,5 @@
 //! The resumable steppers behind `fit`, `optimize` and the boundary
-//! tracer (issue 10: the page runs them in time slices) give the one-shot
+//! tracer (the page runs them in time slices) give the one-shot
 //! results bit for bit.
 //!
 //! Two checks:

@@ -350,8 +350,8 @@ mod tests {
         }
     }
 
-    /// Every grid point prints as its exact decimal (issue 12, defect 11:
-    /// 0..30 kV in 301 points gave 0.7000000000000001 in 68 rows), up,
+    /// Every grid point prints as its exact decimal (0..30 kV in 301
+    /// points once gave 0.7000000000000001 in 68 rows), up,
     /// down, from a non-zero start, and with a step of four decimals;
     /// both ends come back exactly.
     #[test]

@@ -1,5 +1,5 @@
 //! The stability and breakdown boundaries of a design, traced by
-//! continuation (issue 10, item 4).
+//! continuation.
 //!
 //! **Equations.** With U = F(θ; p) + s P(θ; p), s = V² (V in volts):
 //!

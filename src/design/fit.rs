@@ -1,4 +1,4 @@
-//! Fitting design parameters to measured θ–V points (issue 10, item 3).
+//! Fitting design parameters to measured θ–V points.
 //!
 //! Data: points (V kV, θ deg, optional σ deg), read from CSV by
 //! [`parse_csv`]. Any subset of the numeric parameter keys is fitted by

@@ -1,4 +1,4 @@
-//! Design maps (issue 10, item 4): one output over a grid of two
+//! Design maps: one output over a grid of two
 //! parameters, each cell a single solve of the design with those two
 //! values, exactly what `dea solve` computes for it.
 //!

@@ -1,4 +1,4 @@
-//! Design optimisation (issue 10, item 5): maximise θ at the design's
+//! Design optimisation: maximise θ at the design's
 //! limit voltage over chosen parameters within their valid ranges.
 //!
 //! **Objective.** θ at V_use = min(V_lim, cap), where V_lim =

@@ -1,4 +1,4 @@
-//! Supplementary Table 1 (issue 10, item 7): bending angle and actuation
+//! Supplementary Table 1: bending angle and actuation
 //! speed of the nine underwater DEA robots the SI cites, as the SI prints
 //! them. `~` in the SI marks an estimate: it is kept in the `*_text`
 //! fields verbatim and as the `*_estimated` flags; `N/A` is `None`. The

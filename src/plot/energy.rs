@@ -657,7 +657,7 @@ mod tests {
     #[test]
     fn the_equilibrium_label_stays_inside_the_plot() {
         // V = 0: the equilibrium at θ = 0 sits on the x axis corner; at
-        // the opp/100 kV link it sits at the right end (issue 12).
+        // the opp/100 kV link it sits at the right end.
         for (v, p) in [
             (0.0, Params::default()),
             (0.1, Params::default()),

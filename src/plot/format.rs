@@ -118,7 +118,7 @@ mod tests {
         assert_eq!(sig(0.0, 4), "0");
         assert_eq!(sig(f64::NAN, 4), "—");
         assert_eq!(sig(f64::INFINITY, 4), "—");
-        // Subnormals and the ends of the f64 range (issue 12, defect 5).
+        // Subnormals and the ends of the f64 range.
         assert_eq!(sig(5e-324, 4), "4.941×10⁻³²⁴");
         assert_eq!(sig(1e-310, 3), "1.00×10⁻³¹⁰");
         assert_eq!(sig(-1.7976931348623157e308, 3), "-1.80×10³⁰⁸");

@@ -1,4 +1,4 @@
-//! A/B comparison (issue 10, item 6). "Pin as A" copies the current design
+//! A/B comparison. "Pin as A" copies the current design
 //! and scene into [`PinnedDesign`]; the live design is B and stays
 //! editable. Every chart then shows A too, dashed and labelled A (the
 //! curves are derived in [`super::ghost`], like the ghost's), and this

@@ -1,4 +1,4 @@
-//! Fitting to measurements on the page (issue 10, item 3): paste or upload
+//! Fitting to measurements on the page: paste or upload
 //! measured points (CSV `V_kV,theta_deg[,sigma_deg]`, the same reader as
 //! `dea fit --data`), tick the parameters to fit, and Fit runs
 //! [`crate::design::fit::fit`] (Levenberg–Marquardt, the CLI's function)

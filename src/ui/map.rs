@@ -1,4 +1,4 @@
-//! The design map on the page (issue 10, items 4 and 5): one output
+//! The design map on the page: one output
 //! (`theta_deg`, `limit_kV`, `field_over_breakdown`) over a grid of two
 //! parameters at the design's V, as a heatmap with contours
 //! ([`crate::plot::map`]), the boundary lines where pull-in and breakdown

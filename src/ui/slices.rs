@@ -1,4 +1,4 @@
-//! Long computations on the main thread in time slices (issue 10: the
+//! Long computations on the main thread in time slices (the
 //! design tools must not freeze the page). A job is a resumable stepper
 //! ([`crate::design::fit::Fitter`], [`crate::design::optimize::Optimizer`])
 //! whose single step is a small, bounded piece of work; [`drive`] runs

@@ -1,4 +1,4 @@
-//! Design tools on the page (issue 10, items 1, 2 and 7): the voltage for
+//! Design tools on the page: the voltage for
 //! a target θ or tip displacement ([`Model::inverse`]), marked on the θ–V
 //! chart; the tornado chart of ∂ln θ/∂ln p ([`Model::sensitivities`]);
 //! the first-order ±σ band on the θ–V curve

@@ -1,4 +1,4 @@
-// Browser tests of the "Accuracy vs time" panel (issue 9): opening it
+// Browser tests of the "Accuracy vs time" panel: opening it
 // draws the chart, clicking a point selects that method and tolerance,
 // closing it stops the work, and input stays fast while it measures.
 // Run from the repo root with tests/e2e/run.sh (builds dist/ first).

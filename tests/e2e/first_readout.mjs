@@ -4,7 +4,7 @@
 // loopback by harness.mjs, so network time is ~0; this is parse, compile,
 // instantiate, the first solve and the first render.
 // Prints median and p95, and for the median load where the time went.
-// Target (issue 11): ≤ 300 ms. Run: node tests/e2e/first_readout.mjs
+// Target: ≤ 300 ms. Run: node tests/e2e/first_readout.mjs
 // (after a build; DIST_DIR=… to measure another build). LOADS=10 by default.
 // DISTS=dist-a,dist-b compares builds in one run (loads alternate between
 // them); the target applies to the first.

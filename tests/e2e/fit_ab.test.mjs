@@ -1,5 +1,5 @@
-// Browser tests of issue 10, items 3 (fitting on the page) and 6 (A/B
-// comparison). Synthetic data come from `dea sweep` of a known design
+// Browser tests of fitting on the page and of the A/B comparison.
+// Synthetic data come from `dea sweep` of a known design
 // (c1 = 0.016, Y = 0.3 instead of Table 2's 0.01407 and 0.26); the page's
 // fit must report what `dea fit` reports on the same data and recover the
 // constants; Apply moves the design (and the link); a bad line is named;

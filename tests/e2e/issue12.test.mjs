@@ -1,5 +1,5 @@
-// Browser tests of issue 12 (the page as designers, teachers and phone
-// users meet it), at the links the issue gives. Any page error or console
+// Browser tests of the page as designers, teachers and phone users meet
+// it, at the links that showed each defect. Any page error or console
 // error fails a test (harness), and so does NaN or Infinity on the page.
 import { test, before, after, afterEach } from 'node:test';
 import assert from 'node:assert/strict';

@@ -27,7 +27,7 @@
 // dispatches the input and runs every effect, *frame cpu* every main-thread
 // task from the frame's start until it is painted (style, layout, paint
 // included).
-// Targets (issue 11): V work p95 ≤ 4 ms, frame p95 ≤ 16.7 ms; geometry
+// Targets: V work p95 ≤ 4 ms, frame p95 ≤ 16.7 ms; geometry
 // work p95 ≤ 12 ms; no long task on any control. (A log slider is moved
 // over its position, log10 of the value.)
 // Run: node tests/e2e/latency.mjs (after a build). Env: MOVES (per
@@ -75,7 +75,7 @@ const CANVAS_COUNTER = () => {
   window.Path2D = new Proxy(window.Path2D, { construct(t, a) { window.__canvasCalls++; return new t(...a); } });
 };
 // Work p95 target per control family (ms); frame target is V's only
-// (a geometry or material move reruns the sweep). Issue 11 sets no work
+// (a geometry or material move reruns the sweep). There is no work
 // target for material sliders; no long task anywhere.
 const TARGETS = { drive: { work: 4, frame: 16.7 }, geometry: { work: 12 }, material: {} };
 const FAMILY = { V: 'drive', l_opp: 'geometry', h_p0: 'geometry', h_c0: 'geometry', h_a0: 'geometry', w_c0: 'geometry', w_m0: 'geometry' };

@@ -1,4 +1,4 @@
-// Browser tests of issue 4: the link is the state, notices for bad links,
+// Browser tests: the link is the state, notices for bad links,
 // hostile links shown as text, Share, exports and import, and the CLI
 // giving the same θ as the page for the same link.
 // Run from the repo root with tests/e2e/run.sh (builds dist/ and the CLI).

@@ -1,4 +1,4 @@
-// Browser tests of the design map (issue 10, items 4 and 5): opening it
+// Browser tests of the design map: opening it
 // computes and draws the map (progress reaches 100 %), clicking a cell
 // moves the design there, the V slider stays responsive while the map
 // computes, and "Optimise θ at the limit" draws its path and can apply

@@ -1,4 +1,4 @@
-// Browser tests of issue 8 (page side): the gripper scene shows F_tip, the
+// Browser tests (page side): the gripper scene shows F_tip, the
 // force–angle chart and the blocked force (equal to `dea solve` and to the
 // closed form); choosing a material preset changes the material fields,
 // marks later edits as modified, and the link round-trips both; the

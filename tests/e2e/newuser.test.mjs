@@ -1,5 +1,5 @@
 // Browser tests of defects found by trying the page as a new user would
-// (issue 12, second pass): a researcher typing into the design tools and
+// (a second pass): a researcher typing into the design tools and
 // the fit box, a teacher in presentation mode at 1024×768, someone on a
 // phone. Each test fails on the build before its fix. Any page error or
 // console error, or NaN/inf on the page, fails a test (pageSuite).

@@ -1,4 +1,4 @@
-// Browser tests of issue 7 (page side): the scene picker shows and hides
+// Browser tests (page side): the scene picker shows and hides
 // the right controls, readouts and charts; the link round-trips the scene
 // and its settings; the breakdown marker sits at the readout's voltage;
 // past the limit the status warns; a change of V does not rerun the θ–V
@@ -175,7 +175,7 @@ test('the breakdown marker sits at the readout voltage, and the status warns pas
     await app.byId('chart-theta-v-marker').getAttribute('viewBox'),
   );
   // With stability, the jumps are drawn and the note gives their numbers.
-  // The automatic axis stops above the limit (defect 3 of issue 12), below
+  // The automatic axis stops above the limit, below
   // the loop: set the θ range, as the note tells a user to, to see it.
   assert.match(await app.text('theta-v-limits-note'), /type 20000 in “θ axis to”/);
   await app.byId('theta-max').fill('20000');

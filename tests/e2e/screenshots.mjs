@@ -36,7 +36,7 @@ try {
   await app.settle();
   await app.type('V', '5');
   await app.page.screenshot({ path: join(DOCS, 'screenshot-tablet.png') });
-  // Issue 12: one screenshot per viewport (phone, projector, wide screen).
+  // One screenshot per viewport (phone, projector, wide screen).
   for (const [w, h, name] of [[390, 844, 'phone-390x844'], [1024, 768, 'projector-1024x768'], [1920, 1080, 'wide-1920x1080']]) {
     const page = new Designer(await browser.context.newPage());
     await page.page.setViewportSize({ width: w, height: h });

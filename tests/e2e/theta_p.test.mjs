@@ -1,4 +1,4 @@
-// θ against a design parameter (issue 12): the chart option under the
+// θ against a design parameter: the chart option under the
 // θ–V chart. Hidden it computes nothing (a V drag adds no sweep); shown it
 // sweeps the chosen parameter's slider range at the current V, each point
 // the θ `dea solve` prints for that design, with gaps named and the

@@ -1,4 +1,4 @@
-// Browser tests of the design tools on the page (issue 10, items 1, 2, 7):
+// Browser tests of the design tools on the page:
 // the tornado and Table 1 charts draw, and hold the numbers the CLI prints
 // (`dea sensitivity`, `dea table1`); a target θ or tip displacement shows
 // the voltage `dea inverse` prints for the page's own link, and marks it
