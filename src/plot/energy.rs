@@ -13,7 +13,7 @@ use plotters::prelude::*;
 use super::format::sig;
 use super::layout::{place, plot_rect, text_height, text_width, y_label_area, Label, Layout, Rect};
 use super::palette::{BLACK, BLUE, BLUISH_GREEN, VERMILLION};
-use super::{energy_unit, legend, tick, Scale, FONT, GRID, INK};
+use super::{energy_unit, legend, steady, tick, Scale, FONT, GRID, INK};
 use crate::analysis::{BranchEnd, State};
 use crate::model::{Effect, Model};
 use plotters::style::RGBColor;
@@ -42,6 +42,22 @@ pub struct EnergyCurves {
     pub total_detail: Vec<(f64, f64)>,
     /// Voltage, kV.
     pub v_kv: f64,
+    /// The axes it is drawn on (held steady along a drag: [`Self::held`]).
+    pub axes: EnergyAxes,
+}
+
+/// The energy chart's y axes, J: the shared one and, when the total is
+/// small beside the other terms, the total's own (right) axis. Kept from
+/// one voltage to the next while the curves fit them ([`steady`]), so a
+/// slow drag shows the curves and the minimum move on still axes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EnergyAxes {
+    /// The shared axis, J.
+    pub y: (f64, f64),
+    /// Whether the total is on its own right axis.
+    pub own: bool,
+    /// The total's own axis, J (used when `own`).
+    pub total_y: (f64, f64),
 }
 
 /// Style of a series: colour (Okabe–Ito) and width. The total is black and
@@ -89,6 +105,27 @@ impl EnergyCurves {
         } else {
             fallback
         }
+    }
+
+    /// [`Self::range_rad`] held steady along a drag: the previous reach
+    /// `prev` (rad) while the equilibrium (or the branch's end) lies
+    /// between a quarter and 1/1.25 of it, else the wanted range rounded
+    /// up to 1, 1.5, 2, 3, 5 or 7.5 × 10ᵏ degrees ([`steady::reach`]).
+    pub fn held_range_rad(prev: Option<f64>, state: Option<&State>, end: &BranchEnd) -> f64 {
+        let want = Self::range_rad(state, end);
+        let at = match state {
+            Some(st) => st.theta_rad,
+            None => end.theta_rad(),
+        };
+        if !(at.is_finite() && at.abs() > 1e-6) {
+            return want;
+        }
+        steady::reach(
+            prev.map(f64::to_degrees),
+            at.to_degrees(),
+            want.to_degrees(),
+        )
+        .to_radians()
     }
 
     /// Samples `n` ≥ 2 angles on 0..=theta_hi_rad at voltage `v_kv`.
@@ -147,13 +184,56 @@ impl EnergyCurves {
                 .collect(),
             None => Vec::new(),
         };
-        EnergyCurves {
+        let mut c = EnergyCurves {
             theta_deg,
             series,
             equilibrium,
             total_detail,
             v_kv: v * 1e-3,
+            axes: EnergyAxes {
+                y: (0.0, 0.0),
+                own: false,
+                total_y: (0.0, 0.0),
+            },
+        };
+        c.axes = c.axes_after(None);
+        c
+    }
+
+    /// The same curves on axes kept from `prev` (the axes they were drawn
+    /// on at the previous input) where they still fit ([`steady`]).
+    pub fn held(mut self, prev: Option<&EnergyAxes>) -> Self {
+        self.axes = self.axes_after(prev);
+        self
+    }
+
+    /// The axes after `prev` for these curves. The total gets its own axis
+    /// when its span falls under [`OWN_AXIS_FRACTION`] of the shared
+    /// span, and leaves it above twice that (hysteresis: no flip back and
+    /// forth at one voltage).
+    fn axes_after(&self, prev: Option<&EnergyAxes>) -> EnergyAxes {
+        let (lo, hi) = self.value_range();
+        let (tlo, thi) = self.total_range();
+        let ratio = (thi - tlo) / (hi - lo);
+        let own = match prev {
+            Some(p) if p.own => ratio < 2.0 * OWN_AXIS_FRACTION,
+            _ => ratio < OWN_AXIS_FRACTION,
+        };
+        let total_y = if own {
+            steady::window(prev.filter(|p| p.own).map(|p| p.total_y), (tlo, thi))
+        } else {
+            (0.0, 0.0)
+        };
+        EnergyAxes {
+            y: steady::window(prev.map(|p| p.y), (lo, hi)),
+            own,
+            total_y,
         }
+    }
+
+    /// The far end of the θ samples, rad.
+    pub fn reach_rad(&self) -> f64 {
+        self.theta_deg.last().copied().unwrap_or(0.0).to_radians()
     }
 
     /// The total series (always present, last).
@@ -214,13 +294,12 @@ impl EnergyCurves {
         )
     }
 
-    /// Whether the total gets its own (right) axis: when its span is under
+    /// Whether the total is on its own (right) axis: when its span is under
     /// [`OWN_AXIS_FRACTION`] of the shared axis its minimum would be a few
-    /// pixels deep there (ΔU_electric sets the scale near the fold).
+    /// pixels deep there (ΔU_electric sets the scale near the fold). Held
+    /// with the axes ([`EnergyAxes`]).
     pub fn total_on_own_axis(&self) -> bool {
-        let (lo, hi) = self.value_range();
-        let (tlo, thi) = self.total_range();
-        thi - tlo < OWN_AXIS_FRACTION * (hi - lo)
+        self.axes.own
     }
 
     /// The total's points to draw: the grid and the fine samples around
@@ -237,12 +316,6 @@ impl EnergyCurves {
         pts.sort_by(|a, b| a.0.total_cmp(&b.0));
         pts
     }
-}
-
-/// An axis range with 8 % room above and below, in the unit's scale `k`.
-fn padded((lo, hi): (f64, f64), k: f64) -> (f64, f64) {
-    let span = (hi - lo).max(1e-300);
-    ((lo - 0.08 * span) * k, (hi + 0.08 * span) * k)
 }
 
 /// [`draw`], with the legend only if `legend_on` (the web page shows it
@@ -280,32 +353,34 @@ pub fn draw_compare<DB: DrawingBackend>(
         }
     };
     area.fill(&WHITE)?;
-    let (mut lo, mut hi) = c.value_range();
+    // The held axes (EnergyAxes), widened only when a ghost or A does
+    // not fit them.
+    let own = c.axes.own;
+    let (mut lo, mut hi) = c.axes.y;
+    let (mut tlo, mut thi) = c.axes.total_y;
+    let widen = |w: (f64, f64), d: (f64, f64)| {
+        if d.0 < w.0 || d.1 > w.1 {
+            steady::fresh((w.0.min(d.0), w.1.max(d.1)))
+        } else {
+            w
+        }
+    };
     if let Some(g) = ghost {
-        let (glo, ghi) = g.value_range();
-        lo = lo.min(glo);
-        hi = hi.max(ghi);
+        (lo, hi) = widen((lo, hi), g.value_range());
     }
-    let own = c.total_on_own_axis();
-    let (mut tlo, mut thi) = c.total_range();
     if let Some(p) = pinned {
         // A's total shares the total's axis: the right one if the total
         // has its own, else the shared one.
-        let (plo, phi) = p.total_range();
         if own {
-            (tlo, thi) = (tlo.min(plo), thi.max(phi));
+            (tlo, thi) = widen((tlo, thi), p.total_range());
         } else {
-            (lo, hi) = (lo.min(plo), hi.max(phi));
+            (lo, hi) = widen((lo, hi), p.total_range());
         }
     }
     let (unit, k) = energy_unit(lo.abs().max(hi.abs()));
-    let (y0, y1) = padded((lo, hi), k);
+    let (y0, y1) = (lo * k, hi * k);
     let (t_unit, tk) = energy_unit(tlo.abs().max(thi.abs()));
-    let (ty0, ty1) = if own {
-        padded((tlo, thi), tk)
-    } else {
-        (y0, y1)
-    };
+    let (ty0, ty1) = if own { (tlo * tk, thi * tk) } else { (y0, y1) };
     let tk_draw = if own { tk } else { k };
     // θ from 0 to the far end of the samples, which lies below 0 when a
     // load bends the actuator backwards.
@@ -320,16 +395,20 @@ pub fn draw_compare<DB: DrawingBackend>(
     } else {
         (0.0, far.max(1e-9))
     };
+    // Label areas of a fixed width (five characters of tick text, as
+    // "−0.25" or "−1000": the held windows' ticks are no wider), and the
+    // right one kept when the total is on the shared axis, so the plot
+    // does not move or narrow as tick labels change along a drag.
     let (yw, widest) = y_label_area(y0, y1, 5, FONT_PX, tick);
     let (tyw, _) = y_label_area(ty0, ty1, 5, FONT_PX, tick);
+    let fixed = y_label_area(-0.25, -0.25, 1, FONT_PX, |_| "−0.25".into()).0;
+    let (yw, tyw) = (yw.max(fixed), if own { tyw.max(fixed) } else { fixed });
     let mut b = ChartBuilder::on(area);
     b.margin_top(sc.u(14))
-        .margin_right(sc.u(if own { 6 } else { 18 }))
+        .margin_right(sc.u(6))
         .x_label_area_size(sc.u(40))
-        .y_label_area_size(sc.u(yw.max(50) as u32));
-    if own {
-        b.right_y_label_area_size(sc.u(tyw.max(50) as u32));
-    }
+        .y_label_area_size(sc.u(yw as u32))
+        .right_y_label_area_size(sc.u(tyw as u32));
     let primary = b.build_cartesian_2d(x0..x1, y0..y1)?;
     super::record::note_axes(&primary);
     let mut chart = primary.set_secondary_coord(x0..x1, ty0..ty1);
@@ -362,7 +441,7 @@ pub fn draw_compare<DB: DrawingBackend>(
     let plot = plot_rect(&chart);
     let mut layout = Layout {
         plot: Some(plot),
-        y_area: sc.i(yw.max(50)),
+        y_area: sc.i(yw),
         y_tick_widest: widest,
         labels: Vec::new(),
     };

@@ -40,6 +40,7 @@ pub mod meta;
 pub mod record;
 pub mod residuals;
 pub mod shape;
+pub mod steady;
 pub mod table1;
 pub mod theta_p;
 pub mod theta_v;

@@ -40,7 +40,7 @@ use super::state::{
 };
 use crate::analysis::accuracy::{self, options, CurveError, Row, TOLS};
 use crate::analysis::reference::Reference;
-use crate::analysis::{BranchEnd, Solution};
+use crate::analysis::Solution;
 use crate::model::Model;
 use crate::numerics::solver::{Method, Options};
 use crate::plot;
@@ -866,14 +866,10 @@ pub fn AccuracyPanel() -> impl IntoView {
                 w.theta.1 - w.theta.0
             })
         });
-        let energy_span = derived.solution.with_untracked(|s| {
-            let s = s.as_ref().ok()?;
-            let (st, end) = match s {
-                Solution::Ok(st) => (Some(st), BranchEnd::NoLoad),
-                Solution::NoEquilibrium { end, .. } => (None, *end),
-            };
-            Some(EnergyCurves::range_rad(st, &end).abs().to_degrees())
-        });
+        // The energy chart's own θ range (held along a drag).
+        let energy_span = derived
+            .energy
+            .with_untracked(|e| e.as_ref().map(|e| e.value.reach_rad().abs().to_degrees()));
         let per = |span: Option<f64>, len: Option<f64>| {
             span.zip(len)
                 .filter(|(s, l)| *s > 0.0 && *l > 0.0)
@@ -904,11 +900,12 @@ pub fn AccuracyPanel() -> impl IntoView {
             let Ok(model) = derived.model.get() else {
                 return;
             };
+            // The range the energy chart samples (held along a drag).
+            let reach = derived
+                .energy
+                .with(|e| e.as_ref().map(|e| e.value.reach_rad()));
             let energy = derived.solution.with(|s| match s {
-                Ok(Solution::Ok(st)) => Some((
-                    EnergyCurves::range_rad(Some(st), &BranchEnd::NoLoad),
-                    st.theta_rad,
-                )),
+                Ok(Solution::Ok(st)) => reach.map(|r| (r, st.theta_rad)),
                 _ => None,
             });
             let inputs = Inputs {

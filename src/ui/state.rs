@@ -495,7 +495,11 @@ impl Derived {
                 }
             })
         });
-        let energy = Memo::new(move |_| {
+        // The energy chart's θ range and axes are held from one input to
+        // the next while they still fit (plot::steady), so a drag shows
+        // the curves and the minimum move on still axes.
+        let energy = Memo::new(move |prev: Option<&Option<Timed<EnergyCurves>>>| {
+            let prev = prev.and_then(Option::as_ref).map(|t| &t.value);
             let samples = nth.0.get();
             let m = model.get().ok()?;
             solution.with(|sol| {
@@ -505,10 +509,12 @@ impl Derived {
                     Solution::NoEquilibrium { end, .. } => (None, Some(*end)),
                 };
                 let end = end.unwrap_or(crate::analysis::BranchEnd::NoLoad);
-                let hi = EnergyCurves::range_rad(state, &end);
+                let hi =
+                    EnergyCurves::held_range_rad(prev.map(EnergyCurves::reach_rad), state, &end);
                 let t0 = now_ms();
                 let value =
-                    EnergyCurves::compute(&m, v_kv.get(), hi, samples, state.map(|s| s.theta_rad));
+                    EnergyCurves::compute(&m, v_kv.get(), hi, samples, state.map(|s| s.theta_rad))
+                        .held(prev.map(|p| &p.axes));
                 Some(Timed {
                     value,
                     ms: now_ms() - t0,
