@@ -412,7 +412,7 @@ pub fn draw_compare<DB: DrawingBackend>(
     let primary = b.build_cartesian_2d(x0..x1, y0..y1)?;
     super::record::note_axes(&primary);
     let mut chart = primary.set_secondary_coord(x0..x1, ty0..ty1);
-    let y_desc = format!("ΔU ({unit}), relative to θ = 0");
+    let y_desc = format!("ΔU ({unit})");
     chart
         .configure_mesh()
         .light_line_style(TRANSPARENT)

@@ -197,6 +197,32 @@ pub fn draw_with<DB: DrawingBackend>(
     draw_compare(area, shape, None, annotate, sc)
 }
 
+/// The window (mm) for a drawing whose bounding box is `bx` × `by` on a
+/// plot of `px` pixels: one scale on both axes, rounded up on the ladder
+/// 1, 1.5, 2, 3, 5, 7.5 × 10ᵏ mm per px, and the window's corner on a
+/// grid of a tenth of its size. So a drag redraws the actuator at one
+/// scale (the scale bar keeps its length) and moves the view in steps,
+/// not a little on every input, while the box stays inside.
+fn steady_view(
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+    (w_px, h_px): (f64, f64),
+) -> ((f64, f64), (f64, f64)) {
+    let need = ((x1 - x0) / w_px).max((y1 - y0) / h_px);
+    if !(need.is_finite() && need > 0.0) {
+        return ((x0, x1), (y0, y1));
+    }
+    let scale = super::steady::ladder_up(need);
+    let place = |lo: f64, hi: f64, span: f64| {
+        let q = span / 10.0;
+        let a = ((0.5 * (lo + hi) - 0.5 * span) / q).floor() * q;
+        // Snapping down may leave the top out: then the top sets it.
+        let a = if a + span < hi { hi - span } else { a };
+        (a, a + span)
+    };
+    (place(x0, x1, scale * w_px), place(y0, y1, scale * h_px))
+}
+
 /// [`draw_with`] and the outline of the design pinned as A (A/B
 /// comparison), dashed, labelled A at its tip, on the same scale.
 pub fn draw_compare<DB: DrawingBackend>(
@@ -249,14 +275,8 @@ pub fn draw_compare<DB: DrawingBackend>(
         (h_px as f64 - f64::from(sc.u(30)) - f64::from(top)).max(10.0),
     );
     let pad = 0.04 * (x1 - x0).max(y1 - y0);
-    let (mut x0, mut x1, mut y0, mut y1) = (x0 - pad, x1 + pad, y0 - pad, y1 + pad);
-    // Equal scale on both axes: widen the short side.
-    let scale = ((x1 - x0) / w_px).max((y1 - y0) / h_px);
-    let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
-    x0 = cx - 0.5 * scale * w_px;
-    x1 = cx + 0.5 * scale * w_px;
-    y0 = cy - 0.5 * scale * h_px;
-    y1 = cy + 0.5 * scale * h_px;
+    let (x0, x1, y0, y1) = (x0 - pad, x1 + pad, y0 - pad, y1 + pad);
+    let ((x0, x1), (y0, y1)) = steady_view((x0, x1), (y0, y1), (w_px, h_px));
 
     let mut chart = ChartBuilder::on(area)
         .margin_left(sc.u(10))
@@ -378,6 +398,41 @@ mod tests {
 
     fn geom() -> Geometry {
         Params::default().validate().unwrap().geometry
+    }
+
+    #[test]
+    fn a_slow_bend_is_drawn_at_a_few_scales_with_the_shape_inside() {
+        // θ from 0 to 6 rad in 400 steps, as a V drag: the window's
+        // scale changes only on the ladder's rungs (at most 1.67 apart),
+        // and every window holds the whole drawing.
+        let g = geom();
+        let (mut scales, mut last) = (0, None);
+        for i in 0..=400 {
+            let sh = Shape::new(&g, 6.0 * f64::from(i) / 400.0, 1.0);
+            let pts = sh.band(0.0, sh.thickness());
+            let fold = |f: fn(f64, f64) -> f64, init: f64, k: usize| {
+                pts.iter()
+                    .map(|p| if k == 0 { p.0 } else { p.1 })
+                    .fold(init, f)
+            };
+            let bx = (
+                fold(f64::min, -0.06 * sh.l_opp, 0),
+                fold(f64::max, sh.l_opp, 0),
+            );
+            let by = (fold(f64::min, -1.0, 1), fold(f64::max, 1.0, 1));
+            let ((x0, x1), (y0, y1)) = steady_view(bx, by, (540.0, 240.0));
+            assert!(x0 <= bx.0 && x1 >= bx.1 && y0 <= by.0 && y1 >= by.1, "{i}");
+            // One scale on both axes.
+            assert!(((x1 - x0) / 540.0 / ((y1 - y0) / 240.0) - 1.0).abs() < 1e-12);
+            let s = (x1 - x0) / 540.0;
+            if last != Some(s) {
+                scales += 1;
+            }
+            last = Some(s);
+        }
+        // The box's size changes by a factor of about 3 over the bend:
+        // a handful of rungs, against one change per input before.
+        assert!(scales <= 8, "{scales} scales over 401 inputs");
     }
 
     #[test]

@@ -58,7 +58,7 @@ pub fn fresh((lo, hi): (f64, f64)) -> (f64, f64) {
 const LADDER: [f64; 6] = [1.0, 1.5, 2.0, 3.0, 5.0, 7.5];
 
 /// The smallest ladder value ≥ `x` > 0.
-fn ladder_up(x: f64) -> f64 {
+pub(crate) fn ladder_up(x: f64) -> f64 {
     let p = 10f64.powf(x.log10().floor());
     for m in LADDER {
         // A hair below, so x on a rung stays on it.

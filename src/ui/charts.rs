@@ -490,7 +490,7 @@ pub fn EnergyChart() -> impl IntoView {
     let has_pinned = move || pinned.energy.with(Option::is_some).then_some("1");
     view! {
         <figure class="chart chart-energy" data-ghost=move || has_ghost().then_some("1") data-pinned=has_pinned>
-            <figcaption>"Energy terms against θ at the current V"</figcaption>
+            <figcaption>"Energy terms against θ at the current V, relative to the flat state"</figcaption>
             <canvas
                 node_ref=node
                 data-testid="chart-energy"

@@ -146,6 +146,9 @@ pub fn App() -> impl IntoView {
                 <Later><ExportPanel /></Later>
             </aside>
             <section class="results" id="results" tabindex="-1" aria-label="Results">
+                // One screen in presentation mode: the readouts and the
+                // three charts (CSS); elsewhere the wrapper is transparent.
+                <div class="first-screen">
                 <Readouts />
                 <LimitReadouts />
                 <LoadReadouts />
@@ -156,6 +159,7 @@ pub fn App() -> impl IntoView {
                     <Show when=scenes::shows(state.effects.0, Chart::MaterialsOverlay)><MaterialsChart /></Show>
                     <Show when=scenes::shows(state.effects.0, Chart::Energy)><EnergyChart /></Show>
                     <Show when=scenes::shows(state.effects.0, Chart::Shape)><ShapeChart /></Show>
+                </div>
                 </div>
                 <dynamics::DynamicsPanel />
                 <Later><ToolsPanel /></Later>

@@ -47,14 +47,28 @@ impl Surface {
 /// layout of `crate::plot` is written for charts about this wide).
 pub(crate) const BASE_CHART_WIDTH: f64 = 560.0;
 
-/// The text zoom of a chart `css_w` px wide (presentation mode: larger).
-pub(crate) fn text_zoom(css_w: u32, present: bool) -> f64 {
-    let base = if present {
-        0.75 * BASE_CHART_WIDTH
-    } else {
-        BASE_CHART_WIDTH
-    };
-    (f64::from(css_w) / base).clamp(1.0, 2.0)
+/// The text zoom of a chart `css_w` px wide. In presentation mode
+/// (`present`: the page's root font size, px, which the stylesheet grows
+/// with the screen) chart text is drawn at the page's type size, as the
+/// readouts and legends are: the tick labels (13 px at zoom 1) at the
+/// root size.
+pub(crate) fn text_zoom(css_w: u32, present: Option<f64>) -> f64 {
+    match present {
+        Some(root_px) if root_px.is_finite() && root_px > 0.0 => (root_px / 13.0).clamp(1.0, 2.0),
+        _ => (f64::from(css_w) / BASE_CHART_WIDTH).clamp(1.0, 2.0),
+    }
+}
+
+/// The page's root font size, px (None if it cannot be read).
+fn root_font_px() -> Option<f64> {
+    let w = web_sys::window()?;
+    let root = w.document()?.document_element()?;
+    let size = w
+        .get_computed_style(&root)
+        .ok()??
+        .get_property_value("font-size")
+        .ok()?;
+    size.trim_end_matches("px").parse().ok()
 }
 
 /// A canvas's surface, measured only when the viewport changes (measuring
@@ -80,7 +94,7 @@ pub(crate) fn canvas_surface(node: NodeRef<Canvas>) -> ReadSignal<Surface> {
             let now = Surface {
                 css,
                 dpr: Scale::from_ratio(ratio),
-                zoom: text_zoom(css.0, present),
+                zoom: text_zoom(css.0, present.then(root_font_px).flatten()),
             };
             if now != surface.get_untracked() {
                 set_surface.set(now);
