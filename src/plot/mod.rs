@@ -155,8 +155,13 @@ pub fn energy_unit(max_abs: f64) -> (&'static str, f64) {
         ("mJ", 1e3)
     } else if max_abs >= 1e-6 {
         ("µJ", 1e6)
-    } else {
+    } else if max_abs >= 1e-9 {
         ("nJ", 1e9)
+    } else if max_abs >= 1e-12 {
+        // V of a few tens of volts: the energies are picojoules.
+        ("pJ", 1e12)
+    } else {
+        ("fJ", 1e15)
     }
 }
 
@@ -254,6 +259,9 @@ mod tests {
         assert_eq!(energy_unit(2e-5), ("µJ", 1e6));
         assert_eq!(energy_unit(8e-4), ("µJ", 1e6));
         assert_eq!(energy_unit(2e-3), ("mJ", 1e3));
+        // Tick labels stay under five characters down to V → 0.
+        assert_eq!(energy_unit(8e-10), ("pJ", 1e12));
+        assert_eq!(energy_unit(8e-13), ("fJ", 1e15));
         let s = Scale::from_ratio(2.0);
         assert_eq!((s.i(13), s.u(1), s.font(13.0)), (26, 2, 26.0));
         assert_eq!(Scale(1.5).size((801, 500)), (1202, 750));
