@@ -18,7 +18,7 @@ use plotters::prelude::*;
 use plotters::element::DashedPathElement;
 
 use super::layout::{
-    clip_polyline, place, plot_rect, text_height, text_width, Label, Layout, Rect,
+    clip_polyline, place_clear, plot_rect, text_height, text_width, Label, Layout, Rect,
 };
 use super::palette::{BLUE, VERMILLION};
 use super::{tick, DrawResult, Scale, FONT, GRID, INK};
@@ -264,32 +264,33 @@ pub fn draw_ab<DB: DrawingBackend>(
     }
     // Each label: candidates right/left × above/below its point, the
     // first that fits inside the plot clear of the markers and of the
-    // labels placed before it.
-    let mut put = |text: String, (x, y): (i32, i32), avoid: &mut Vec<Rect>| {
-        let w = text_width(&text, font_px);
-        let cands = [
-            (x + gap, y - gap - th),
-            (x + gap, y + gap),
-            (x - gap - w, y - gap - th),
-            (x - gap - w, y + gap),
-            (x - w / 2, y - 2 * gap - 2 * th),
-            (x - gap - w, y - 2 * gap - 2 * th),
-        ];
-        let (lx, ly) = place(&cands, (w, th), plot, avoid);
-        let l = Label {
-            text,
-            x: lx,
-            y: ly,
-            font_px,
-        };
-        avoid.push(l.rect());
-        layout.labels.push(l);
+    // labels placed before it; then the same with its short form. A label
+    // that fits nowhere (a small chart) is left out rather than printed
+    // over another: its value is in the readouts.
+    let mut put = |texts: &[String], (x, y): (i32, i32), avoid: &mut Vec<Rect>| {
+        for text in texts {
+            let w = text_width(text, font_px);
+            let cands = [
+                (x + gap, y - gap - th),
+                (x + gap, y + gap),
+                (x - gap - w, y - gap - th),
+                (x - gap - w, y + gap),
+                (x - w / 2, y - 2 * gap - 2 * th),
+                (x - gap - w, y - 2 * gap - 2 * th),
+            ];
+            if let Some((lx, ly)) = place_clear(&cands, (w, th), plot, avoid) {
+                let l = Label {
+                    text: text.clone(),
+                    x: lx,
+                    y: ly,
+                    font_px,
+                };
+                avoid.push(l.rect());
+                layout.labels.push(l);
+                return;
+            }
+        }
     };
-    put(
-        format!("blocked {} mN", super::format::sig(c.blocked_mn, 4)),
-        blocked,
-        &mut avoid,
-    );
     if let Some((tf, _)) = free {
         chart.draw_series(std::iter::once(Circle::new(
             (tf, 0.0),
@@ -303,24 +304,35 @@ pub fn draw_ab<DB: DrawingBackend>(
             sc.u(6),
             VERMILLION.stroke_width(sc.u(2)),
         )))?;
+        let (f, t) = (super::format::sig(f, 3), super::format::sig(t, 3));
+        // The state's label first: it is the one a reader looks for.
         put(
-            format!(
-                "F_tip = {} mN, θ = {}°",
-                super::format::sig(f, 3),
-                super::format::sig(t, 3)
-            ),
+            &[
+                format!("F_tip = {f} mN, θ = {t}°"),
+                format!("F_tip = {f} mN"),
+            ],
             p,
             &mut avoid,
         );
     }
+    let blocked_mn = super::format::sig(c.blocked_mn, 4);
+    put(
+        &[
+            format!("blocked {blocked_mn} mN"),
+            format!("{blocked_mn} mN"),
+        ],
+        blocked,
+        &mut avoid,
+    );
     if let Some((_, p)) = free {
-        put("free".to_string(), p, &mut avoid);
+        put(&["free".to_string()], p, &mut avoid);
     }
     if let Some(p) = c.pole_deg.filter(|p| *p > t0 && *p < t1) {
         // At the pole's foot, clear of the ring and the free dot.
         let foot = chart.backend_coord(&(p, f0.max(0.0).min(f1)));
+        let p = super::format::sig(p, 4);
         put(
-            format!("tip stops rising, {}°", super::format::sig(p, 4)),
+            &[format!("tip stops rising, {p}°"), format!("{p}°")],
             foot,
             &mut avoid,
         );

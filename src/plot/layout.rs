@@ -129,6 +129,25 @@ impl Layout {
     }
 }
 
+/// The first of `candidates` (top-left corners) where a `w`×`h` box lies
+/// inside `bounds` clear of every `avoid` box; None if none does.
+pub fn place_clear(
+    candidates: &[(i32, i32)],
+    (w, h): (i32, i32),
+    bounds: Rect,
+    avoid: &[Rect],
+) -> Option<(i32, i32)> {
+    candidates.iter().copied().find(|&(x, y)| {
+        let b = Rect {
+            x0: x,
+            y0: y,
+            x1: x + w,
+            y1: y + h,
+        };
+        bounds.contains(&b) && !avoid.iter().any(|a| a.overlaps(&b))
+    })
+}
+
 /// The first of `candidates` (top-left corners) whose box of `w`×`h` lies
 /// inside `bounds` and clear of every rectangle in `avoid`; else the
 /// first candidate moved inside `bounds`.
@@ -138,17 +157,8 @@ pub fn place(
     bounds: Rect,
     avoid: &[Rect],
 ) -> (i32, i32) {
-    let boxed = |(x, y): (i32, i32)| Rect {
-        x0: x,
-        y0: y,
-        x1: x + w,
-        y1: y + h,
-    };
-    for &c in candidates {
-        let b = boxed(c);
-        if bounds.contains(&b) && !avoid.iter().any(|a| a.overlaps(&b)) {
-            return c;
-        }
+    if let Some(c) = place_clear(candidates, (w, h), bounds, avoid) {
+        return c;
     }
     let (x, y) = candidates
         .first()
