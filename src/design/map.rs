@@ -18,7 +18,7 @@
 
 use crate::analysis::equilibrium::Solution;
 use crate::model::effects::Effect;
-use crate::model::params::{spec, ParamError, ParamSpec, Params};
+use crate::model::params::{fmt_num, spec, ParamError, ParamSpec, Params};
 use crate::model::scene::Scene;
 use crate::numerics::solver;
 
@@ -237,4 +237,214 @@ pub fn map(
     (0..ay.n)
         .flat_map(|j| row(base, scene, out, ax, ay, j, opts))
         .collect()
+}
+
+// ---------------------------------------------------------------------
+// The map around a design: its ranges, where a point lies on it, the
+// resolution a clicked value is rounded to. The page draws what these
+// say; they are here so that native tests hold them (tests/map_view.rs).
+
+/// `x` rounded to `digits` significant figures, as the shortest decimal
+/// (0.1667 → 0.167, not 0.16700000000000001).
+pub fn round_sig(x: f64, digits: usize) -> f64 {
+    if !x.is_finite() || x == 0.0 {
+        return x;
+    }
+    format!("{:.*e}", digits.max(1) - 1, x).parse().unwrap_or(x)
+}
+
+/// `x` rounded to a multiple of the power of ten `q` (q = 10^k), as the
+/// shortest decimal.
+fn round_to(x: f64, q: f64) -> f64 {
+    let k = q.log10().round() as i32;
+    if k >= 0 {
+        (x / q).round() * q
+    } else {
+        format!("{:.*}", (-k) as usize, x).parse().unwrap_or(x)
+    }
+}
+
+/// The range a map opens with for `sp` at the design's `value`: ÷3 to ×3
+/// of it, within the key's valid range, the ends on the slider's step
+/// (0.5 mm → 0.167…1.5 mm), or to 3 significant figures where the step
+/// is too coarse for a small value. It always contains `value` when
+/// `value` is valid, so a map opened around a design shows it.
+pub fn range_around(sp: &ParamSpec, value: f64) -> (f64, f64) {
+    let ok = |x: f64| sp.check(x).is_ok();
+    if !(value > 0.0 && ok(value)) {
+        // No positive value to scale (or an invalid one): the slider's range.
+        let lo = if sp.min_exclusive {
+            sp.slider_min.max(sp.step)
+        } else {
+            sp.slider_min.max(sp.min)
+        };
+        return (lo, sp.slider_max.max(lo + sp.step));
+    }
+    let lo = (value / 3.0).max(sp.min);
+    let hi = (value * 3.0).min(sp.max);
+    let contains = |(a, b): (f64, f64)| ok(a) && ok(b) && a <= value && value <= b && a < b;
+    let on_step = (round_to_step(lo, sp.step), round_to_step(hi, sp.step));
+    if contains(on_step) {
+        return on_step;
+    }
+    let sig3 = (round_sig(lo, 3), round_sig(hi, 3));
+    if contains(sig3) {
+        return sig3;
+    }
+    if contains((lo, hi)) {
+        return (lo, hi);
+    }
+    // A value at the very bottom (or top) of the valid range.
+    let lo = if ok(lo) { lo } else { value };
+    let hi = if ok(hi) && hi > lo { hi } else { (lo * 3.0).min(sp.max) };
+    (lo, hi)
+}
+
+/// `x` on the grid of `step` (a slider's), as the shortest decimal.
+fn round_to_step(x: f64, step: f64) -> f64 {
+    if !(step > 0.0) {
+        return x;
+    }
+    let q = 10f64.powf(step.log10().floor());
+    if (step / q - 1.0).abs() < 1e-9 {
+        round_to(x, q)
+    } else {
+        (x / step).round() * step
+    }
+}
+
+/// Where a value lies against one axis of the map.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Side {
+    Below,
+    On,
+    Above,
+}
+
+impl Side {
+    /// −1, 0 or +1: the way an arrow to the point points.
+    pub fn sign(self) -> i32 {
+        match self {
+            Side::Below => -1,
+            Side::On => 0,
+            Side::Above => 1,
+        }
+    }
+}
+
+/// Where a point (x, y) lies against the map: on it, or off it and which
+/// way.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Place {
+    pub x: Side,
+    pub y: Side,
+}
+
+impl Place {
+    pub fn on_map(self) -> bool {
+        self.x == Side::On && self.y == Side::On
+    }
+}
+
+impl Axis {
+    /// An axis over `range` with `n` values (the page's selection).
+    pub fn over(spec: &'static ParamSpec, (from, to): (f64, f64), n: usize) -> Axis {
+        Axis { spec, from, to, n }
+    }
+
+    /// The spacing of the grid (0 for one value).
+    pub fn spacing(&self) -> f64 {
+        if self.n <= 1 {
+            0.0
+        } else {
+            (self.to - self.from) / (self.n - 1) as f64
+        }
+    }
+
+    /// What the map covers along this axis: the grid plus half a cell each
+    /// side (each cell is drawn centred on its value), as the chart plots it.
+    pub fn extent(&self) -> (f64, f64) {
+        let h = if self.n <= 1 {
+            (self.to - self.from)
+                .abs()
+                .max(self.from.abs() * 0.1)
+                .max(1e-9)
+                * 0.5
+        } else {
+            0.5 * self.spacing()
+        };
+        (self.from - h, self.to + h)
+    }
+
+    /// Where `v` lies: below, on or above what the map covers.
+    pub fn side(&self, v: f64) -> Side {
+        let (a, b) = self.extent();
+        if v < a {
+            Side::Below
+        } else if v > b {
+            Side::Above
+        } else {
+            Side::On
+        }
+    }
+
+    /// `v` rounded to the map's resolution: to a power of ten no coarser
+    /// than a fifth of the grid spacing (a 100-cell map over 0.167…1.5 mm,
+    /// spacing 0.0135 mm, rounds to 0.001 mm), so the rounded value stays
+    /// within a tenth of a cell of `v`. The shortest decimal of it, kept
+    /// in the key's valid range (else `v` itself).
+    pub fn round(&self, v: f64) -> f64 {
+        let d = self.spacing().abs();
+        if !(d > 0.0 && v.is_finite()) {
+            return v;
+        }
+        let q = 10f64.powf((d / 5.0).log10().floor());
+        let r = round_to(v, q);
+        if self.spec.check(r).is_ok() {
+            r
+        } else {
+            v
+        }
+    }
+}
+
+/// Where (x, y) lies against the map of axes `ax`, `ay`.
+pub fn place(ax: &Axis, ay: &Axis, (x, y): (f64, f64)) -> Place {
+    Place {
+        x: ax.side(x),
+        y: ay.side(y),
+    }
+}
+
+/// In words, where a point off the map is ("h_a0 = 0.05 mm is below the
+/// map's 0.167–1.5 mm"); None when it is on the map. `what` names the
+/// point ("This design", "The optimum").
+pub fn off_map_note(ax: &Axis, ay: &Axis, (x, y): (f64, f64), what: &str) -> Option<String> {
+    let mut parts = Vec::new();
+    for (a, v) in [(ax, x), (ay, y)] {
+        let side = match a.side(v) {
+            Side::On => continue,
+            Side::Below => "below",
+            Side::Above => "above",
+        };
+        let unit = if a.spec.unit.is_empty() {
+            String::new()
+        } else {
+            format!(" {}", a.spec.unit)
+        };
+        parts.push(format!(
+            "{} = {}{unit} is {side} the map's {}–{}{unit}",
+            a.spec.key,
+            fmt_num(round_sig(v, 4)),
+            fmt_num(a.from),
+            fmt_num(a.to),
+        ));
+    }
+    if parts.is_empty() {
+        return None;
+    }
+    Some(format!(
+        "{what} is off the map: {} (the arrow at the edge points to it).",
+        parts.join(", and ")
+    ))
 }

@@ -471,6 +471,39 @@ impl Optimizer {
         })
     }
 
+    /// Narrows the box to `ranges` (one (from, to) a key, in the keys'
+    /// order and units), as the page's map does: the optimum is then
+    /// searched within the map's ranges, and the start is moved into them
+    /// (projected) if it lies outside. Call before the first step. Errors
+    /// name the key whose range does not meet its valid box.
+    pub fn within(mut self, ranges: &[(f64, f64)]) -> Result<Optimizer, OptError> {
+        let pb = &mut self.pb;
+        if ranges.len() != pb.specs.len() {
+            return Err(err(
+                "vary",
+                format!("{} ranges for {} keys", ranges.len(), pb.specs.len()),
+            ));
+        }
+        for (i, &(from, to)) in ranges.iter().enumerate() {
+            let key = pb.specs[i].key;
+            let (lo, hi) = (pb.lo[i].max(from), pb.hi[i].min(to));
+            if !(lo < hi && lo > 0.0 && hi.is_finite()) {
+                return Err(err(
+                    key,
+                    format!("{key}: the range {from}…{to} leaves nothing to vary within {}…{}", pb.lo[i], pb.hi[i]),
+                ));
+            }
+            pb.lo[i] = lo;
+            pb.hi[i] = hi;
+            pb.ylo[i] = lo.ln();
+            pb.yhi[i] = hi.ln();
+        }
+        let mut y = std::mem::take(&mut self.y);
+        self.pb.project(&mut y);
+        self.y = y;
+        Ok(self)
+    }
+
     fn cur(&self) -> Objective {
         self.cur.expect("the start was evaluated")
     }
@@ -676,4 +709,28 @@ pub fn optimize(
     oo: &OptimizeOptions,
 ) -> Result<Optimum, OptError> {
     Optimizer::new(start, scene, keys, cap_kv, opts, oo)?.run()
+}
+
+/// V after a design's limit has moved to `limit_kv`: V itself when it is
+/// within the limit, otherwise the largest multiple of `step_kv` (the V
+/// slider's step) below the limit, so that "Use the optimum" never leaves
+/// V past the new design's breakdown or pull-in. Returns (V, lowered).
+pub fn voltage_within_limit(v_kv: f64, limit_kv: f64, step_kv: f64) -> (f64, bool) {
+    if !(limit_kv.is_finite() && limit_kv > 0.0) || v_kv < limit_kv {
+        return (v_kv, false);
+    }
+    let step = if step_kv > 0.0 { step_kv } else { 0.01 };
+    let digits = (-step.log10().floor()).max(0.0) as usize;
+    let on_step = |k: f64| -> f64 {
+        format!("{:.*}", digits, k * step)
+            .parse()
+            .unwrap_or(k * step)
+    };
+    let mut k = (limit_kv / step).floor();
+    // At the limit itself there is no margin (a fold has no state past
+    // it, breakdown is reached): one step below it.
+    while k > 0.0 && on_step(k) >= limit_kv {
+        k -= 1.0;
+    }
+    (on_step(k.max(0.0)), true)
 }
