@@ -37,14 +37,22 @@ fn the_range_a_map_opens_with_contains_the_design() {
     // Every map key, at values across its valid range (its ends, tiny
     // and large ones): both ends valid, from < to, the value inside.
     for sp in SPECS.iter().filter(|s| is_map_key(s)) {
-        let lo = if sp.min_exclusive { sp.min + sp.step * 1e-3 } else { sp.min };
+        let lo = if sp.min_exclusive {
+            sp.min + sp.step * 1e-3
+        } else {
+            sp.min
+        };
         let mut vals = vec![lo, sp.max, sp.slider_min.max(lo), sp.slider_max.min(sp.max)];
         for f in [1e-3, 0.013, 0.05, 0.3, 0.77, 2.0, 31.0] {
             vals.push((sp.default_value() * f).clamp(lo, sp.max));
         }
         for v in vals.into_iter().filter(|v| *v > 0.0) {
             let (a, b) = range_around(sp, v);
-            assert!(sp.check(a).is_ok() && sp.check(b).is_ok(), "{} at {v}: {a}…{b}", sp.key);
+            assert!(
+                sp.check(a).is_ok() && sp.check(b).is_ok(),
+                "{} at {v}: {a}…{b}",
+                sp.key
+            );
             assert!(a < b && a <= v && v <= b, "{} at {v}: {a}…{b}", sp.key);
         }
     }
@@ -66,7 +74,10 @@ fn a_point_off_the_map_is_detected_and_said_in_words() {
     );
     // Both axes off: both named.
     let both = off_map_note(&ax, &ay, (2.0, 0.001), "The optimum").unwrap();
-    assert!(both.contains("h_a0 = 2 mm is above") && both.contains("h_p0 = 0.001 mm is below"), "{both}");
+    assert!(
+        both.contains("h_a0 = 2 mm is above") && both.contains("h_p0 = 0.001 mm is below"),
+        "{both}"
+    );
     // On the map: every grid value, and the plotted half cell beyond the
     // ends (cells are drawn centred on their values); just past it, off.
     for i in 0..ax.n {
@@ -97,8 +108,16 @@ fn a_clicked_value_is_rounded_to_the_maps_resolution() {
             for i in 0..n {
                 let v = a.value(i);
                 let r = a.round(v);
-                assert!((r - v).abs() <= 0.1 * d + 1e-15, "{key} n={n} i={i}: {v} → {r}");
-                let digits = format!("{r:e}").split('e').next().unwrap().replace(['.', '-'], "").len();
+                assert!(
+                    (r - v).abs() <= 0.1 * d + 1e-15,
+                    "{key} n={n} i={i}: {v} → {r}"
+                );
+                let digits = format!("{r:e}")
+                    .split('e')
+                    .next()
+                    .unwrap()
+                    .replace(['.', '-'], "")
+                    .len();
                 assert!(digits <= 4, "{key} n={n}: {v} → {r} ({digits} digits)");
                 assert!(spec(key).unwrap().check(r).is_ok());
             }
@@ -120,7 +139,10 @@ fn the_optimiser_stays_within_the_maps_ranges_and_v_within_the_new_limit() {
     let opts = Options::default();
     let oo = OptimizeOptions::default();
     let keys = ["h_a0", "h_p0"];
-    let free = Optimizer::new(&q, Scene::SI, &keys, None, &opts, &oo).unwrap().run().unwrap();
+    let free = Optimizer::new(&q, Scene::SI, &keys, None, &opts, &oo)
+        .unwrap()
+        .run()
+        .unwrap();
     let (ax, ay) = (axis("h_a0", &q, 100), axis("h_p0", &q, 100));
     assert!(
         !place(&ax, &ay, (free.values[0], free.values[1])).on_map(),
@@ -135,33 +157,51 @@ fn the_optimiser_stays_within_the_maps_ranges_and_v_within_the_new_limit() {
         .run()
         .unwrap();
     for (v, _) in &o.path {
-        assert!(ax.from <= v[0] && v[0] <= ax.to && ay.from <= v[1] && v[1] <= ay.to, "{v:?}");
+        assert!(
+            ax.from <= v[0] && v[0] <= ax.to && ay.from <= v[1] && v[1] <= ay.to,
+            "{v:?}"
+        );
     }
     assert!(o.objective.theta_rad >= o.start.theta_rad);
     assert!(free.objective.theta_rad >= o.objective.theta_rad - 1e-12);
-    // Applied at the page's V = 1 kV: V must come down to the optimum's
-    // limit (its breakdown, from the model) when it is above it.
-    let mut applied = o.params;
-    applied.set("V", q.v_kv).unwrap();
-    let limit = applied
-        .model(Scene::LIMITS)
-        .unwrap()
-        .limits(&opts)
-        .limit()
-        .expect("a limit")
-        .0;
-    assert_eq!(limit, o.objective.limit_kv, "the optimum's limit is the model's");
-    let step = spec("V").unwrap().step;
-    let (v, lowered) = voltage_within_limit(applied.v_kv, limit, step);
-    assert_eq!(lowered, applied.v_kv >= limit);
-    assert!(v < limit && v >= limit - step - 1e-12, "V {v} vs limit {limit}");
-    applied.set("V", v).unwrap();
-    // There the design holds: an equilibrium, E below E_b.
-    let mut sc = Scene::SI;
-    sc.set(Effect::Breakdown, true);
-    match applied.model(sc).unwrap().solve(v, &opts) {
-        Solution::Ok(s) => assert!(s.check(Effect::Breakdown).unwrap().value <= 1.0),
-        other => panic!("no state at {v} kV: {other:?}"),
+    // Applied at the page's V = 1 kV (each optimum, the free one too,
+    // whose limit is lower): V must come down to the optimum's limit (its
+    // breakdown or pull-in, from the model) when it is above it.
+    for opt in [&o, &free] {
+        let mut applied = opt.params;
+        applied.set("V", q.v_kv).unwrap();
+        let limit = applied
+            .model(Scene::LIMITS)
+            .unwrap()
+            .limits(&opts)
+            .limit()
+            .expect("a limit")
+            .0;
+        assert_eq!(
+            limit, opt.objective.limit_kv,
+            "the optimum's limit is the model's"
+        );
+        let step = spec("V").unwrap().step;
+        let (v, lowered) = voltage_within_limit(applied.v_kv, limit, step);
+        assert_eq!(lowered, applied.v_kv >= limit);
+        if lowered {
+            // One slider step below the limit at most (the step is the V
+            // slider's; 1e-12 kV: the decimal rounding of a step multiple).
+            assert!(
+                v < limit && v >= limit - step - 1e-12,
+                "V {v} vs limit {limit}"
+            );
+        } else {
+            assert_eq!(v, applied.v_kv, "V within the limit is kept");
+        }
+        applied.set("V", v).unwrap();
+        // There the design holds: an equilibrium, E below E_b.
+        let mut sc = Scene::SI;
+        sc.set(Effect::Breakdown, true);
+        match applied.model(sc).unwrap().solve(v, &opts) {
+            Solution::Ok(s) => assert!(s.check(Effect::Breakdown).unwrap().value <= 1.0),
+            other => panic!("no state at {v} kV: {other:?}"),
+        }
     }
 }
 
@@ -173,5 +213,8 @@ fn v_is_kept_when_within_the_limit_and_put_one_step_below_otherwise() {
     assert_eq!(voltage_within_limit(10.0, 9.77, 0.01), (9.76, true));
     assert_eq!(voltage_within_limit(9.77, 9.77, 0.01), (9.76, true));
     // No limit: V as it is.
-    assert_eq!(voltage_within_limit(10.0, f64::INFINITY, 0.01), (10.0, false));
+    assert_eq!(
+        voltage_within_limit(10.0, f64::INFINITY, 0.01),
+        (10.0, false)
+    );
 }

@@ -296,7 +296,11 @@ pub fn range_around(sp: &ParamSpec, value: f64) -> (f64, f64) {
     }
     // A value at the very bottom (or top) of the valid range.
     let lo = if ok(lo) { lo } else { value };
-    let hi = if ok(hi) && hi > lo { hi } else { (lo * 3.0).min(sp.max) };
+    let hi = if ok(hi) && hi > lo {
+        hi
+    } else {
+        (lo * 3.0).min(sp.max)
+    };
     (lo, hi)
 }
 

@@ -490,7 +490,10 @@ impl Optimizer {
             if !(lo < hi && lo > 0.0 && hi.is_finite()) {
                 return Err(err(
                     key,
-                    format!("{key}: the range {from}…{to} leaves nothing to vary within {}…{}", pb.lo[i], pb.hi[i]),
+                    format!(
+                        "{key}: the range {from}…{to} leaves nothing to vary within {}…{}",
+                        pb.lo[i], pb.hi[i]
+                    ),
                 ));
             }
             pb.lo[i] = lo;
