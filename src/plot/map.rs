@@ -88,6 +88,12 @@ pub struct MapChart {
     pub breakdown: Vec<Vec<(f64, f64)>>,
     /// An optimiser's path (x, y), start first, and its end.
     pub path: Vec<(f64, f64)>,
+    /// Where the design and the optimum (the path's end) lie against the
+    /// map, per axis −1 (below), 0 (on) or +1 (above), as the model says
+    /// ([`crate::design::map::place`]). A point off the map is drawn as an
+    /// arrow at the edge pointing to it, never as a ring on the edge.
+    pub current_side: (i32, i32),
+    pub optimum_side: (i32, i32),
 }
 
 impl MapChart {
@@ -287,6 +293,13 @@ pub fn contour(m: &MapChart, c: f64) -> Vec<((f64, f64), (f64, f64))> {
 pub struct MapHits {
     /// Left, top, right, bottom, device px.
     pub plot: (i32, i32, i32, i32),
+    /// Where the design's ring (or its edge arrow's tip) and the optimum's
+    /// marker went, device px.
+    pub current: Option<(i32, i32)>,
+    pub optimum: Option<(i32, i32)>,
+    /// The colour bar: left, top, right, bottom, device px, and its scale.
+    pub bar: (i32, i32, i32, i32),
+    pub scale: Option<ColourScale>,
 }
 
 impl MapHits {
@@ -423,33 +436,90 @@ pub fn draw<DB: DrawingBackend>(
                 .map(|&p| Circle::new(p, sc.u(2), palette::BLACK.filled())),
         )?;
     }
-    if let Some(&end) = m.path.last() {
-        chart.draw_series(std::iter::once(Circle::new(
-            end,
-            sc.u(6),
-            palette::YELLOW.filled(),
-        )))?;
-        chart.draw_series(std::iter::once(Circle::new(
-            end,
-            sc.u(6),
-            palette::BLACK.stroke_width(sc.u(2)),
-        )))?;
-    }
-    // The current design: a black ring in a white ring.
-    if let Some(c) = m.current {
-        chart.draw_series(std::iter::once(Circle::new(
-            c,
-            sc.u(7),
-            WHITE.stroke_width(sc.u(4)),
-        )))?;
-        chart.draw_series(std::iter::once(Circle::new(
-            c,
-            sc.u(7),
-            palette::BLACK.stroke_width(sc.u(2)),
-        )))?;
-    }
     let (l, t) = chart.backend_coord(&(x0, y1));
     let (r, b) = chart.backend_coord(&(x1, y0));
+    // A point off the map: an arrow whose tip is at the plot's edge (its
+    // corner when both are off), pointing to where the point is.
+    let edge_arrow = |p: (f64, f64), side: (i32, i32), fill: RGBColor| -> DrawResult<DB> {
+        let at = |v: f64, s: i32, lo: f64, hi: f64| match s {
+            -1 => lo,
+            1 => hi,
+            _ => v.clamp(lo, hi),
+        };
+        // The plot is linear in both axes: value → device px.
+        let px = f64::from(l) + (at(p.0, side.0, x0, x1) - x0) / (x1 - x0) * f64::from(r - l);
+        let py = f64::from(b) - (at(p.1, side.1, y0, y1) - y0) / (y1 - y0) * f64::from(b - t);
+        let inset = sc.i(2);
+        let tip = (
+            f64::from(match side.0 {
+                -1 => l + inset,
+                1 => r - inset,
+                _ => px.round() as i32,
+            }),
+            f64::from(match side.1 {
+                -1 => b - inset,
+                1 => t + inset,
+                _ => py.round() as i32,
+            }),
+        );
+        let (dx, dy) = (f64::from(side.0), -f64::from(side.1));
+        let norm = (dx * dx + dy * dy).sqrt().max(1.0);
+        let (dx, dy) = (dx / norm, dy / norm);
+        let (len, half) = (f64::from(sc.i(16)), f64::from(sc.i(8)));
+        let base = (tip.0 - dx * len, tip.1 - dy * len);
+        let pt = |x: f64, y: f64| (x.round() as i32, y.round() as i32);
+        let tri = vec![
+            pt(tip.0, tip.1),
+            pt(base.0 - dy * half, base.1 + dx * half),
+            pt(base.0 + dy * half, base.1 - dx * half),
+        ];
+        let mut closed = tri.clone();
+        closed.push(tri[0]);
+        area.draw(&Polygon::new(tri, fill.filled()))?;
+        area.draw(&PathElement::new(
+            closed,
+            palette::BLACK.stroke_width(sc.u(2)),
+        ))?;
+        Ok(())
+    };
+    let mut optimum_px = None;
+    if let Some(&end) = m.path.last() {
+        if m.optimum_side == (0, 0) {
+            chart.draw_series(std::iter::once(Circle::new(
+                end,
+                sc.u(6),
+                palette::YELLOW.filled(),
+            )))?;
+            chart.draw_series(std::iter::once(Circle::new(
+                end,
+                sc.u(6),
+                palette::BLACK.stroke_width(sc.u(2)),
+            )))?;
+            optimum_px = Some(chart.backend_coord(&end));
+        } else {
+            edge_arrow(end, m.optimum_side, palette::YELLOW)?;
+        }
+    }
+    // The current design: a black ring in a white ring, or an arrow at
+    // the edge when it is off the map.
+    let mut current_px = None;
+    if let Some(c) = m.current {
+        if m.current_side == (0, 0) {
+            chart.draw_series(std::iter::once(Circle::new(
+                c,
+                sc.u(7),
+                WHITE.stroke_width(sc.u(4)),
+            )))?;
+            chart.draw_series(std::iter::once(Circle::new(
+                c,
+                sc.u(7),
+                palette::BLACK.stroke_width(sc.u(2)),
+            )))?;
+            current_px = Some(chart.backend_coord(&c));
+        } else {
+            edge_arrow(c, m.current_side, WHITE)?;
+        }
+    }
     // Legend of the lines, top-left.
     let mut rows_l = Vec::new();
     if m.pull_in.iter().any(|p| p.len() >= 2) {
@@ -520,7 +590,14 @@ pub fn draw<DB: DrawingBackend>(
             ))?;
         }
     }
-    Ok(MapHits { plot: (l, t, r, b) })
+    let bar_x = w as i32 - bar_w;
+    Ok(MapHits {
+        plot: (l, t, r, b),
+        current: current_px,
+        optimum: optimum_px,
+        bar: (bar_x + bx0, by0, bar_x + bx1, by1),
+        scale,
+    })
 }
 
 #[cfg(test)]
@@ -553,6 +630,8 @@ mod tests {
             pull_in: vec![vec![(0.2, 0.1), (0.3, 2.0)]],
             breakdown: vec![vec![(0.4, 0.1), (0.45, 2.0)]],
             path: vec![(0.5, 0.5), (0.6, 0.8), (0.7, 1.0)],
+            current_side: (0, 0),
+            optimum_side: (0, 0),
         }
     }
 
@@ -617,6 +696,33 @@ mod tests {
             .unwrap();
         });
         assert!(!empty.contains("NaN"));
+    }
+
+    #[test]
+    fn a_point_off_the_map_is_an_edge_arrow_not_a_ring_on_the_edge() {
+        // On the map: the ring and the optimum's marker where they are.
+        let on = chart(10);
+        let mut hits = MapHits::default();
+        let svg_on = svg(600, 400, |a| hits = draw(a, &on, Scale::ONE).unwrap());
+        let (l, t, r, b) = hits.plot;
+        let (cx, cy) = hits.current.expect("a ring");
+        assert!(l < cx && cx < r && t < cy && cy < b);
+        assert!(hits.optimum.is_some());
+        // The design left of the map and the optimum above it: no ring, no
+        // marker, two arrows (filled polygons) instead.
+        let mut off = chart(10);
+        off.current = Some((0.01, 0.5));
+        off.current_side = (-1, 0);
+        off.optimum_side = (0, 1);
+        let svg_off = svg(600, 400, |a| hits = draw(a, &off, Scale::ONE).unwrap());
+        assert_eq!((hits.current, hits.optimum), (None, None));
+        assert_eq!(
+            svg_off.matches("<polygon").count(),
+            svg_on.matches("<polygon").count() + 2
+        );
+        assert!(svg_off.matches("<circle").count() < svg_on.matches("<circle").count());
+        // The colour bar is right of the plot.
+        assert!(hits.bar.0 > r && hits.bar.3 > hits.bar.1);
     }
 
     #[test]

@@ -53,8 +53,12 @@ use super::state::{
     now_ms, Accuracy, Derived, Design, DesignNoV, Effects, MapLink, MapLinkView, Viewport,
 };
 use crate::design::boundary::{BoundaryTracer, Curve, MapBoundaries};
-use crate::design::map::{cell, Axis, Cell as MapCell, MapOut};
-use crate::design::optimize::{check_keys, OptProgress, OptimizeOptions, Optimizer};
+use crate::design::map::{
+    cell, off_map_note, place, range_around, Axis, Cell as MapCell, MapOut, Place,
+};
+use crate::design::optimize::{
+    check_keys, voltage_within_limit, OptProgress, OptimizeOptions, Optimizer,
+};
 use crate::model::params::{clip_echo, fmt_num, spec, ParamSpec, Params, SPECS};
 use crate::model::Scene;
 use crate::numerics::solver::Options;
@@ -76,30 +80,22 @@ fn map_keys(p: &Params, scene: Scene) -> Vec<&'static ParamSpec> {
         .collect()
 }
 
-/// The default range of a key around the design's value: ÷3 to ×3, kept
-/// in the slider's range (and above 0).
-fn default_range(sp: &ParamSpec, p: &Params) -> (f64, f64) {
-    let v = sp.value(p);
-    let lo_ok = sp
-        .slider_min
-        .max(if sp.min_exclusive { sp.step } else { sp.min });
-    let (mut lo, mut hi) = ((v / 3.0).max(lo_ok), (v * 3.0).min(sp.slider_max));
-    if !(v > 0.0) || lo >= hi {
-        (lo, hi) = (lo_ok.max(sp.step), sp.slider_max);
-    }
-    let r = |x: f64| (x / sp.step).round() * sp.step;
-    let (a, b) = (r(lo).max(lo_ok), r(hi).min(sp.max));
-    if a < b {
-        (a, b)
-    } else {
-        (lo, hi)
-    }
+fn axis_sel(key: &'static str, p: &Params) -> AxisSel {
+    // Around the design's value (÷3…×3, [`range_around`]), so that a map
+    // opened on a design shows it.
+    let sp = spec(key).expect("a map key");
+    let (from, to) = range_around(sp, sp.value(p));
+    AxisSel { key, from, to }
 }
 
-fn axis_sel(key: &'static str, p: &Params) -> AxisSel {
-    let sp = spec(key).expect("a map key");
-    let (from, to) = default_range(sp, p);
-    AxisSel { key, from, to }
+/// The map's axis of a selection with `n` values.
+fn axis_of(a: &AxisSel, n: usize) -> Axis {
+    Axis::over(spec(a.key).expect("a map key"), (a.from, a.to), n)
+}
+
+/// −1, 0, +1 per axis: where a point lies against the map, as drawn.
+fn sides(p: Place) -> (i32, i32) {
+    (p.x.sign(), p.y.sign())
 }
 
 /// What a map is computed from.
@@ -116,13 +112,7 @@ struct Inputs {
 
 impl Inputs {
     fn axes(&self) -> (Axis, Axis) {
-        let ax = |a: &AxisSel| Axis {
-            spec: spec(a.key).expect("a map key"),
-            from: a.from,
-            to: a.to,
-            n: self.n,
-        };
-        (ax(&self.x), ax(&self.y))
+        (axis_of(&self.x, self.n), axis_of(&self.y, self.n))
     }
 
     /// What the cells depend on: not the design's own x and y (every
@@ -262,6 +252,12 @@ impl Engine {
         } else {
             self.bounds.clone()
         };
+        let (ax, ay) = inp.axes();
+        let current = (
+            sp(inp.x.key).value(&inp.base),
+            sp(inp.y.key).value(&inp.base),
+        );
+        let optimum_side = path.last().map_or((0, 0), |&e| sides(place(&ax, &ay, e)));
         Some(MapChart {
             x_label: label(inp.x.key),
             y_label: label(inp.y.key),
@@ -278,13 +274,12 @@ impl Engine {
                 .iter()
                 .map(|c| c.value.filter(|v| v.is_finite()))
                 .collect(),
-            current: Some((
-                sp(inp.x.key).value(&inp.base),
-                sp(inp.y.key).value(&inp.base),
-            )),
+            current: Some(current),
             pull_in: pieces(&bounds.pull_in),
             breakdown: pieces(&bounds.breakdown),
             path: path.to_vec(),
+            current_side: sides(place(&ax, &ay, current)),
+            optimum_side,
         })
     }
 }
@@ -293,6 +288,8 @@ impl Engine {
 #[derive(Clone, Debug, PartialEq)]
 struct OptView {
     keys: [&'static str; 2],
+    /// The map's ranges it was searched within.
+    ranges: [(f64, f64); 2],
     values: [f64; 2],
     theta_deg: f64,
     limit_kv: f64,
@@ -313,17 +310,20 @@ struct OptKey {
     scene: Scene,
     opts: Options,
     keys: [&'static str; 2],
+    /// The map's ranges the optimum is searched within.
+    ranges: [(f64, f64); 2],
 }
 
 impl OptKey {
-    fn of(p: &Params, scene: Scene, opts: Options, keys: [&'static str; 2]) -> OptKey {
+    fn of(p: &Params, scene: Scene, opts: Options, axes: [AxisSel; 2]) -> OptKey {
         let mut base = *p;
         base.v_kv = 0.0;
         OptKey {
             base,
             scene,
             opts,
-            keys,
+            keys: axes.map(|a| a.key),
+            ranges: axes.map(|a| (a.from, a.to)),
         }
     }
 }
@@ -492,6 +492,11 @@ pub fn MapPanel() -> impl IntoView {
     let rate = RwSignal::new(0.0f64);
     let path = RwSignal::new(Vec::<(f64, f64)>::new());
     let optimum = RwSignal::new(None::<Result<OptView, String>>);
+    // What "Use the optimum" did to V, if anything.
+    let apply_note = RwSignal::new(None::<String>);
+    // The axes' ranges typed by the user or given by a link (kept when the
+    // map is opened again) rather than set around a design.
+    let custom = RwSignal::new(at_load.map.is_some());
     let runner = Runner {
         engine: Rc::new(RefCell::new(Engine::default())),
         scheduled: Rc::new(Cell::new(false)),
@@ -551,6 +556,20 @@ pub fn MapPanel() -> impl IntoView {
         let runner = runner.clone();
         move |_| {
             let is_open = runner.is_open();
+            if is_open && !open.get_untracked() && !custom.get_untracked() {
+                // Opened by the user over ranges no one chose: around the
+                // design as it is now (typed since the page loaded), not
+                // as it was at load.
+                let p = design.get_untracked();
+                let (xs, ys) = (x.get_untracked(), y.get_untracked());
+                let (nx, ny) = (axis_sel(xs.key, &p), axis_sel(ys.key, &p));
+                if nx != xs || ny != ys {
+                    x.set(nx);
+                    y.set(ny);
+                    path.set(Vec::new());
+                    optimum.set(None);
+                }
+            }
             open.set(is_open);
             if is_open {
                 // The canvas had no size while closed: re-measure.
@@ -582,9 +601,11 @@ pub fn MapPanel() -> impl IntoView {
             if let Some([a, b]) = l.map {
                 if x.get() != a {
                     x.set(a);
+                    custom.set(true);
                 }
                 if y.get() != b {
                     y.set(b);
+                    custom.set(true);
                 }
             }
             if out.get() != l.out {
@@ -620,6 +641,26 @@ pub fn MapPanel() -> impl IntoView {
                 let axes = serde_json::json!({"x": [m.x.0, m.x.1], "y": [m.y.0, m.y.1], "n": m.nx});
                 let _ = c.set_attribute("data-axes", &axes.to_string());
                 let _ = c.set_attribute("data-path", &m.path.len().to_string());
+                // The ring's and the optimum's centres (CSS px; empty when
+                // off the map, then drawn as an edge arrow), which side of
+                // the map each is on, the colour bar and its scale.
+                let px = |p: Option<(i32, i32)>| {
+                    p.map_or(String::new(), |(a, b)| format!("{},{}", css(a), css(b)))
+                };
+                let _ = c.set_attribute("data-current-px", &px(h.current));
+                let _ = c.set_attribute("data-optimum-px", &px(h.optimum));
+                let side = |s: (i32, i32)| format!("{},{}", s.0, s.1);
+                let _ = c.set_attribute("data-current-side", &side(m.current_side));
+                let _ = c.set_attribute("data-optimum-side", &side(m.optimum_side));
+                let (b0, b1, b2, b3) = h.bar;
+                let _ = c.set_attribute(
+                    "data-bar",
+                    &format!("{},{},{},{}", css(b0), css(b1), css(b2), css(b3)),
+                );
+                let scale = h.scale.map_or(String::new(), |s| {
+                    format!("{},{},{}", s.lo, s.hi, if s.log { "log" } else { "linear" })
+                });
+                let _ = c.set_attribute("data-scale", &scale);
                 let lines = m.pull_in.len() + m.breakdown.len();
                 let _ = c.set_attribute("data-lines", &lines.to_string());
             }
@@ -655,8 +696,14 @@ pub fn MapPanel() -> impl IntoView {
         let Some(ij) = hits.with_value(|h| h.cell(&m, at)) else {
             return;
         };
+        // The cell's values rounded to the map's resolution (0.571, not
+        // 0.5710101010101010), as a user would type them.
         let (vx, vy) = MapHits::values(&m, ij);
         let (kx, ky) = (x.get_untracked().key, y.get_untracked().key);
+        let round = |k: &str, r: (f64, f64), n: usize, v: f64| {
+            spec(k).map_or(v, |sp| Axis::over(sp, r, n).round(v))
+        };
+        let (vx, vy) = (round(kx, m.x, m.nx, vx), round(ky, m.y, m.ny, vy));
         let mut p = design.get_untracked();
         if p.set(kx, vx).and_then(|_| p.set(ky, vy)).is_ok() {
             design.set(p);
@@ -746,6 +793,7 @@ pub fn MapPanel() -> impl IntoView {
                 return;
             }
             range_error.set(None);
+            custom.set(true);
             which.set(AxisSel {
                 key: a.key,
                 from,
@@ -802,7 +850,7 @@ pub fn MapPanel() -> impl IntoView {
             &design.get_untracked(),
             effects.get_untracked(),
             opts.get_untracked(),
-            [x.get_untracked().key, y.get_untracked().key],
+            [x.get_untracked(), y.get_untracked()],
         )
     };
     let start_opt = move |restarted: bool| {
@@ -812,11 +860,13 @@ pub fn MapPanel() -> impl IntoView {
         let [a, b] = key.keys;
         optimum.set(None);
         path.set(Vec::new());
+        apply_note.set(None);
         opt_restarts.set(if restarted {
             opt_restarts.get_untracked() + 1
         } else {
             0
         });
+        // Within the map's ranges, so that the optimum is on the map.
         let o = Optimizer::new(
             &design.get_untracked(),
             key.scene,
@@ -824,7 +874,8 @@ pub fn MapPanel() -> impl IntoView {
             None,
             &key.opts,
             &OptimizeOptions::default(),
-        );
+        )
+        .and_then(|o| o.within(&key.ranges));
         let o = match o {
             Ok(o) => o,
             Err(e) => {
@@ -861,6 +912,7 @@ pub fn MapPanel() -> impl IntoView {
                 opt_progress.set(None);
                 if let Some(r) = o.take_result() {
                     let v = r.map(|o| OptView {
+                        ranges: key.ranges,
                         keys: [a, b],
                         values: [o.values[0], o.values[1]],
                         theta_deg: o.objective.theta_rad.to_degrees(),
@@ -885,12 +937,7 @@ pub fn MapPanel() -> impl IntoView {
     // optimiser runs: restart it from there (or stop, if the axes cannot
     // be optimised).
     Effect::new(move |_| {
-        let key = OptKey::of(
-            &design.get(),
-            effects.get(),
-            opts.get(),
-            [x.get().key, y.get().key],
-        );
+        let key = OptKey::of(&design.get(), effects.get(), opts.get(), [x.get(), y.get()]);
         if let Some(k) = opt_key.get_value() {
             if k != key {
                 if check_keys(&design.get_untracked(), &key.keys).is_ok() {
@@ -905,11 +952,27 @@ pub fn MapPanel() -> impl IntoView {
             }
         }
     });
+    // The optimum into the design, and V below the optimum's limit when
+    // it was past it (breakdown or pull-in of the new design), said so.
     let apply = move |_| {
         if let Some(Ok(v)) = optimum.get_untracked() {
             let mut p = design.get_untracked();
             for (k, val) in v.keys.iter().zip(v.values) {
                 let _ = p.set(k, val);
+            }
+            let step = spec("V").map_or(0.01, |s| s.step);
+            let old = p.v_kv;
+            let (new_v, lowered) = voltage_within_limit(old, v.limit_kv, step);
+            if lowered && p.set("V", new_v).is_ok() {
+                apply_note.set(Some(format!(
+                    "V lowered from {} to {} kV: the optimum's limit ({}) is {} kV.",
+                    fmt_num(old),
+                    fmt_num(new_v),
+                    v.by.replace('_', "-"),
+                    sig(v.limit_kv, 4)
+                )));
+            } else {
+                apply_note.set(None);
             }
             design.set(p);
         }
@@ -929,7 +992,7 @@ pub fn MapPanel() -> impl IntoView {
         None => String::new(),
         Some(Err(e)) => e,
         Some(Ok(v)) => format!(
-            "{} = {}, {} = {}: θ = {}° at {} kV (limited by {}); {} iterations ({}), {} ms of work ({} ms on the clock, in slices)",
+            "{} = {}, {} = {}: θ = {}° at {} kV (limited by {}), the best within the map's ranges ({} {}–{}, {} {}–{}); {} iterations ({}), {} ms of work ({} ms on the clock, in slices)",
             v.keys[0],
             sig(v.values[0], 5),
             v.keys[1],
@@ -937,6 +1000,12 @@ pub fn MapPanel() -> impl IntoView {
             sig(v.theta_deg, 5),
             sig(v.limit_kv, 4),
             v.by,
+            v.keys[0],
+            fmt_num(v.ranges[0].0),
+            fmt_num(v.ranges[0].1),
+            v.keys[1],
+            fmt_num(v.ranges[1].0),
+            fmt_num(v.ranges[1].1),
             v.iterations,
             v.status,
             sig(v.ms, 3),
@@ -947,6 +1016,46 @@ pub fn MapPanel() -> impl IntoView {
     let optimum_value = move || match optimum.get() {
         Some(Ok(v)) => Some(format!("{}", v.theta_deg)),
         _ => None,
+    };
+    let optimum_limit = move || match optimum.get() {
+        Some(Ok(v)) => Some(format!("{}", v.limit_kv)),
+        _ => None,
+    };
+    let optimum_at = move || match optimum.get() {
+        Some(Ok(v)) => Some(format!("{},{}", v.values[0], v.values[1])),
+        _ => None,
+    };
+    // Where the design and the optimum are against the map, in words when
+    // off it (the chart draws an arrow at the edge).
+    let off_map = Memo::new(move |_| {
+        let (xs, ys, nn) = (x.get(), y.get(), n.get());
+        let (ax, ay) = (axis_of(&xs, nn), axis_of(&ys, nn));
+        let here = no_v.with(|p| {
+            (
+                spec(xs.key).map_or(f64::NAN, |s| s.value(p)),
+                spec(ys.key).map_or(f64::NAN, |s| s.value(p)),
+            )
+        });
+        let mut notes = Vec::new();
+        let design_on = place(&ax, &ay, here).on_map();
+        if let Some(t) = off_map_note(&ax, &ay, here, "This design") {
+            notes.push(t);
+        }
+        if let Some(Ok(v)) = optimum.get() {
+            if let Some(t) = off_map_note(&ax, &ay, (v.values[0], v.values[1]), "The optimum") {
+                notes.push(t);
+            }
+        }
+        (design_on, notes.join(" "))
+    });
+    let centre = move |_| {
+        let p = design.get_untracked();
+        x.set(axis_sel(x.get_untracked().key, &p));
+        y.set(axis_sel(y.get_untracked().key, &p));
+        custom.set(false);
+        range_error.set(None);
+        path.set(Vec::new());
+        optimum.set(None);
     };
 
     view! {
@@ -1051,11 +1160,28 @@ pub fn MapPanel() -> impl IntoView {
             <p class="note">
                 "Vermilion: pull-in = V; white, edged in black: breakdown = V (both traced by continuation of the fold "
                 "and of the breakdown point, not contoured). Grey: no value (past pull-in, or no limit). "
-                "Ring: this design. Click a cell to move the design there. "
+                "Ring: this design (an arrow at the edge when it is off the map). Click a cell to move the design there. "
                 {move || {
                     let r = rate.get();
                     if r > 0.0 { format!("{r} cells/s on this page.") } else { String::new() }
                 }}
+            </p>
+            <p
+                class="note map-offmap"
+                data-testid="map-offmap"
+                data-design-on-map=move || off_map.with(|o| o.0.to_string())
+                hidden=move || off_map.with(|o| o.1.is_empty())
+            >
+                {move || off_map.with(|o| o.1.clone())}
+                " "
+                <button
+                    type="button"
+                    data-testid="map-centre"
+                    hidden=move || off_map.with(|o| o.0)
+                    on:click=centre
+                >
+                    "Centre the map on this design"
+                </button>
             </p>
             <div class="map-opt">
                 <button
@@ -1070,6 +1196,8 @@ pub fn MapPanel() -> impl IntoView {
                     class="note"
                     data-testid="map-optimum"
                     data-value=optimum_value
+                    data-limit-kv=optimum_limit
+                    data-at=optimum_at
                     data-state=move || opt_state.get()
                     data-longest-chunk=move || format!("{:.1}", opt_chunk.get())
                     data-longest-step=move || format!("{:.2}", opt_step.get())
@@ -1085,6 +1213,13 @@ pub fn MapPanel() -> impl IntoView {
                         "Use the optimum"
                     </button>
                 </Show>
+                <span
+                    class="note"
+                    data-testid="map-apply-note"
+                    hidden=move || apply_note.with(Option::is_none)
+                >
+                    {move || apply_note.get().unwrap_or_default()}
+                </span>
             </div>
         </details>
     }
