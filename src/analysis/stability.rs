@@ -136,6 +136,16 @@ impl NoneReason {
             }
         }
     }
+
+    /// The reason as a readout's parenthesis ("release: none (no pull-in
+    /// on this branch)"), shorter than [`Self::describe`].
+    pub fn short(self) -> &'static str {
+        match self {
+            NoneReason::NoFold => "no pull-in on this branch",
+            NoneReason::Runaway => "nothing catches it after pull-in",
+            NoneReason::NeverReturns => "it never jumps back, stable down to 0 V",
+        }
+    }
 }
 
 /// The hysteresis loop of a design: up through pull-in, snap, down through

@@ -1158,6 +1158,15 @@ pub fn AccuracyPanel() -> impl IntoView {
                 </thead>
                 <tbody>{res_table(which)}</tbody>
             </table>
+            {(which == "npts").then(|| view! {
+                <p class="note" data-testid="accuracy-sweep-note">
+                    "Near pull-in the error need not fall as npts grows: the worst midpoint is in the "
+                    "last step before the fold, where θ rises like √(V_pull-in − V). How close the "
+                    "last sample lands to the fold depends on how the npts voltages fall against it, "
+                    "so a sweep with more points can step past the fold differently, end nearer to it "
+                    "and meet a steeper piece of the curve. Away from the fold the error falls as 1/npts²."
+                </p>
+            })}
         }
     };
 

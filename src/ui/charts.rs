@@ -277,6 +277,17 @@ pub fn ThetaVChart() -> impl IntoView {
     });
     let beyond = move || note.with(|n| n.as_ref().is_some_and(|n| n.1));
     let has_pinned = move || pinned.theta_v.with(Option::is_some).then_some("1");
+    // Collapsed to its heading (a phone, where the chart is sticky and
+    // would keep a third of the screen): the button shows only there.
+    let collapsed = RwSignal::new(false);
+    let super::state::Viewport(viewport) = expect_context::<super::state::Viewport>();
+    let toggle_collapse = move |_| {
+        collapsed.update(|c| *c = !*c);
+        if !collapsed.get_untracked() {
+            // The canvas had no size while hidden: re-measure.
+            viewport.update(|v| *v += 1);
+        }
+    };
     view! {
         <figure
             class="chart chart-theta-v"
@@ -284,9 +295,20 @@ pub fn ThetaVChart() -> impl IntoView {
             data-ghost=move || has_ghost().then_some("1")
             data-pinned=has_pinned
             data-view=move || if at_auto() { "auto" } else { "user" }
+            data-collapsed=move || collapsed.get().then_some("1")
         >
             <figcaption class="chart-head">
                 <span>"Bending angle θ against voltage V"</span>
+                <button
+                    type="button"
+                    class="chart-collapse"
+                    data-testid="chart-collapse"
+                    aria-controls="chart-theta-v-body"
+                    aria-expanded=move || (!collapsed.get()).to_string()
+                    on:click=toggle_collapse
+                >
+                    {move || if collapsed.get() { "Show chart" } else { "Hide chart" }}
+                </button>
                 <label class="check">
                     <input
                         type="checkbox"
@@ -327,7 +349,7 @@ pub fn ThetaVChart() -> impl IntoView {
                 </button>
             </div>
             <FieldError key="theta_max".to_string() error=theta_error />
-            <div class="stack">
+            <div class="stack" id="chart-theta-v-body">
                 <canvas
                     node_ref=base
                     data-testid="chart-theta-v"
@@ -645,6 +667,22 @@ pub fn ForceChart() -> impl IntoView {
         d.force
             .with(|c| c.as_ref().is_some_and(|c| c.theta_free_deg.is_none()))
     };
+    // What the dashed curve is, said only as it is: A's work curve when
+    // one is drawn, why not when A is pinned without one.
+    let ab_note = move || {
+        if pinned.force.with(Option::is_some) {
+            "Dashed: A's work curve at A's V."
+        } else if pinned.model.with(Option::is_none) {
+            "Pin a design with a tip load (A/B) to compare its work curve, dashed."
+        } else if pinned.model.with(|m| {
+            m.as_ref()
+                .is_some_and(|m| !m.scene.has(crate::model::Effect::TipLoad))
+        }) {
+            "A's scene has no tip load: A has no work curve to compare."
+        } else {
+            "A has no work curve at A's V (no finite blocked force)."
+        }
+    };
     view! {
         <figure class="chart chart-force" data-pinned=move || pinned.force.with(Option::is_some).then_some("1")>
             <figcaption>"Tip force against θ at the current V (work curve)"</figcaption>
@@ -660,7 +698,7 @@ pub fn ForceChart() -> impl IntoView {
             ></canvas>
             <p class="note">
                 "Blue: the force that holds each θ at this V. Ring: the current load F_tip and its θ. "
-                "Dashed, when a design is pinned: A's work curve at A's V."
+                <span data-testid="force-ab-note">{ab_note}</span>
             </p>
             <p class="note" data-testid="force-pole-note" hidden=move || pole().is_none()>
                 {move || {

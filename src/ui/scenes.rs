@@ -171,7 +171,7 @@ fn release_text(h: &Hysteresis) -> (String, Option<f64>) {
             format!("{} (θ = {})", kv(*v), deg(t.to_degrees())),
             Some(*v),
         ),
-        (Err(why), _) => (format!("none: {}", why.describe()), None),
+        (Err(why), _) => (format!("none ({})", why.short()), None),
     }
 }
 
@@ -193,10 +193,10 @@ pub fn LimitReadouts() -> impl IntoView {
     let breakdown = with_limits(|l| {
         v_theta(
             l.breakdown.and_then(|b| Some((b.v_kv?, b.theta_rad?))),
-            "none: the branch ends first",
+            "none (the branch ends first)",
         )
     });
-    let pull_in = with_limits(|l| v_theta(l.pull_in(), "none: the branch has no fold"));
+    let pull_in = with_limits(|l| v_theta(l.pull_in(), "none (no fold on this branch)"));
     let release = with_limits(|l| {
         l.hysteresis
             .as_ref()
