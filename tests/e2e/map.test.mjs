@@ -86,8 +86,11 @@ test('clicking a cell moves the design to that cell (both parameters)', async ()
     Number(await app.byId('param-h_a0').inputValue()),
     Number(await app.byId('param-h_p0').inputValue()),
   ];
-  assert.ok(Math.abs(got[0] - want[0]) <= 1e-9 * want[0], `h_a0 ${got[0]} = cell value ${want[0]}`);
-  assert.ok(Math.abs(got[1] - want[1]) <= 1e-9 * want[1], `h_p0 ${got[1]} = cell value ${want[1]}`);
+  // The cell's values rounded to the map's resolution (a power of ten no
+  // coarser than a fifth of a cell: within a tenth of a cell of them).
+  const spacing = (rg) => (rg[1] - rg[0]) / (axes.n - 1);
+  assert.ok(Math.abs(got[0] - want[0]) <= spacing(axes.x) / 10, `h_a0 ${got[0]} = cell value ${want[0]}`);
+  assert.ok(Math.abs(got[1] - want[1]) <= spacing(axes.y) / 10, `h_p0 ${got[1]} = cell value ${want[1]}`);
 });
 
 test('the finished map downloads as `dea map` prints it, with the design link first', async () => {
