@@ -288,8 +288,10 @@ impl Engine {
 #[derive(Clone, Debug, PartialEq)]
 struct OptView {
     keys: [&'static str; 2],
-    /// The map's ranges it was searched within.
+    /// The map's ranges it was searched within, and the keys whose
+    /// optimum is at an end of them ("h_p0 at its lower end").
     ranges: [(f64, f64); 2],
+    edges: Vec<String>,
     values: [f64; 2],
     theta_deg: f64,
     limit_kv: f64,
@@ -913,6 +915,12 @@ pub fn MapPanel() -> impl IntoView {
                 if let Some(r) = o.take_result() {
                     let v = r.map(|o| OptView {
                         ranges: key.ranges,
+                        edges: o
+                            .keys
+                            .iter()
+                            .zip(&o.at_bound)
+                            .filter_map(|(k, b)| b.map(|b| format!("{k} at its {} end", b.key())))
+                            .collect(),
                         keys: [a, b],
                         values: [o.values[0], o.values[1]],
                         theta_deg: o.objective.theta_rad.to_degrees(),
@@ -992,7 +1000,7 @@ pub fn MapPanel() -> impl IntoView {
         None => String::new(),
         Some(Err(e)) => e,
         Some(Ok(v)) => format!(
-            "{} = {}, {} = {}: θ = {}° at {} kV (limited by {}), the best within the map's ranges ({} {}–{}, {} {}–{}); {} iterations ({}), {} ms of work ({} ms on the clock, in slices)",
+            "{} = {}, {} = {}: θ = {}° at {} kV (limited by {}), the best within the map's ranges ({} {}–{}, {} {}–{}){}; {} iterations ({}), {} ms of work ({} ms on the clock, in slices)",
             v.keys[0],
             sig(v.values[0], 5),
             v.keys[1],
@@ -1006,6 +1014,14 @@ pub fn MapPanel() -> impl IntoView {
             v.keys[1],
             fmt_num(v.ranges[1].0),
             fmt_num(v.ranges[1].1),
+            if v.edges.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    "; on the map's edge ({}): a wider range may do better",
+                    v.edges.join(", ")
+                )
+            },
             v.iterations,
             v.status,
             sig(v.ms, 3),
