@@ -305,9 +305,10 @@ pub fn ThetaVChart() -> impl IntoView {
                     data-testid="chart-collapse"
                     aria-controls="chart-theta-v-body"
                     aria-expanded=move || (!collapsed.get()).to_string()
+                    aria-label=move || if collapsed.get() { "Show the θ–V chart" } else { "Hide the θ–V chart" }
                     on:click=toggle_collapse
                 >
-                    {move || if collapsed.get() { "Show chart" } else { "Hide chart" }}
+                    {move || if collapsed.get() { "Show" } else { "Hide" }}
                 </button>
                 <label class="check">
                     <input

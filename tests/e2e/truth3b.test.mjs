@@ -54,10 +54,12 @@ async function optimise(app) {
 
 /** The colour under the map's ring matched against the colour bar: the
  *  bar position u (0 bottom … 1 top) of the best-matching bar pixel and
- *  its RGB distance, over the pixels within 2 CSS px of the ring's centre
+ *  its RGB distance, over the pixels within 4 CSS px of the ring's centre
  *  (inside the ring, whose inner edge is 5 px out: plot/map.rs draws it at
- *  radius 7 with a 4 px casing; a contour line through the centre matches
- *  no bar colour, so the best match is the cell's own). */
+ *  radius 7 with a 4 px casing). A line through the centre (a contour, 1
+ *  px, or the breakdown line, 5 px wide, which passes through this design:
+ *  V = 1 kV is its V_breakdown to 0.6 %) leaves pixels 3–4 px out clear
+ *  and matches no bar colour itself, so the best match is the cell's own. */
 async function ringColour(app) {
   return app.byId('chart-map').evaluate((c) => {
     const r = c.width / c.clientWidth;
@@ -74,8 +76,9 @@ async function ringColour(app) {
       bar.push({ u: (bb * r - y) / ((bb - bt) * r), c: at(((bl + br) / 2) * r, y) });
     }
     let best = null;
-    for (let dx = -2; dx <= 2; dx++) {
-      for (let dy = -2; dy <= 2; dy++) {
+    for (let dx = -4; dx <= 4; dx++) {
+      for (let dy = -4; dy <= 4; dy++) {
+        if (dx * dx + dy * dy > 16) continue;
         const p = at((cx + dx) * r, (cy + dy) * r);
         for (const b of bar) {
           const d = Math.hypot(p[0] - b.c[0], p[1] - b.c[1], p[2] - b.c[2]);
@@ -127,6 +130,7 @@ test('#6: the map opens around the design typed in, its ring on a cell of the de
   const ring = await ringColour(app);
   assert.ok(ring.d <= 10, `the ring's cell has a colour of the bar (RGB distance ${ring.d.toFixed(1)})`);
   const uTheta = unit(ring.scale, theta);
+  console.log(`ring's cell: ${ring.u.toFixed(3)} of the bar (RGB distance ${ring.d.toFixed(1)}), θ = ${theta}° at ${uTheta.toFixed(3)}`);
   assert.ok(Math.abs(ring.u - uTheta) <= 2 / 48,
     `the ring's cell is coloured as ${ring.u.toFixed(3)} of the bar (${ring.scale}), θ = ${theta}° is ${uTheta.toFixed(3)}`);
 
@@ -203,7 +207,9 @@ test('#16c: a map click writes values rounded to the map’s resolution, not 16 
   const canvas = app.byId('chart-map');
   const [l, t, r, b] = num(await canvas.getAttribute('data-plot'));
   const axes = JSON.parse(await canvas.getAttribute('data-axes'));
-  const fx = 0.3, fy = 0.7;
+  // Mid-cell (30.5 % across, 70.5 % up): a click on a cell's border could
+  // pick either neighbour.
+  const fx = 0.305, fy = 0.705;
   await canvas.click({ position: { x: l + fx * (r - l), y: b - fy * (b - t) } });
   await app.settle();
   const cell = (f) => Math.min(axes.n - 1, Math.floor(f * axes.n));
@@ -266,6 +272,7 @@ test('#16e: on a phone the sticky θ–V chart collapses to its heading and expa
   await app.settle();
   const h1 = (await fig.boundingBox()).height;
   // The heading alone: one 44 px control row plus padding.
+  console.log(`θ–V chart on a phone: ${h0} px expanded, ${h1} px collapsed, of 844`);
   assert.ok(h1 < 90, `collapsed: ${h1} px`);
   assert.equal(await btn.getAttribute('aria-expanded'), 'false');
   assert.equal(await fig.evaluate((f) => getComputedStyle(f).position), 'sticky', 'still in view while scrolling');
