@@ -262,9 +262,9 @@ test('#16e: on a phone the sticky θ–V chart collapses to its heading and expa
   const app = await open('?ver=1', { width: 390, height: 844 });
   const fig = app.page.locator('figure.chart-theta-v');
   const h0 = (await fig.boundingBox()).height;
-  // The control takes no extra height: the issue measured 290 px before
-  // it (1 px: sub-pixel rounding of the layout).
-  assert.ok(h0 > 200 && h0 <= 291, `expanded: ${h0} px of 844`);
+  // The control takes no extra height: the build before it kept 296.5 px
+  // here (the issue measured 290 px); 0.5 px of sub-pixel rounding.
+  assert.ok(h0 > 200 && h0 <= 297, `expanded: ${h0} px of 844`);
   const btn = app.byId('chart-collapse');
   assert.ok(await btn.isVisible(), 'the collapse control shows on a phone');
   const bb = await btn.boundingBox();
