@@ -7,11 +7,16 @@
 //! Nothing here depends on V: the overlay moves only when the design, the
 //! window or the canvas changes.
 
+use plotters::coord::Shift;
+use plotters::element::DashedPathElement;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
+use super::format::sig;
 use super::layout::{self, Rect};
 use super::theta_v::{self, Axes, Window};
-use super::Scale;
+use super::{DrawResult, Scale, FONT};
+use crate::analysis::Limits;
 
 /// The limits to mark, in chart units (kV, degrees).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -24,13 +29,58 @@ pub struct LimitMarks {
     pub ret: Option<((f64, f64), f64)>,
 }
 
+impl LimitMarks {
+    /// The limits to mark on the θ–V chart (breakdown only if the scene
+    /// has it; the jumps only with `stability`).
+    pub fn of(l: &Limits) -> Self {
+        let h = l.hysteresis.as_ref();
+        LimitMarks {
+            breakdown: l
+                .breakdown
+                .and_then(|b| Some((b.v_kv?, b.theta_rad?.to_degrees()))),
+            snap: h.and_then(|h| {
+                let (v, t) = h.pull_in?;
+                let s = h.snap.as_ref().ok()?;
+                Some(((v, t.to_degrees()), s.theta_deg))
+            }),
+            ret: h.and_then(|h| {
+                let (v, t) = *h.release.as_ref().ok()?;
+                let r = h.ret.as_ref().ok()?;
+                Some(((v, t.to_degrees()), r.theta_deg))
+            }),
+        }
+    }
+
+    /// The breakdown label's text, "breakdown 9.775 kV"; with an arrow
+    /// ("← breakdown 9.775 kV") when the window lies wholly past it (the
+    /// line is left of the plot, the whole plot shaded).
+    pub fn breakdown_text(&self, px: &BreakdownPx) -> Option<String> {
+        let (v, _) = self.breakdown?;
+        let t = format!("breakdown {} kV", sig(v, 4));
+        Some(if px.line { t } else { format!("← {t}") })
+    }
+}
+
+/// Vermillion (Okabe–Ito) for breakdown, blue for the jumps: the page's
+/// overlay and the exports draw in these.
+pub const BREAKDOWN_COLOUR: RGBColor = super::palette::VERMILLION;
+pub const JUMP_COLOUR: RGBColor = super::palette::BLUE;
+/// Opacity of the shade past breakdown.
+pub const BREAKDOWN_SHADE_ALPHA: f64 = 0.12;
+/// Size of the limits' text, px at scale 1.
+pub const LIMITS_FONT_PX: f64 = 12.0;
+
 /// The breakdown line and shade, device px.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BreakdownPx {
-    /// x of V_breakdown.
+    /// x of V_breakdown, or the plot's left edge when the window lies
+    /// wholly past breakdown.
     pub x: i32,
     /// The plotting area: the shade runs from `x` to `plot.x1`.
     pub plot: Rect,
+    /// Whether V_breakdown is on the window (the line is drawn); false
+    /// when the window lies wholly past it (only the shade).
+    pub line: bool,
 }
 
 /// One jump, device px: a vertical arrow at constant V from `from` to
@@ -69,7 +119,9 @@ pub struct LimitsPx {
 }
 
 /// The limits' pixels on a `size` px θ–V chart with `axes` and `window`.
-/// A limit whose V is off the window is left out.
+/// A jump whose V is off the window is left out; a breakdown right of the
+/// window too, but one left of it shades the whole plot (the window lies
+/// wholly past breakdown).
 pub fn limits_px(
     marks: &LimitMarks,
     axes: Axes,
@@ -106,10 +158,18 @@ where
     let plot = layout::plot_rect(chart);
     let breakdown = marks
         .breakdown
-        .filter(|(v, _)| v.is_finite() && w.has_v(*v))
-        .map(|(v, _)| BreakdownPx {
-            x: chart.backend_coord(&(v, w.theta.0)).0,
-            plot,
+        .filter(|(v, _)| v.is_finite() && *v <= w.v.1)
+        .map(|(v, _)| {
+            let line = w.has_v(v);
+            BreakdownPx {
+                x: if line {
+                    chart.backend_coord(&(v, w.theta.0)).0
+                } else {
+                    plot.x0
+                },
+                plot,
+                line,
+            }
         });
     // θ clamped to the window (log axes cannot map θ ≤ 0).
     let y_of = |t: f64| -> (i32, bool) {
@@ -200,6 +260,159 @@ impl BreakdownPx {
             .map(|l| layout::Label { x: p.x0, ..l })
             .collect()
     }
+}
+
+/// A jump's label: its text, ending at `x` (right-aligned), its top at `y`,
+/// device px.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JumpLabel {
+    pub text: String,
+    pub x: i32,
+    pub y: i32,
+}
+
+impl LimitsPx {
+    /// The breakdown label's lines ([`BreakdownPx::label`]) where the page
+    /// and the exports put them: linear axes at the top, left of the line
+    /// (the curve is low there); log–log at the bottom, under the curve,
+    /// clear of the fold's labels at the top.
+    pub fn breakdown_lines(&self, marks: &LimitMarks, axes: Axes, sc: Scale) -> Vec<layout::Label> {
+        let Some(b) = self.breakdown else {
+            return Vec::new();
+        };
+        let Some(text) = marks.breakdown_text(&b) else {
+            return Vec::new();
+        };
+        let y = if axes == Axes::LogLog {
+            b.plot.y1 - sc.i(20)
+        } else {
+            b.plot.y0 + sc.i(4)
+        };
+        b.label(&text, y, sc.font(LIMITS_FONT_PX), sc.i(4))
+    }
+
+    /// The label of the snap (`snap`) or the return jump: "snap" or
+    /// "return", with the angles when an end is off the chart; left of the
+    /// arrow, the snap's under the breakdown label at the top, the
+    /// return's just above its head. None on log–log axes, where the
+    /// jumps' ends crowd the fold's labels (the note under the chart has
+    /// them).
+    pub fn jump_label(&self, marks: &LimitMarks, snap: bool, axes: Axes, sc: Scale) -> Option<(JumpPx, JumpLabel)> {
+        if axes == Axes::LogLog {
+            return None;
+        }
+        let (j, ((_, from), to)) = if snap {
+            (self.snap?, marks.snap?)
+        } else {
+            (self.ret?, marks.ret?)
+        };
+        let name = if snap { "snap" } else { "return" };
+        let text = if j.to_clipped || j.from_clipped {
+            format!("{name}: {} → {}", deg(from), deg(to))
+        } else {
+            name.to_string()
+        };
+        let y = if snap {
+            j.y_to.min(j.y_from) + sc.i(22)
+        } else {
+            j.y_to - sc.i(30)
+        };
+        Some((
+            j,
+            JumpLabel {
+                text,
+                x: j.x - sc.i(6),
+                y,
+            },
+        ))
+    }
+}
+
+/// Degrees as the limits' labels show them: whole degrees from 100°, else
+/// 3 figures.
+pub fn deg(t: f64) -> String {
+    if t.abs() >= 100.0 {
+        format!("{t:.0}°")
+    } else {
+        format!("{}°", sig(t, 3))
+    }
+}
+
+/// Draws the limits as the page's overlay shows them (the shade past
+/// breakdown, its line and label, the snapped branch `upper` clipped to
+/// the plot, the jumps with their labels), for the exports: `px` from
+/// [`limits_px`] and `upper` from [`polyline_px`] on the same frame.
+pub fn draw<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    marks: &LimitMarks,
+    px: &LimitsPx,
+    upper: Option<&(Vec<(i32, i32)>, Rect)>,
+    axes: Axes,
+    sc: Scale,
+) -> DrawResult<DB> {
+    let font_px = sc.font(LIMITS_FONT_PX);
+    let text = |colour: RGBColor, right: bool| {
+        let h = if right { HPos::Right } else { HPos::Left };
+        (FONT, font_px)
+            .into_font()
+            .color(&colour)
+            .pos(Pos::new(h, VPos::Top))
+    };
+    if let Some(b) = px.breakdown {
+        let p = b.plot;
+        area.draw(&Rectangle::new(
+            [(b.x, p.y0), (p.x1, p.y1)],
+            BREAKDOWN_COLOUR.mix(BREAKDOWN_SHADE_ALPHA).filled(),
+        ))?;
+        if b.line {
+            area.draw(&PathElement::new(
+                vec![(b.x, p.y0), (b.x, p.y1)],
+                BREAKDOWN_COLOUR.stroke_width(sc.u(2)),
+            ))?;
+        }
+        for l in px.breakdown_lines(marks, axes, sc) {
+            // Left of the line: right-aligned to it, as on the page (the
+            // real text is narrower than its estimated box).
+            if l.x < b.x {
+                area.draw(&Text::new(l.text, (b.x - sc.i(4), l.y), text(BREAKDOWN_COLOUR, true)))?;
+            } else {
+                area.draw(&Text::new(l.text, (l.x, l.y), text(BREAKDOWN_COLOUR, false)))?;
+            }
+        }
+    }
+    if let Some((pts, r)) = upper {
+        let pts: Vec<(f64, f64)> = pts.iter().map(|&(x, y)| (f64::from(x), f64::from(y))).collect();
+        let xr = (f64::from(r.x0), f64::from(r.x1));
+        let yr = (f64::from(r.y0), f64::from(r.y1));
+        for piece in layout::clip_polyline(&pts, xr, yr) {
+            let piece: Vec<(i32, i32)> = piece
+                .iter()
+                .map(|&(x, y)| (x.round() as i32, y.round() as i32))
+                .collect();
+            area.draw(&DashedPathElement::new(
+                piece,
+                sc.u(6),
+                sc.u(3),
+                JUMP_COLOUR.stroke_width(sc.u(2)),
+            ))?;
+        }
+    }
+    for snap in [true, false] {
+        let Some(j) = (if snap { px.snap } else { px.ret }) else {
+            continue;
+        };
+        area.draw(&DashedPathElement::new(
+            vec![(j.x, j.y_from), (j.x, j.y_to)],
+            sc.u(2),
+            sc.u(3),
+            JUMP_COLOUR.stroke_width(sc.u(2)),
+        ))?;
+        area.draw(&Polygon::new(j.head(sc.i(9)).to_vec(), JUMP_COLOUR.filled()))?;
+        if let Some((_, l)) = px.jump_label(marks, snap, axes, sc) {
+            area.draw(&Text::new(l.text, (l.x, l.y), text(JUMP_COLOUR, true)))?;
+        }
+    }
+    Ok(())
 }
 
 /// A polyline of (V kV, θ deg) points in device px on the θ–V chart, with
@@ -310,12 +523,17 @@ mod tests {
         let wide = BreakdownPx {
             x: 50 + w + 30,
             plot,
+            line: true,
         };
         let l = wide.label(text, 14, font, 4);
         assert_eq!(l.len(), 1);
         assert_eq!(l[0].x + w, wide.x - 4);
         // A phone: 125 px to the left, two lines still fit there.
-        let phone = BreakdownPx { x: 175, plot };
+        let phone = BreakdownPx {
+            x: 175,
+            plot,
+            line: true,
+        };
         let l = phone.label(text, 14, font, 4);
         assert_eq!(
             l.iter().map(|l| l.text.as_str()).collect::<Vec<_>>(),
@@ -323,7 +541,11 @@ mod tests {
         );
         assert!(inside(&l), "{l:?}");
         // Breakdown near the y axis: right of the line.
-        let near = BreakdownPx { x: 60, plot };
+        let near = BreakdownPx {
+            x: 60,
+            plot,
+            line: true,
+        };
         let l = near.label(text, 14, font, 4);
         assert!(l[0].x > near.x && inside(&l), "{l:?}");
     }

@@ -43,6 +43,7 @@ pub mod shape;
 pub mod table1;
 pub mod theta_p;
 pub mod theta_v;
+pub mod tools_overlay;
 pub mod tornado;
 
 use plotters::prelude::*;

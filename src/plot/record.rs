@@ -422,7 +422,63 @@ pub fn estimate_text_size(size: f64, text: &str) -> (u32, u32) {
     (w.max(0) as u32, h.max(0) as u32)
 }
 
+/// A text as drawn: what, its anchor point (device px), font size (px),
+/// anchor and clockwise rotation about the anchor, degrees.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TextAt {
+    pub text: String,
+    pub at: BackendCoord,
+    pub size: f64,
+    pub align: Align,
+    pub baseline: Baseline,
+    pub rotate: u16,
+}
+
+/// Texts as JSON for a chart's `data-texts` (see `TextAt`).
+pub fn texts_json(texts: &[TextAt]) -> String {
+    let v: Vec<serde_json::Value> = texts
+        .iter()
+        .map(|t| {
+            serde_json::json!({
+                "t": t.text,
+                "x": t.at.0,
+                "y": t.at.1,
+                "f": t.size,
+                "a": match t.align { Align::Left => "l", Align::Center => "c", Align::Right => "r" },
+                "b": match t.baseline { Baseline::Top => "t", Baseline::Middle => "m", Baseline::Bottom => "b" },
+                "r": t.rotate,
+            })
+        })
+        .collect();
+    serde_json::Value::Array(v).to_string()
+}
+
 impl Picture {
+    /// Every text the picture draws, in order.
+    pub fn texts(&self) -> Vec<TextAt> {
+        self.ops
+            .iter()
+            .filter_map(|op| match op {
+                Op::Text {
+                    text,
+                    at,
+                    font,
+                    align,
+                    baseline,
+                    ..
+                } => Some(TextAt {
+                    text: text.clone(),
+                    at: *at,
+                    size: font.size,
+                    align: *align,
+                    baseline: *baseline,
+                    rotate: font.rotate,
+                }),
+                _ => None,
+            })
+            .collect()
+    }
+
     /// The picture as an SVG document, written as plotters' SVG backend
     /// writes it (same elements, attributes and order), so exports and the
     /// tests read as before (a text's content on its own line, as
@@ -431,9 +487,18 @@ impl Picture {
         use std::fmt::Write as _;
         let mut s = String::with_capacity(256 + 96 * self.ops.len());
         let (w, h) = self.size;
+        // The axis window, as the page's chart carries it
+        // (`data-x-range`/`data-y-range`): an export says what it shows.
+        let axes = self.axes.map_or(String::new(), |a| {
+            format!(
+                " data-x-range=\"{}\" data-y-range=\"{}\"",
+                a.x_text(),
+                a.y_text()
+            )
+        });
         let _ = writeln!(
             s,
-            "<svg width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\" xmlns=\"http://www.w3.org/2000/svg\">"
+            "<svg width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\" xmlns=\"http://www.w3.org/2000/svg\"{axes}>"
         );
         let hex = |c: Rgba| format!("#{:02X}{:02X}{:02X}", c.rgb.0, c.rgb.1, c.rgb.2);
         let points = |p: &[BackendCoord]| {

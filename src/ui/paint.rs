@@ -105,6 +105,7 @@ pub(crate) fn paint<R>(
         return None;
     }
     let (pic, r) = record::record((w, h), f);
+    queue_texts(canvas, pic.texts());
     super::canvas::replay(canvas, pic);
     Some(r)
 }
@@ -116,6 +117,8 @@ pub(crate) struct PendingLabels {
     /// Kept as laid out: serialised only when written (a V drag lays a
     /// chart out per input, ~0.15 ms of JSON each).
     charts: Vec<(HtmlCanvasElement, Layout)>,
+    /// Every text a chart drew (`data-texts`), likewise.
+    texts: Vec<(HtmlCanvasElement, Vec<record::TextAt>)>,
     armed: bool,
     hooked: bool,
 }
@@ -134,18 +137,43 @@ pub(crate) const LABELS_EVERY_MS: u64 = 100;
 /// move), and at once by `window.deaFlushLabels()`, which the tests call
 /// before they read it.
 pub(crate) fn publish(canvas: &HtmlCanvasElement, layout: Option<Layout>) {
-    use wasm_bindgen::closure::Closure;
     let Some(l) = layout else { return };
-    let (arm, hook) = LABELS.with(|p| {
+    let go = LABELS.with(|p| {
         let mut p = p.borrow_mut();
         p.charts.retain(|(c, _)| c != canvas);
         p.charts.push((canvas.clone(), l));
-        let arm = !p.armed;
-        p.armed = true;
-        let hook = !p.hooked;
-        p.hooked = true;
-        (arm, hook)
+        arm(&mut p)
     });
+    schedule(go);
+}
+
+/// Queues every text of a chart's picture for its `data-texts` (written
+/// as `data-labels` is): `[{"t", "x", "y", "f" (font px), "a" (l|c|r),
+/// "b" (t|m|b), "r" (clockwise degrees)}]`, device px, so a test can
+/// measure each text as drawn and check that no two overlap and none is
+/// cut at the canvas's edge.
+fn queue_texts(canvas: &HtmlCanvasElement, texts: Vec<record::TextAt>) {
+    let go = LABELS.with(|p| {
+        let mut p = p.borrow_mut();
+        p.texts.retain(|(c, _)| c != canvas);
+        p.texts.push((canvas.clone(), texts));
+        arm(&mut p)
+    });
+    schedule(go);
+}
+
+/// Marks a write as due; (whether to set the timer, whether to install
+/// `deaFlushLabels`).
+fn arm(p: &mut PendingLabels) -> (bool, bool) {
+    let arm = !p.armed;
+    p.armed = true;
+    let hook = !p.hooked;
+    p.hooked = true;
+    (arm, hook)
+}
+
+fn schedule((arm, hook): (bool, bool)) {
+    use wasm_bindgen::closure::Closure;
     let Some(w) = web_sys::window() else { return };
     if hook {
         let flush = Closure::<dyn Fn()>::new(flush_labels);
@@ -163,11 +191,17 @@ pub(crate) fn publish(canvas: &HtmlCanvasElement, layout: Option<Layout>) {
 
 /// Writes every pending `data-labels` that changed.
 pub(crate) fn flush_labels() {
-    let charts = LABELS.with(|p| {
+    let (charts, texts) = LABELS.with(|p| {
         let mut p = p.borrow_mut();
         p.armed = false;
-        std::mem::take(&mut p.charts)
+        (std::mem::take(&mut p.charts), std::mem::take(&mut p.texts))
     });
+    for (canvas, t) in texts {
+        let json = record::texts_json(&t);
+        if canvas.get_attribute("data-texts").as_deref() != Some(json.as_str()) {
+            let _ = canvas.set_attribute("data-texts", &json);
+        }
+    }
     for (canvas, layout) in charts {
         let json = layout.to_json();
         if canvas.get_attribute("data-labels").as_deref() != Some(json.as_str()) {
