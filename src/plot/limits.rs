@@ -297,7 +297,13 @@ impl LimitsPx {
     /// return's just above its head. None on log–log axes, where the
     /// jumps' ends crowd the fold's labels (the note under the chart has
     /// them).
-    pub fn jump_label(&self, marks: &LimitMarks, snap: bool, axes: Axes, sc: Scale) -> Option<(JumpPx, JumpLabel)> {
+    pub fn jump_label(
+        &self,
+        marks: &LimitMarks,
+        snap: bool,
+        axes: Axes,
+        sc: Scale,
+    ) -> Option<(JumpPx, JumpLabel)> {
         if axes == Axes::LogLog {
             return None;
         }
@@ -374,14 +380,25 @@ pub fn draw<DB: DrawingBackend>(
             // Left of the line: right-aligned to it, as on the page (the
             // real text is narrower than its estimated box).
             if l.x < b.x {
-                area.draw(&Text::new(l.text, (b.x - sc.i(4), l.y), text(BREAKDOWN_COLOUR, true)))?;
+                area.draw(&Text::new(
+                    l.text,
+                    (b.x - sc.i(4), l.y),
+                    text(BREAKDOWN_COLOUR, true),
+                ))?;
             } else {
-                area.draw(&Text::new(l.text, (l.x, l.y), text(BREAKDOWN_COLOUR, false)))?;
+                area.draw(&Text::new(
+                    l.text,
+                    (l.x, l.y),
+                    text(BREAKDOWN_COLOUR, false),
+                ))?;
             }
         }
     }
     if let Some((pts, r)) = upper {
-        let pts: Vec<(f64, f64)> = pts.iter().map(|&(x, y)| (f64::from(x), f64::from(y))).collect();
+        let pts: Vec<(f64, f64)> = pts
+            .iter()
+            .map(|&(x, y)| (f64::from(x), f64::from(y)))
+            .collect();
         let xr = (f64::from(r.x0), f64::from(r.x1));
         let yr = (f64::from(r.y0), f64::from(r.y1));
         for piece in layout::clip_polyline(&pts, xr, yr) {
@@ -407,7 +424,10 @@ pub fn draw<DB: DrawingBackend>(
             sc.u(3),
             JUMP_COLOUR.stroke_width(sc.u(2)),
         ))?;
-        area.draw(&Polygon::new(j.head(sc.i(9)).to_vec(), JUMP_COLOUR.filled()))?;
+        area.draw(&Polygon::new(
+            j.head(sc.i(9)).to_vec(),
+            JUMP_COLOUR.filled(),
+        ))?;
         if let Some((_, l)) = px.jump_label(marks, snap, axes, sc) {
             area.draw(&Text::new(l.text, (l.x, l.y), text(JUMP_COLOUR, true)))?;
         }

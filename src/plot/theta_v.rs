@@ -406,6 +406,65 @@ impl Window {
         })
     }
 
+    /// The smallest window holding both.
+    pub fn union(&self, o: &Window) -> Window {
+        Window {
+            v: (self.v.0.min(o.v.0), self.v.1.max(o.v.1)),
+            theta: (self.theta.0.min(o.theta.0), self.theta.1.max(o.theta.1)),
+        }
+    }
+
+    /// Kept within `bounds` (the data and V's range): each range no wider
+    /// than the bounds' (in the working coordinate, log10 on log axes),
+    /// then slid back inside them. Zooming out thus stops at the whole
+    /// branch, and a pan or a zoom about an edge never leaves the data.
+    pub fn kept_in(&self, axes: Axes, bounds: &Window) -> Window {
+        if !bounds.is_usable()
+            || (axes == Axes::LogLog && !(bounds.v.0 > 0.0 && bounds.theta.0 > 0.0))
+        {
+            return *self;
+        }
+        let [v, t] = self.fwd_ranges(axes);
+        let [bv, bt] = bounds.fwd_ranges(axes);
+        let keep = |(a, b): (f64, f64), (lo, hi): (f64, f64)| {
+            if b - a >= hi - lo {
+                (lo, hi)
+            } else if a < lo {
+                (lo, lo + (b - a))
+            } else if b > hi {
+                (hi - (b - a), hi)
+            } else {
+                (a, b)
+            }
+        };
+        let [v, t] = [keep(v, bv), keep(t, bt)];
+        let w = Window {
+            v: (Self::back(axes, v.0), Self::back(axes, v.1)),
+            theta: (Self::back(axes, t.0), Self::back(axes, t.1)),
+        };
+        if w.is_usable() {
+            w
+        } else {
+            *self
+        }
+    }
+
+    /// Where (V kV, θ deg) lies on the window, as fractions of the
+    /// plotting area (x from the left, y from the bottom); None if it is
+    /// off the window (or cannot be shown on log axes).
+    pub fn fraction_of(&self, axes: Axes, (v, t): (f64, f64)) -> Option<(f64, f64)> {
+        if !(self.has_v(v) && self.has_theta(t)) {
+            return None;
+        }
+        if axes == Axes::LogLog && !(v > 0.0 && t > 0.0) {
+            return None;
+        }
+        let [rv, rt] = self.fwd_ranges(axes);
+        let f = |(a, b): (f64, f64), x: f64| (Self::fwd(axes, x) - a) / (b - a);
+        let at = (f(rv, v), f(rt, t));
+        (at.0.is_finite() && at.1.is_finite()).then_some(at)
+    }
+
     /// Whether V (kV) is on the chart.
     pub fn has_v(&self, v: f64) -> bool {
         v >= self.v.0 && v <= self.v.1
@@ -1484,6 +1543,56 @@ mod tests {
             draw_base(a, &c, Axes::Linear, &z, Extras::default(), Scale::ONE).unwrap();
         });
         assert!(!s.contains("NaN"));
+    }
+
+    /// Issue 20 #7: "−" ×30 then "+" ×60 ended at 409 600 kV. Kept within
+    /// the data, zooming out stops at the bounds and zooming back in
+    /// about the state keeps the state in view.
+    #[test]
+    fn zoom_is_kept_within_the_data() {
+        let c = curve(25.0);
+        let b = auto(&c, Axes::Linear);
+        let state = (5.0, 41.0);
+        let mut w = b.fit_limit(Axes::Linear, Some(WORKING_THETA_DEG));
+        for _ in 0..30 {
+            let at = w.fraction_of(Axes::Linear, state).unwrap_or((0.5, 0.5));
+            w = w.zoomed(Axes::Linear, 2.0, at).kept_in(Axes::Linear, &b);
+            assert!(
+                w.v.0 >= 0.0 && w.v.1 <= 25.0,
+                "V stays in [0, V_max]: {w:?}"
+            );
+            assert!(w.theta.1 <= b.theta.1, "θ stays on the data: {w:?}");
+        }
+        assert_eq!(w, b, "zooming out stops at the whole branch");
+        for i in 0..60 {
+            let at = w.fraction_of(Axes::Linear, state);
+            assert!(
+                at.is_some(),
+                "zoom {i} about the state keeps it in view: {w:?}"
+            );
+            let next = w
+                .zoomed(Axes::Linear, 0.5, at.unwrap())
+                .kept_in(Axes::Linear, &b);
+            assert!(next.is_usable());
+            w = next;
+        }
+        // Panning past the data slides back onto it.
+        let p = w.panned(Axes::Linear, (1e6, 1e6)).kept_in(Axes::Linear, &b);
+        assert!(p.v.1 <= 25.0 && p.theta.1 <= b.theta.1, "{p:?}");
+        // Log axes, in decades.
+        let lb = auto(&c, Axes::LogLog);
+        let big = lb
+            .zoomed(Axes::LogLog, 20.0, (0.5, 0.5))
+            .kept_in(Axes::LogLog, &lb);
+        assert!(
+            (big.v.0 / lb.v.0 - 1.0).abs() < 1e-9 && (big.v.1 / lb.v.1 - 1.0).abs() < 1e-9,
+            "{big:?}"
+        );
+        assert_eq!(
+            b.fraction_of(Axes::Linear, (30.0, 10.0)),
+            None,
+            "off the window"
+        );
     }
 
     #[test]

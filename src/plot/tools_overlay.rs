@@ -130,13 +130,19 @@ pub fn draw<DB: DrawingBackend>(
             .then(|| polyline_px(&outline, axes, w, size, sc))
             .flatten()
         {
-            let f: Vec<(f64, f64)> = px.iter().map(|&(x, y)| (f64::from(x), f64::from(y))).collect();
+            let f: Vec<(f64, f64)> = px
+                .iter()
+                .map(|&(x, y)| (f64::from(x), f64::from(y)))
+                .collect();
             let poly: Vec<(i32, i32)> = clip_polygon(&f, clip)
                 .iter()
                 .map(|&(x, y)| (x.round() as i32, y.round() as i32))
                 .collect();
             if poly.len() >= 3 {
-                area.draw(&Polygon::new(poly.clone(), BAND_COLOUR.mix(BAND_FILL_ALPHA).filled()))?;
+                area.draw(&Polygon::new(
+                    poly.clone(),
+                    BAND_COLOUR.mix(BAND_FILL_ALPHA).filled(),
+                ))?;
                 let mut edge = poly;
                 edge.push(edge[0]);
                 area.draw(&PathElement::new(
@@ -185,8 +191,15 @@ mod tests {
             y1: 10,
         };
         // A square twice the plot's size, centred on its corner.
-        let c = clip_polygon(&[(-10.0, -10.0), (10.0, -10.0), (10.0, 10.0), (-10.0, 10.0)], r);
-        assert!(c.iter().all(|&(x, y)| (0.0..=10.0).contains(&x) && (0.0..=10.0).contains(&y)), "{c:?}");
+        let c = clip_polygon(
+            &[(-10.0, -10.0), (10.0, -10.0), (10.0, 10.0), (-10.0, 10.0)],
+            r,
+        );
+        assert!(
+            c.iter()
+                .all(|&(x, y)| (0.0..=10.0).contains(&x) && (0.0..=10.0).contains(&y)),
+            "{c:?}"
+        );
         // Wholly outside: nothing.
         assert!(clip_polygon(&[(20.0, 20.0), (30.0, 20.0), (30.0, 30.0)], r).is_empty());
     }

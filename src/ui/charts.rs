@@ -11,7 +11,7 @@ use super::ghost::{GhostCurves, PinnedCurves};
 pub use super::paint::Presentation;
 use super::paint::{canvas_surface, keep_painted, paint, publish};
 use super::scenes::{LimitsNote, LimitsOverlay};
-use super::state::{Derived, Design, Effects, ThetaLogLog, ThetaMax, ThetaVZoom};
+use super::state::{Derived, Effects, ThetaLogLog, ThetaMax};
 use crate::analysis::Solution;
 use crate::model::params::fmt_num;
 use crate::plot;
@@ -30,28 +30,15 @@ use crate::share;
 #[component]
 pub fn ThetaVChart() -> impl IntoView {
     let d = expect_context::<Derived>();
-    let Design(design) = expect_context::<Design>();
     let ghosts = expect_context::<GhostCurves>();
     let pinned = expect_context::<PinnedCurves>();
     let base = NodeRef::<Canvas>::new();
     let surface = canvas_surface(base);
-    // The user's zoom/pan (None: the automatic window), in the link
-    // (`zoom`), so a shared link shows the same part of the chart.
-    let ThetaVZoom(zoom_link) = expect_context::<ThetaVZoom>();
-    let zoomed = Signal::derive(move || {
-        zoom_link.get().map(|[v0, v1, t0, t1]| Window {
-            v: (v0, v1),
-            theta: (t0, t1),
-        })
-    });
-    // Only a window the link can carry (zooming out stops at ±1e7, in
-    // past a drawable width): a shared link always reads back.
-    let set_zoom = move |w: Option<Window>| {
-        let z = w.map(|w| [w.v.0, w.v.1, w.theta.0, w.theta.1]);
-        if z.as_ref().is_none_or(share::zoom_ok) {
-            zoom_link.set(z);
-        }
-    };
+    // The window, the marker and the zoom, shared with the exports
+    // (`ThetaVView`), so an export shows what the page shows.
+    let view = expect_context::<super::theta_view::ThetaVView>();
+    let zoomed = view.zoomed;
+    let set_zoom = move |w: Option<Window>| view.set_zoom(w);
     // In the link (`theta_max`), so a shared link shows the same θ axis.
     let ThetaMax(theta_max) = expect_context::<ThetaMax>();
     let shown = |t: Option<f64>| t.map(fmt_num).unwrap_or_default();
@@ -75,65 +62,9 @@ pub fn ThetaVChart() -> impl IntoView {
         }
         axes
     });
-    // The automatic window before it is fitted to a limit:
-    // the whole branch ("Show the whole branch").
-    let whole = Memo::new(move |_| {
-        let axes = d.axes.get();
-        d.curve.with(|c| {
-            let c = c.as_ref()?;
-            ghosts
-                .theta_v
-                .with(|g| Some(Window::auto(&c.value, g.as_ref(), axes, None)))
-        })
-    });
-    let window = Memo::new(move |_| {
-        let axes = d.axes.get();
-        let tmax = theta_max.get();
-        // With a limit in the scene (and no θ range set), the axis is
-        // chosen from the limit's θ, not the whole branch; without one,
-        // from half a turn (the working range; not V's state, so a V drag
-        // redraws no curve).
-        let limit_deg = if tmax.is_none() {
-            d.limits
-                .with(|l| l.as_ref().and_then(|l| l.limit_theta()))
-                .map(f64::to_degrees)
-                .or(Some(plot::theta_v::WORKING_THETA_DEG))
-        } else {
-            None
-        };
-        let auto = d.curve.with(|c| {
-            let c = c.as_ref()?;
-            ghosts.theta_v.with(|g| {
-                let w = Window::auto(&c.value, g.as_ref(), axes, tmax);
-                // The pinned design (A) widens the θ axis to hold its curve too.
-                let w = pinned.theta_v.with(|a| {
-                    a.as_ref().map_or(w, |a| {
-                        let wa = Window::auto(&c.value, Some(a), axes, tmax);
-                        Window {
-                            theta: (w.theta.0.min(wa.theta.0), w.theta.1.max(wa.theta.1)),
-                            ..w
-                        }
-                    })
-                });
-                Some(w.fit_limit(axes, limit_deg))
-            })
-        })?;
-        // A window the axes cannot show (log–log needs positive ranges)
-        // falls back to the automatic one.
-        let fits = |w: &Window| {
-            w.is_usable() && (axes == Axes::Linear || (w.v.0 > 0.0 && w.theta.0 > 0.0))
-        };
-        Some(zoomed.get().filter(fits).unwrap_or(auto))
-    });
-    // The marker: current V and its θ (if any). A memo, so changes
-    // elsewhere in the solution do not move it.
-    let marker = Memo::new(move |_| {
-        d.solution.with(|s| match s {
-            Ok(Solution::Ok(st)) => Some((st.v_kv, Some(st.theta_deg))),
-            Ok(Solution::NoEquilibrium { .. }) => Some((design.with(|p| p.v_kv), None)),
-            Err(_) => None,
-        })
-    });
+    let whole = view.whole;
+    let window = view.window;
+    let marker = view.marker;
     // The plotting area in CSS px, for the pointer handlers.
     let plot_css = StoredValue::new(None::<Rect>);
     Effect::new(move |_| {
@@ -187,12 +118,8 @@ pub fn ThetaVChart() -> impl IntoView {
         let h = f64::from((p.y1 - p.y0).max(1));
         Some((f64::from(x - p.x0) / w, f64::from(p.y1 - y) / h))
     };
-    let zoom_by = move |factor: f64, at: (f64, f64)| {
-        let axes = d.axes.get_untracked();
-        if let Some(w) = window.get_untracked() {
-            set_zoom(Some(w.zoomed(axes, factor, at)));
-        }
-    };
+    // About `at` (the pointer), or without it about the state.
+    let zoom_by = move |factor: f64, at: Option<(f64, f64)>| view.zoom_by(factor, at);
     let on_wheel = move |ev: leptos::ev::WheelEvent| {
         let Some(at) = fraction(ev.offset_x(), ev.offset_y()) else {
             return;
@@ -203,7 +130,7 @@ pub fn ThetaVChart() -> impl IntoView {
         ev.prevent_default();
         // One notch (100 px of deltaY) zooms by 1.25.
         let factor = 1.25f64.powf((ev.delta_y() / 100.0).clamp(-5.0, 5.0));
-        zoom_by(factor, at);
+        zoom_by(factor, Some(at));
     };
     let drag = StoredValue::new(None::<(i32, i32, Window)>);
     let on_down = move |ev: leptos::ev::PointerEvent| {
@@ -315,8 +242,8 @@ pub fn ThetaVChart() -> impl IntoView {
                     on:input=on_theta
                 />
                 <span class="unit">"°"</span>
-                <button type="button" data-testid="theta-v-zoom-in" aria-label="Zoom in" on:click=move |_| zoom_by(0.5, (0.5, 0.5))>"+"</button>
-                <button type="button" data-testid="theta-v-zoom-out" aria-label="Zoom out" on:click=move |_| zoom_by(2.0, (0.5, 0.5))>"−"</button>
+                <button type="button" data-testid="theta-v-zoom-in" aria-label="Zoom in" on:click=move |_| zoom_by(0.5, None)>"+"</button>
+                <button type="button" data-testid="theta-v-zoom-out" aria-label="Zoom out" on:click=move |_| zoom_by(2.0, None)>"−"</button>
                 <button
                     type="button"
                     data-testid="theta-v-reset-view"

@@ -13,8 +13,7 @@ use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_futures::JsFuture;
 
 use super::link::{NoticeList, Notices};
-use super::state::{Derived, Design, LinkSignals};
-use crate::analysis::Solution;
+use super::state::{Derived, LinkSignals};
 use crate::plot::meta;
 use crate::plot::record::{self, Picture};
 use crate::{export, plot, share};
@@ -67,24 +66,10 @@ fn draw_chart<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
 ) -> bool {
     match chart {
-        Chart::ThetaV => {
-            let marker = d.solution.with_untracked(|s| match s {
-                Ok(Solution::Ok(st)) => Some((st.v_kv, Some(st.theta_deg))),
-                Ok(Solution::NoEquilibrium { .. }) => {
-                    use_context::<Design>().map(|Design(p)| (p.with_untracked(|p| p.v_kv), None))
-                }
-                Err(_) => None,
-            });
-            d.curve.with_untracked(|c| match (c, marker) {
-                (Some(c), Some((v, theta))) => {
-                    let axes = d.axes.get_untracked();
-                    let w = plot::theta_v::Window::auto(&c.value, None, axes, None);
-                    let _ = plot::theta_v::draw(area, &c.value, axes, &w, v, theta);
-                    true
-                }
-                _ => false,
-            })
-        }
+        // As the page shows it: its window (automatic or zoomed), the
+        // limits, the σ band and the targets (`ThetaVView::draw`).
+        Chart::ThetaV => use_context::<super::theta_view::ThetaVView>()
+            .is_some_and(|v| v.draw(area, crate::plot::Scale::ONE)),
         Chart::Energy => d.energy.with_untracked(|e| match e {
             Some(e) => {
                 let _ = plot::energy::draw(area, &e.value);

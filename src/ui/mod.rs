@@ -26,6 +26,7 @@ pub mod slices;
 pub mod state;
 pub mod teach;
 pub mod theta_p;
+pub mod theta_view;
 pub mod tools;
 
 use leptos::prelude::*;
@@ -75,6 +76,7 @@ pub fn App() -> impl IntoView {
     let stage = Stage::provide();
     ghost::provide(derived);
     tools::provide(derived);
+    theta_view::ThetaVView::provide(derived);
     let present = Presentation(RwSignal::new(false));
     provide_context(present);
     // Presentation mode is a flag on <body> (larger type, fewer panels,

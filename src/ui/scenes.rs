@@ -7,13 +7,13 @@
 
 use leptos::prelude::*;
 
-use super::state::{Accuracy, Derived, Effects, VMax};
-use crate::analysis::stability::{Direction, Hysteresis};
+use super::state::{Derived, Effects};
+use crate::analysis::stability::Hysteresis;
 use crate::analysis::{LimitedBy, Limits};
 use crate::model::scene::{Chart, SceneKind, SCENES};
 use crate::model::{Effect as PhysEffect, Scene};
 use crate::plot::format::sig;
-use crate::plot::limits::{limits_px, polyline_px, LimitMarks};
+use crate::plot::limits::{limits_px, polyline_px, LimitMarks, BREAKDOWN_SHADE_ALPHA};
 use crate::plot::theta_v::{Axes, Window};
 use crate::plot::Scale;
 
@@ -269,30 +269,13 @@ pub fn LimitReadouts() -> impl IntoView {
     }
 }
 
-/// The limits to mark on the θ–V chart (breakdown only if the scene has
-/// it; the jumps only with `stability`).
-fn marks(l: &Limits) -> LimitMarks {
-    let h = l.hysteresis.as_ref();
-    LimitMarks {
-        breakdown: l
-            .breakdown
-            .and_then(|b| Some((b.v_kv?, b.theta_rad?.to_degrees()))),
-        snap: h.and_then(|h| {
-            let (v, t) = h.pull_in?;
-            let s = h.snap.as_ref().ok()?;
-            Some(((v, t.to_degrees()), s.theta_deg))
-        }),
-        ret: h.and_then(|h| {
-            let (v, t) = *h.release.as_ref().ok()?;
-            let r = h.ret.as_ref().ok()?;
-            Some(((v, t.to_degrees()), r.theta_deg))
-        }),
-    }
-}
-
 /// Vermillion (Okabe–Ito) for breakdown, blue for the jumps.
 const BREAKDOWN_CSS: &str = "#d55e00";
 const JUMP_CSS: &str = "#0072b2";
+const _: () = assert!(
+    crate::plot::limits::BREAKDOWN_COLOUR.0 == 0xd5 && crate::plot::limits::JUMP_COLOUR.2 == 0xb2,
+    "the overlay's CSS colours are the exports' colours"
+);
 
 /// The limits over the θ–V chart: a line at V_breakdown with the region
 /// beyond it shaded, and the jumps of the hysteresis loop as arrows (an
@@ -312,34 +295,10 @@ pub fn LimitsOverlay(
     axes: Memo<Axes>,
 ) -> impl IntoView {
     let d = expect_context::<Derived>();
-    let marks = Memo::new(move |_| d.limits.with(|l| l.as_ref().map(marks)));
-    let Accuracy(acc) = expect_context::<Accuracy>();
-    let VMax(v_max) = expect_context::<VMax>();
-    // The snapped branch, followed down from V_max to release: once per
-    // design (and V_max), never per V.
-    let upper = Memo::new(move |_| {
-        let (v_rel, t_rel, v_pull, t_pull) = d.limits.with(|l| {
-            let h = l.as_ref()?.hysteresis.as_ref()?;
-            let (v, t) = *h.release.as_ref().ok()?;
-            let (vp, tp) = h.pull_in?;
-            Some((v, t, vp, tp))
-        })?;
-        let top = v_max.get().max(v_pull);
-        let opts = acc.get();
-        d.model.with(|m| {
-            let rows = m.as_ref().ok()?.hysteresis_sweep(v_rel, top, 48, &opts)?;
-            let mut pts: Vec<(f64, f64)> = rows
-                .iter()
-                .filter(|(_, dir, _)| *dir == Direction::Down)
-                .filter_map(|(v, _, st)| st.as_ref().map(|s| (*v, s.theta_rad)))
-                .filter(|&(_, t)| t > t_pull)
-                .map(|(v, t)| (v, t.to_degrees()))
-                .collect();
-            pts.push((v_rel, t_rel.to_degrees()));
-            pts.sort_by(|a, b| a.0.total_cmp(&b.0));
-            Some(pts)
-        })
-    });
+    let marks = Memo::new(move |_| d.limits.with(|l| l.as_ref().map(LimitMarks::of)));
+    // The snapped branch (once per design and V_max, never per V), as
+    // the exports draw it.
+    let upper = expect_context::<super::theta_view::ThetaVView>().upper;
     let upper_px = Memo::new(move |_| {
         let pts = upper.get()?;
         let w = window.get()?;
@@ -360,26 +319,13 @@ pub fn LimitsOverlay(
             .and_then(|m| m.breakdown)
             .map(|(v, _)| format!("{v}"))
     };
-    let b_label = move || {
-        marks
-            .get()
-            .and_then(|m| m.breakdown)
-            .map(|(v, _)| format!("breakdown {}", kv(v)))
-            .unwrap_or_default()
-    };
-    // The label's lines, placed inside the plot (`BreakdownPx::label`).
-    // Linear: at the top, left of the line (the curve is low there);
-    // log–log: at the bottom, under the curve, clear of the fold's labels
-    // at the top.
+    // The label's lines, placed inside the plot as the exports place
+    // them (`LimitsPx::breakdown_lines`): with an arrow when the window
+    // lies wholly past breakdown.
     let b_lines = Memo::new(move |_| {
-        let b = b()?;
-        let s = sc();
-        let y = if axes.get() == Axes::LogLog {
-            b.plot.y1 - s.i(20)
-        } else {
-            b.plot.y0 + s.i(4)
-        };
-        Some(b.label(&b_label(), y, s.font(12.0), s.i(4)))
+        let p = px.get()?;
+        let m = marks.get()?;
+        Some(p.breakdown_lines(&m, axes.get(), sc()))
     });
     let line = move |i: usize| {
         let l = move || b_lines.with(|l| l.as_ref().and_then(|l| l.get(i).cloned()));
@@ -415,27 +361,12 @@ pub fn LimitsOverlay(
             }
         }
     };
-    // On log–log axes the jumps' ends crowd the fold's labels at the top:
-    // there the arrows go unlabelled (the note under the chart has them).
+    // Placed as the exports place it (`LimitsPx::jump_label`); none on
+    // log–log axes (the note under the chart has them).
     let jump_label = move |snap: bool| {
         move || {
-            if axes.get() == Axes::LogLog {
-                return None;
-            }
             let m = marks.get()?;
-            let p = px.get()?;
-            let (j, ((_, from), to)) = if snap {
-                (p.snap?, m.snap?)
-            } else {
-                (p.ret?, m.ret?)
-            };
-            let name = if snap { "snap" } else { "return" };
-            let text = if j.to_clipped || j.from_clipped {
-                format!("{name}: {} → {}", deg(from), deg(to))
-            } else {
-                name.to_string()
-            };
-            Some((j, text))
+            px.get()?.jump_label(&m, snap, axes.get(), sc())
         }
     };
     let arrow = move |snap: bool, testid: &'static str| {
@@ -466,27 +397,15 @@ pub fn LimitsOverlay(
                     }
                 ></polygon>
                 <text
-                    x=move || label().map_or(-1000, |(j, _)| j.x - sc().i(6)).to_string()
-                    y=move || {
-                        // Left of the arrow: the snap's under the breakdown
-                        // label at the top, the return's just above its head.
-                        label()
-                            .map_or(-1000, |(j, _)| {
-                                if snap {
-                                    j.y_to.min(j.y_from) + sc().i(22)
-                                } else {
-                                    j.y_to - sc().i(30)
-                                }
-                            })
-                            .to_string()
-                    }
+                    x=move || label().map_or(-1000, |(_, l)| l.x).to_string()
+                    y=move || label().map_or(-1000, |(_, l)| l.y).to_string()
                     font-size=font
                     font-family="sans-serif"
                     dominant-baseline="hanging"
                     fill=JUMP_CSS
                     text-anchor="end"
                 >
-                    {move || label().map(|(_, t)| t).unwrap_or_default()}
+                    {move || label().map(|(_, l)| l.text).unwrap_or_default()}
                 </text>
             </g>
         }
@@ -511,10 +430,11 @@ pub fn LimitsOverlay(
                     width=move || b().map_or(0, |b| (b.plot.x1 - b.x).max(0)).to_string()
                     height=move || b().map_or(0, |b| (b.plot.y1 - b.plot.y0).max(0)).to_string()
                     fill=BREAKDOWN_CSS
-                    fill-opacity="0.12"
+                    fill-opacity=BREAKDOWN_SHADE_ALPHA.to_string()
                 ></rect>
                 <line
                     data-testid="breakdown-line"
+                    display=move || if b().is_some_and(|b| b.line) { "inline" } else { "none" }
                     x1=move || b().map_or(-100, |b| b.x).to_string()
                     x2=move || b().map_or(-100, |b| b.x).to_string()
                     y1=move || b().map_or(0, |b| b.plot.y0).to_string()
@@ -650,7 +570,7 @@ pub fn LimitsNote() -> impl IntoView {
     let text = move || {
         d.limits.with(|l| {
             let l = l.as_ref()?;
-            let m = marks(l);
+            let m = LimitMarks::of(l);
             let mut parts = Vec::new();
             if let Some((v, _)) = m.breakdown {
                 parts.push(format!(

@@ -195,10 +195,7 @@ impl ThetaVView {
             return;
         };
         let at = at.unwrap_or_else(|| {
-            let state = self
-                .marker
-                .get_untracked()
-                .and_then(|(v, t)| Some((v, t?)));
+            let state = self.marker.get_untracked().and_then(|(v, t)| Some((v, t?)));
             let end = self
                 .d
                 .curve
@@ -245,15 +242,15 @@ impl ThetaVView {
                 if let Some(px) = limits_px(&m, axes, &w, size, sc) {
                     let upper = self
                         .upper
-                        .with_untracked(|u| {
-                            u.as_ref()
-                                .map(|u| polyline_px(u, axes, &w, size, sc))
-                        })
+                        .with_untracked(|u| u.as_ref().map(|u| polyline_px(u, axes, &w, size, sc)))
                         .flatten();
                     let _ = plot::limits::draw(area, &m, &px, upper.as_ref(), axes, sc);
                 }
             }
-            let band = self.tools.band.with_untracked(|b| b.as_ref().map(|b| b.value.clone()));
+            let band = self
+                .tools
+                .band
+                .with_untracked(|b| b.as_ref().map(|b| b.value.clone()));
             let targets = [
                 (self.tools.theta_inverse, "target θ:"),
                 (self.tools.tip_inverse, "target tip:"),

@@ -578,23 +578,9 @@ pub fn ThetaVToolsOverlay(
         let w = window.get()?;
         let ax = axes.get();
         tools.band.with(|b| {
-            let b = b.as_ref()?;
-            let floor = if ax == Axes::LogLog {
-                w.theta.0
-            } else {
-                f64::NEG_INFINITY
-            };
-            // Only the part where σ is small against θ (the model's rule):
-            // near the fold σ grows without bound (a full-height stripe).
-            let trusted = crate::design::sensitivity::band_trusted(&b.value);
-            let pts: Vec<(f64, f64, f64)> = b.value[..trusted]
-                .iter()
-                .copied()
-                .filter(|&(v, t, s)| s.is_finite() && (ax == Axes::Linear || (v > 0.0 && t > 0.0)))
-                .collect();
-            let mut outline: Vec<(f64, f64)> = pts.iter().map(|&(v, t, s)| (v, t + s)).collect();
-            outline.extend(pts.iter().rev().map(|&(v, t, s)| (v, (t - s).max(floor))));
-            (outline.len() >= 4)
+            // The part where σ is small against θ, as the exports draw it.
+            let outline = crate::plot::tools_overlay::band_outline(&b.as_ref()?.value, ax, &w);
+            (!outline.is_empty())
                 .then(|| polyline_px(&outline, ax, &w, size.get(), scale.get()))
                 .flatten()
         })
@@ -608,17 +594,14 @@ pub fn ThetaVToolsOverlay(
                 return None;
             }
             let (v, t) = (r.v_kv?, r.theta_rad?.to_degrees());
-            if !(w.has_v(v) && w.has_theta(t)) {
-                return None;
-            }
-            let (px, clip) = polyline_px(
-                &[(w.v.0, t), (v, t), (v, w.theta.0)],
+            let (px, clip) = crate::plot::tools_overlay::target_px(
+                (v, t),
                 axes.get(),
                 &w,
                 size.get(),
                 scale.get(),
             )?;
-            (px.len() == 3).then_some((px, clip, v))
+            Some((px, clip, v))
         })
     };
     let theta_mark = mark_px(tools.theta_inverse);
@@ -666,7 +649,7 @@ pub fn ThetaVToolsOverlay(
         let label = move || {
             m.with(|m| {
                 m.as_ref()
-                    .map(|(_, _, v)| format!("{what} {} kV", sig(*v, 4)))
+                    .map(|(_, _, v)| crate::plot::tools_overlay::target_label(what, *v))
             })
             .unwrap_or_default()
         };
