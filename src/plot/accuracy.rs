@@ -128,11 +128,18 @@ pub fn draw<DB: DrawingBackend>(
     let ((t0, t1), (e0, e1)) = ranges(c);
     let font = (FONT, sc.font(12.0)).into_font().color(&INK);
     let small = (FONT, sc.font(11.0)).into_font().color(&INK.mix(0.75));
+    // The widest decade label ("1e-17") and the title beside it: at 50 px
+    // the ticks were printed over the title (issue 20 #11).
+    let widest = (e0.log10().floor() as i32..=e1.log10().ceil() as i32)
+        .map(|e| decade(10f64.powi(e)))
+        .max_by_key(|t| t.chars().count())
+        .unwrap_or_default();
+    let y_w = super::layout::text_width(&widest, 12.0) + 6 + super::layout::text_height(12.0) + 10;
     let mut chart = ChartBuilder::on(area)
         .margin(sc.u(8))
         .margin_right(sc.u(14))
         .x_label_area_size(sc.u(34))
-        .y_label_area_size(sc.u(50))
+        .y_label_area_size(sc.u(y_w.max(50) as u32))
         .build_cartesian_2d((t0..t1).log_scale(), (e0..e1).log_scale())?;
     super::record::note_axes(&chart);
     chart

@@ -441,17 +441,38 @@ pub fn draw_compare<DB: DrawingBackend>(
             y1: plot.y1 - sc.i(3),
         };
         // Right-below, right-above, left-below, left-above of the point:
-        // the first inside the plot (never on the ticks or cut at an edge).
+        // the first inside the plot (never on the ticks or cut at an edge),
+        // and never over the marker or its line (issue 20 #11: pushed in
+        // from an edge, it sat under the marker).
+        let r = sc.i(7);
+        let avoid = [
+            Rect {
+                x0: px - r,
+                y0: py - r,
+                x1: px + r,
+                y1: py + r,
+            },
+            Rect {
+                x0: px - 1,
+                y0: plot.y0,
+                x1: px + 1,
+                y1: plot.y1,
+            },
+        ];
         let at = place(
             &[
                 (px + g, py + g),
                 (px + g, py - g - size.1),
                 (px - g - size.0, py + g),
                 (px - g - size.0, py - g - size.1),
+                (px + g, plot.y0 + sc.i(3)),
+                (px - g - size.0, plot.y0 + sc.i(3)),
+                (px + g, plot.y1 - sc.i(3) - size.1),
+                (px - g - size.0, plot.y1 - sc.i(3) - size.1),
             ],
             size,
             bounds,
-            &[],
+            &avoid,
         );
         area.draw(&Text::new(
             text.clone(),

@@ -150,14 +150,27 @@ pub fn place(
             return c;
         }
     }
-    let (x, y) = candidates
-        .first()
-        .copied()
-        .unwrap_or((bounds.x0, bounds.y0));
-    (
-        x.clamp(bounds.x0, (bounds.x1 - w).max(bounds.x0)),
-        y.clamp(bounds.y0, (bounds.y1 - h).max(bounds.y0)),
-    )
+    // None fits as given: each moved inside `bounds`, the first clear of
+    // `avoid` (a label pushed in from an edge must not land on the mark
+    // it names); else the first, moved inside.
+    let inside = |(x, y): (i32, i32)| {
+        (
+            x.clamp(bounds.x0, (bounds.x1 - w).max(bounds.x0)),
+            y.clamp(bounds.y0, (bounds.y1 - h).max(bounds.y0)),
+        )
+    };
+    candidates
+        .iter()
+        .map(|&c| inside(c))
+        .find(|&c| !avoid.iter().any(|a| a.overlaps(&boxed(c))))
+        .unwrap_or_else(|| {
+            inside(
+                candidates
+                    .first()
+                    .copied()
+                    .unwrap_or((bounds.x0, bounds.y0)),
+            )
+        })
 }
 
 /// Width to reserve left of a y axis spanning `lo..hi` for its tick labels

@@ -51,6 +51,17 @@ impl Residuals {
     }
 }
 
+/// A tick value to 3 figures, with the round-off of a step sum printed as
+/// 0: ticks stepped from −0.3 by 0.1 reach 5.55×10⁻¹⁷, not 0 (issue 20
+/// #11), so a value under 10⁻⁹ of the axis `span` is zero.
+pub fn round_off_zero(v: f64, span: f64) -> String {
+    if v.abs() <= 1e-9 * span.abs() {
+        "0".into()
+    } else {
+        super::format::sig(v, 3)
+    }
+}
+
 /// Draws the residuals: zero line, ±σ bars, points.
 pub fn draw_with<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
@@ -60,11 +71,13 @@ pub fn draw_with<DB: DrawingBackend>(
     area.fill(&WHITE)?;
     let ((v0, v1), (r0, r1)) = r.ranges();
     let font = (FONT, sc.font(13.0)).into_font().color(&INK);
+    // Wide enough for the widest tick and the title beside it.
+    let (y_w, _) = super::layout::y_label_area(r0, r1, 5, 13.0, |v| round_off_zero(v, r1 - r0));
     let mut chart = ChartBuilder::on(area)
         .margin(sc.u(10))
         .margin_right(sc.u(18))
         .x_label_area_size(sc.u(36))
-        .y_label_area_size(sc.u(64))
+        .y_label_area_size(sc.u(y_w.max(64) as u32))
         .build_cartesian_2d(v0..v1, r0..r1)?;
     super::record::note_axes(&chart);
     chart
@@ -77,7 +90,7 @@ pub fn draw_with<DB: DrawingBackend>(
         .x_desc("V (kV)")
         .y_desc("θ model − measured (°)")
         .x_label_formatter(&|v| tick(*v))
-        .y_label_formatter(&|v| super::format::sig(*v, 3))
+        .y_label_formatter(&|v| round_off_zero(*v, r1 - r0))
         .x_labels(6)
         .y_labels(5)
         .draw()?;
@@ -149,6 +162,14 @@ mod tests {
             let bars = svg.matches("stroke=\"#0072B2\"").count();
             assert_eq!(bars > 0, sigma, "σ bars drawn iff σ given");
         }
+    }
+
+    #[test]
+    fn a_round_off_zero_tick_reads_0() {
+        assert_eq!(round_off_zero(5.551115123125783e-17, 0.6), "0");
+        assert_eq!(round_off_zero(-0.1, 0.6), "-0.100");
+        // An exact fit's span (1e-9°) keeps its own small ticks.
+        assert_ne!(round_off_zero(5e-10, 2e-9), "0");
     }
 
     #[test]

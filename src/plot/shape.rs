@@ -17,6 +17,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::format::{eng, sig};
+use super::layout::{place, text_height, text_width, Rect};
 use super::palette::{ORANGE, SKY_BLUE};
 use super::{nice_ceil, DrawResult, Scale, FONT, INK};
 use crate::model::params::Geometry;
@@ -301,11 +302,48 @@ pub fn draw_compare<DB: DrawingBackend>(
     chart.draw_series(std::iter::once(Circle::new(tip, sc.u(5), INK.filled())))?;
     let (tx, ty) = chart.backend_coord(&tip);
     let font = (FONT, sc.font(13.0)).into_font().color(&INK);
-    area.draw(&Text::new(
-        "tip".to_string(),
-        (tx + sc.i(8), ty - sc.i(16)),
-        font.clone(),
-    ))?;
+    // Beside the tip, on the first side clear of the clamp and the dot
+    // (issue 20 #11: a coil's tip near the base put "tip" on the clamp).
+    let (cx0, cy0) = chart.backend_coord(&clamp[0]);
+    let (cx1, cy1) = chart.backend_coord(&clamp[1]);
+    let r = sc.i(6);
+    let avoid = [
+        Rect {
+            x0: cx0.min(cx1),
+            y0: cy0.min(cy1),
+            x1: cx0.max(cx1),
+            y1: cy0.max(cy1),
+        },
+        Rect {
+            x0: tx - r,
+            y0: ty - r,
+            x1: tx + r,
+            y1: ty + r,
+        },
+    ];
+    let size = (text_width("tip", sc.font(13.0)), text_height(sc.font(13.0)));
+    let (aw, ah) = area.dim_in_pixel();
+    let bounds = Rect {
+        x0: sc.i(2),
+        y0: sc.i(2),
+        x1: aw as i32 - sc.i(2),
+        y1: ah as i32 - sc.i(2),
+    };
+    let g = sc.i(8);
+    let at = place(
+        &[
+            (tx + g, ty - sc.i(16)),
+            (tx + g, ty + g),
+            (tx - g - size.0, ty - sc.i(16)),
+            (tx - g - size.0, ty + g),
+            (tx - size.0 / 2, ty - g - size.1),
+            (tx - size.0 / 2, ty + g),
+        ],
+        size,
+        bounds,
+        &avoid,
+    );
+    area.draw(&Text::new("tip".to_string(), at, font.clone()))?;
 
     // Scale bar: a round length near a fifth of the view width.
     let bar = {
