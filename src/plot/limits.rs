@@ -212,8 +212,14 @@ impl BreakdownPx {
     pub fn label(&self, text: &str, y: i32, font_px: f64, gap: i32) -> Vec<layout::Label> {
         let p = self.plot;
         let one = vec![text.to_string()];
-        let two: Vec<String> = match text.split_once(' ') {
-            Some((a, b)) => vec![a.to_string(), b.to_string()],
+        // Split before the number: "breakdown" over "9.775 kV", "←
+        // breakdown" over "9.775 kV".
+        let cut = text
+            .char_indices()
+            .find(|&(i, c)| c.is_ascii_digit() && text[..i].ends_with(' '))
+            .map(|(i, _)| i - 1);
+        let two: Vec<String> = match cut.map(|i| text.split_at(i)) {
+            Some((a, b)) => vec![a.to_string(), b.trim_start().to_string()],
             None => one.clone(),
         };
         let widest = |lines: &[String]| {

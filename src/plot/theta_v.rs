@@ -506,6 +506,26 @@ fn y_area(w: &Window, axes: Axes) -> (i32, String) {
     }
 }
 
+/// How many ticks the linear axes ask for (at most 7 across, 6 up):
+/// thinned so that the widest V label, with a gap of 1.5 em, fits each
+/// step across the plot, and a label height and a half each step up (a
+/// phone's plot, a zoomed window's long labels: they overlapped).
+fn tick_counts(w: &Window, plot: Rect, sc: Scale) -> (usize, usize) {
+    let font = sc.font(FONT_PX);
+    let (_, widest) = y_label_area(w.v.0, w.v.1, 7, FONT_PX, tick);
+    let step_x = text_width(&widest, font) + (1.5 * font).ceil() as i32;
+    let step_y = (1.5 * f64::from(text_height(font))).ceil() as i32;
+    let fit = |len: i32, step: i32, most: usize| {
+        usize::try_from(len / step.max(1))
+            .unwrap_or(0)
+            .clamp(2, most)
+    };
+    (
+        fit(plot.x1 - plot.x0, step_x, 7),
+        fit(plot.y1 - plot.y0, step_y, 6),
+    )
+}
+
 /// The chart's builder with its margins and label areas.
 fn builder<'a, 'b, DB: DrawingBackend>(
     area: &'a DrawingArea<DB, Shift>,
@@ -604,6 +624,7 @@ pub fn draw_base<DB: DrawingBackend>(
     match axes {
         Axes::Linear => {
             let mut chart = frame(area, &w, sc)?;
+            let (nx, ny) = tick_counts(&w, plot_rect(&chart), sc);
             chart
                 .configure_mesh()
                 .light_line_style(TRANSPARENT)
@@ -611,8 +632,8 @@ pub fn draw_base<DB: DrawingBackend>(
                 .x_label_formatter(&|v| tick(*v))
                 .y_label_formatter(&|v| tick(*v))
                 .axis_style(INK)
-                .x_labels(7)
-                .y_labels(6)
+                .x_labels(nx)
+                .y_labels(ny)
                 .label_style(label_style)
                 .axis_desc_style(desc_style)
                 .x_desc("V (kV)")
