@@ -575,4 +575,50 @@ mod tests {
         let l = near.label(text, 14, font, 4);
         assert!(l[0].x > near.x && inside(&l), "{l:?}");
     }
+
+    /// The exports draw the limits as the page's overlay does (issue 20
+    /// #3): the shade, the line and its label; a window wholly past
+    /// breakdown is shaded all over, its label pointing left.
+    #[test]
+    fn the_exports_draw_the_breakdown() {
+        let marks = LimitMarks {
+            breakdown: Some((10.0, 100.0)),
+            ..LimitMarks::default()
+        };
+        let size = (800, 500);
+        for (v, line, text) in [
+            ((0.0, 20.0), true, "breakdown 10.00 kV"),
+            ((12.0, 20.0), false, "← breakdown 10.00 kV"),
+        ] {
+            let w = Window {
+                v,
+                theta: (0.0, 250.0),
+            };
+            let px = limits_px(&marks, Axes::Linear, &w, size, Scale::ONE).unwrap();
+            let b = px.breakdown.unwrap();
+            assert_eq!(b.line, line);
+            if !line {
+                assert_eq!(b.x, b.plot.x0, "the whole plot shaded");
+            }
+            let svg = super::super::test_util::svg(size.0, size.1, |a| {
+                draw(a, &marks, &px, None, Axes::Linear, Scale::ONE).unwrap();
+            });
+            assert!(svg.contains(text), "{text}: {svg}");
+            assert!(svg.contains("fill=\"#D55E00\""), "the shade");
+            assert_eq!(
+                svg.contains("stroke=\"#D55E00\""),
+                line,
+                "the line only on the window"
+            );
+        }
+        // Right of the window: nothing.
+        let w = Window {
+            v: (0.0, 8.0),
+            theta: (0.0, 250.0),
+        };
+        assert!(limits_px(&marks, Axes::Linear, &w, size, Scale::ONE)
+            .unwrap()
+            .breakdown
+            .is_none());
+    }
 }

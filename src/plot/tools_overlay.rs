@@ -79,15 +79,18 @@ fn clip_polygon(pts: &[(f64, f64)], r: Rect) -> Vec<(f64, f64)> {
         f64::from(r.x1),
         f64::from(r.y1),
     );
-    // (inside test, intersection of a segment with the edge)
-    let edges: [(&dyn Fn((f64, f64)) -> bool, usize, f64); 4] = [
-        (&|p| p.0 >= x0, 0, x0),
-        (&|p| p.0 <= x1, 0, x1),
-        (&|p| p.1 >= y0, 1, y0),
-        (&|p| p.1 <= y1, 1, y1),
-    ];
+    // (coordinate, edge, whether inside is at or above it)
+    let edges = [(0, x0, true), (0, x1, false), (1, y0, true), (1, y1, false)];
     let mut out = pts.to_vec();
-    for (inside, axis, at) in edges {
+    for (axis, at, above) in edges {
+        let inside = |p: (f64, f64)| {
+            let c = if axis == 0 { p.0 } else { p.1 };
+            if above {
+                c >= at
+            } else {
+                c <= at
+            }
+        };
         let input = std::mem::take(&mut out);
         let Some(&last) = input.last() else { break };
         let cut = |a: (f64, f64), b: (f64, f64)| {
