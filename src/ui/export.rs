@@ -57,19 +57,28 @@ impl Chart {
     }
 }
 
+/// How the θ–V chart is drawn as the page shows it (its window and
+/// overlays), put in context by the chart's view
+/// (`theta_view::ThetaVView::provide`): the exports draw through it, so
+/// this module needs nothing of the view (the view's tools import the
+/// export buttons).
+#[derive(Clone, Copy)]
+pub struct ThetaVDrawing(
+    pub  StoredValue<
+        Box<dyn Fn(&DrawingArea<record::Recorder, Shift>, crate::plot::Scale) -> bool>,
+        LocalStorage,
+    >,
+);
+
 /// Draws `chart` from the current memos (untracked) on `area`, complete
 /// with the marker, legend and note that the page shows in HTML. False if
 /// there is nothing to draw (invalid design).
-fn draw_chart<DB: DrawingBackend>(
-    chart: Chart,
-    d: &Derived,
-    area: &DrawingArea<DB, Shift>,
-) -> bool {
+fn draw_chart(chart: Chart, d: &Derived, area: &DrawingArea<record::Recorder, Shift>) -> bool {
     match chart {
         // As the page shows it: its window (automatic or zoomed), the
         // limits, the σ band and the targets (`ThetaVView::draw`).
-        Chart::ThetaV => use_context::<super::theta_view::ThetaVView>()
-            .is_some_and(|v| v.draw(area, crate::plot::Scale::ONE)),
+        Chart::ThetaV => use_context::<ThetaVDrawing>()
+            .is_some_and(|f| f.0.with_value(|f| f(area, crate::plot::Scale::ONE))),
         Chart::Energy => d.energy.with_untracked(|e| match e {
             Some(e) => {
                 let _ = plot::energy::draw(area, &e.value);

@@ -156,7 +156,7 @@ impl ThetaVView {
                 Some(pts)
             })
         });
-        provide_context(ThetaVView {
+        let view = ThetaVView {
             d,
             ghosts,
             pinned,
@@ -168,7 +168,15 @@ impl ThetaVView {
             window,
             marker,
             upper,
-        });
+        };
+        provide_context(view);
+        provide_context(super::export::ThetaVDrawing(StoredValue::new_local(
+            Box::new(
+                move |area: &DrawingArea<crate::plot::record::Recorder, Shift>, sc| {
+                    view.draw(area, sc)
+                },
+            ),
+        )));
     }
 
     /// Sets the user's window (None: automatic), kept within the data and
