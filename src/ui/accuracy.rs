@@ -992,6 +992,8 @@ pub fn AccuracyPanel() -> impl IntoView {
             }
             let (pic, drawn) =
                 crate::plot::record::record((w, h), |root| plot::accuracy::draw(root, s, r));
+            // Every text drawn (`data-texts`), as the other charts publish it.
+            super::paint::queue_texts(&c, pic.texts());
             super::canvas::replay(&c, pic);
             if let Ok(hh) = drawn {
                 // Where each point went, CSS px (for the browser tests).

@@ -152,7 +152,7 @@ pub(crate) fn publish(canvas: &HtmlCanvasElement, layout: Option<Layout>) {
 /// "b" (t|m|b), "r" (clockwise degrees)}]`, device px, so a test can
 /// measure each text as drawn and check that no two overlap and none is
 /// cut at the canvas's edge.
-fn queue_texts(canvas: &HtmlCanvasElement, texts: Vec<record::TextAt>) {
+pub(crate) fn queue_texts(canvas: &HtmlCanvasElement, texts: Vec<record::TextAt>) {
     let go = LABELS.with(|p| {
         let mut p = p.borrow_mut();
         p.texts.retain(|(c, _)| c != canvas);
