@@ -338,6 +338,32 @@ mod tests {
         // None fits: the first, moved inside.
         let p = place(&[(-40, 400)], (60, 16), bounds, &[]);
         assert_eq!(p, (50, 284));
+        // Issue 20 #11: a mark near the bottom of a narrow plot, its
+        // label too wide for either side. Moved inside, the first
+        // candidate landed on the mark ("equilibrium …°" under its
+        // marker); now the first one moved inside that stays clear of it.
+        let bounds = Rect {
+            x0: 450,
+            y0: 10,
+            x1: 600,
+            y1: 300,
+        };
+        let mark = Rect {
+            x0: 520,
+            y0: 285,
+            x1: 534,
+            y1: 299,
+        };
+        let (w, h) = (120, 16);
+        let cands = [(542, 293), (542, 261), (392, 293), (392, 261)];
+        let p = place(&cands, (w, h), bounds, &[mark]);
+        let r = Rect {
+            x0: p.0,
+            y0: p.1,
+            x1: p.0 + w,
+            y1: p.1 + h,
+        };
+        assert!(bounds.contains(&r) && !r.overlaps(&mark), "{r:?}");
     }
 
     #[test]

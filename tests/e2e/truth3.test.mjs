@@ -239,7 +239,7 @@ test('defect 11: no chart text overlaps another or is cut at the edge', async ()
   await fit.inView('chart-residuals');
   await fit.settle();
   const ticks = (await textBoxes(fit, 'chart-residuals')).map((b) => b.t);
-  assert.ok(!ticks.some((t) => /×10⁻1[0-9]/.test(t)), `round-off zeros print as 0: ${ticks}`);
+  assert.ok(!ticks.some((t) => /×10⁻¹[⁰¹²³⁴⁵⁶⁷⁸⁹]/.test(t)), `round-off zeros print as 0: ${ticks}`);
   await noOverlaps(fit, 'chart-residuals');
   // The accuracy chart.
   const acc = await open('?ver=1');
