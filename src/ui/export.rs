@@ -63,12 +63,11 @@ impl Chart {
 /// this module needs nothing of the view (the view's tools import the
 /// export buttons).
 #[derive(Clone, Copy)]
-pub struct ThetaVDrawing(
-    pub  StoredValue<
-        Box<dyn Fn(&DrawingArea<record::Recorder, Shift>, crate::plot::Scale) -> bool>,
-        LocalStorage,
-    >,
-);
+pub struct ThetaVDrawing(pub StoredValue<DrawFn, LocalStorage>);
+
+/// Draws a chart on an export's recording at a scale; false if there is
+/// nothing to draw.
+pub type DrawFn = Box<dyn Fn(&DrawingArea<record::Recorder, Shift>, crate::plot::Scale) -> bool>;
 
 /// Draws `chart` from the current memos (untracked) on `area`, complete
 /// with the marker, legend and note that the page shows in HTML. False if
