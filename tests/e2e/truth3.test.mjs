@@ -262,6 +262,7 @@ test('defect 11: no chart text overlaps another or is cut at the edge', async ()
         }),
     );
     assert.ok(lb.length >= 1, `the breakdown label is drawn (${extra})`);
+    await noOverlaps(phone, 'chart-theta-v');
     for (const b of lb) {
       assert.ok(b.x0 >= plot[0] && b.x1 <= plot[2] && b.y0 >= plot[1] && b.y1 <= plot[3], `${JSON.stringify(b)} in ${plot}`);
     }
