@@ -459,21 +459,34 @@ pub fn draw_compare<DB: DrawingBackend>(
                 y1: plot.y1,
             },
         ];
-        let at = place(
-            &[
-                (px + g, py + g),
-                (px + g, py - g - size.1),
-                (px - g - size.0, py + g),
-                (px - g - size.0, py - g - size.1),
-                (px + g, plot.y0 + sc.i(3)),
-                (px - g - size.0, plot.y0 + sc.i(3)),
-                (px + g, plot.y1 - sc.i(3) - size.1),
-                (px - g - size.0, plot.y1 - sc.i(3) - size.1),
-            ],
-            size,
-            bounds,
-            &avoid,
-        );
+        let beside = [
+            (px + g, py + g),
+            (px + g, py - g - size.1),
+            (px - g - size.0, py + g),
+            (px - g - size.0, py - g - size.1),
+            (px + g, plot.y0 + sc.i(3)),
+            (px - g - size.0, plot.y0 + sc.i(3)),
+            (px + g, plot.y1 - sc.i(3) - size.1),
+            (px - g - size.0, plot.y1 - sc.i(3) - size.1),
+        ];
+        let at = place(&beside, size, bounds, &avoid);
+        let boxed = |(x, y): (i32, i32)| Rect {
+            x0: x,
+            y0: y,
+            x1: x + size.0,
+            y1: y + size.1,
+        };
+        // Too wide for either side of the line (a phone): across it,
+        // above or below the marker, clear of the marker itself.
+        let at = if avoid.iter().any(|a| a.overlaps(&boxed(at))) {
+            let across = [
+                (px - size.0 / 2, py + g),
+                (px - size.0 / 2, py - g - size.1),
+            ];
+            place(&across, size, bounds, &avoid[..1])
+        } else {
+            at
+        };
         area.draw(&Text::new(
             text.clone(),
             at,
@@ -614,6 +627,49 @@ mod tests {
             draw(a, &c).unwrap();
         });
         assert!(!s.contains("NaN") && !s.contains("equilibrium"));
+    }
+
+    /// Issue 20 #11: "equilibrium …°" under its marker. Over V and chart
+    /// sizes (a phone's, a projector's strip), the label stays off the
+    /// marker's vertical line (the marker is on it) and inside the plot.
+    #[test]
+    fn the_equilibrium_label_stays_off_its_marker() {
+        for v in (1..=19).map(f64::from) {
+            let (m, st, end) = at(v, Scene::default());
+            let Some(st) = st else { continue };
+            let c = EnergyCurves::compute(
+                &m,
+                v,
+                EnergyCurves::range_rad(Some(&st), &end),
+                400,
+                Some(st.theta_rad),
+            );
+            for size in [(640, 360), (330, 240), (1200, 260), (300, 150)] {
+                let (pic, l) = crate::plot::record::record(size, |a| {
+                    draw_compare(a, &c, None, None, false, Scale::ONE)
+                });
+                let l = l.unwrap();
+                let ax = pic.axes.unwrap();
+                let p = l.plot.unwrap();
+                let x = f64::from(p.x0)
+                    + (st.theta_deg - ax.x.0) / (ax.x.1 - ax.x.0) * f64::from(p.x1 - p.x0);
+                let lab = l
+                    .labels
+                    .iter()
+                    .find(|l| l.text.starts_with("equilibrium"))
+                    .unwrap();
+                let r = lab.rect();
+                // Where the label fits beside the line (gap 8 px, 3 px
+                // from the plot's edge), it is beside it.
+                let room = (x - f64::from(p.x0)).max(f64::from(p.x1) - x) - 11.0;
+                if f64::from(r.x1 - r.x0) < room {
+                    assert!(
+                        f64::from(r.x1) < x - 1.0 || f64::from(r.x0) > x + 1.0,
+                        "{v} kV, {size:?}: {r:?} on the marker at x = {x}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]
