@@ -330,19 +330,23 @@ pub fn draw_compare<DB: DrawingBackend>(
         y1: ah as i32 - sc.i(2),
     };
     let g = sc.i(8);
-    let at = place(
-        &[
-            (tx + g, ty - sc.i(16)),
-            (tx + g, ty + g),
-            (tx - g - size.0, ty - sc.i(16)),
-            (tx - g - size.0, ty + g),
-            (tx - size.0 / 2, ty - g - size.1),
-            (tx - size.0 / 2, ty + g),
-        ],
-        size,
-        bounds,
-        &avoid,
-    );
+    // The usual spot first, then the four sides at growing distances
+    // (a tip on the clamp's corner has no room at 8 px).
+    let mut cands = vec![
+        (tx + g, ty - sc.i(16)),
+        (tx + g, ty + g),
+        (tx - g - size.0, ty - sc.i(16)),
+        (tx - g - size.0, ty + g),
+    ];
+    for d in [8, 16, 28, 44, 64].map(|d| sc.i(d)) {
+        cands.extend([
+            (tx - size.0 / 2, ty - d - size.1),
+            (tx - size.0 / 2, ty + d),
+            (tx + d, ty - size.1 / 2),
+            (tx - d - size.0, ty - size.1 / 2),
+        ]);
+    }
+    let at = place(&cands, size, bounds, &avoid);
     area.draw(&Text::new("tip".to_string(), at, font.clone()))?;
 
     // Scale bar: a round length near a fifth of the view width.
@@ -416,6 +420,52 @@ mod tests {
 
     fn geom() -> Geometry {
         Params::default().validate().unwrap().geometry
+    }
+
+    /// Issue 20 #11: "tip" sat on the clamp when the film coils back
+    /// over its base. Over a turn and a half and two chart sizes, the
+    /// label's box stays off the clamp's.
+    #[test]
+    fn the_tip_label_stays_off_the_clamp() {
+        use crate::plot::record::{record, Op};
+        let g = geom();
+        for deg in (0..=540).step_by(5) {
+            let s = Shape::new(&g, f64::from(deg).to_radians(), 1.2);
+            for size in [(560, 300), (330, 200)] {
+                let (pic, r) = record(size, |a| draw_with(a, &s, false, Scale::ONE));
+                r.unwrap();
+                let clamp = pic
+                    .ops
+                    .iter()
+                    .find_map(|op| match op {
+                        Op::Rect {
+                            upper_left: (x0, y0),
+                            bottom_right: (x1, y1),
+                            color,
+                            fill: true,
+                            ..
+                        } if color.rgb == (CLAMP.0, CLAMP.1, CLAMP.2) => Some(Rect {
+                            x0: *x0,
+                            y0: *y0,
+                            x1: *x1,
+                            y1: *y1,
+                        }),
+                        _ => None,
+                    })
+                    .unwrap();
+                let t = pic.texts().into_iter().find(|t| t.text == "tip").unwrap();
+                let b = Rect {
+                    x0: t.at.0,
+                    y0: t.at.1,
+                    x1: t.at.0 + text_width("tip", t.size),
+                    y1: t.at.1 + text_height(t.size),
+                };
+                assert!(
+                    !b.overlaps(&clamp),
+                    "{deg}°, {size:?}: {b:?} on the clamp {clamp:?}"
+                );
+            }
+        }
     }
 
     #[test]
