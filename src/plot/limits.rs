@@ -280,8 +280,9 @@ pub struct JumpLabel {
 impl LimitsPx {
     /// The breakdown label's lines ([`BreakdownPx::label`]) where the page
     /// and the exports put them: linear axes at the top, left of the line
-    /// (the curve is low there); log–log at the bottom, under the curve,
-    /// clear of the fold's labels at the top.
+    /// (the curve is low there); log–log, or a window wholly past
+    /// breakdown, at the bottom, clear of the fold's labels and the
+    /// state's off-scale mark at the top.
     pub fn breakdown_lines(&self, marks: &LimitMarks, axes: Axes, sc: Scale) -> Vec<layout::Label> {
         let Some(b) = self.breakdown else {
             return Vec::new();
@@ -289,7 +290,10 @@ impl LimitsPx {
         let Some(text) = marks.breakdown_text(&b) else {
             return Vec::new();
         };
-        let y = if axes == Axes::LogLog {
+        // Wholly past breakdown (no line) it goes to the bottom too: the
+        // state's off-scale arrow and value are at the top then (the
+        // state lies above a zoomed window), and sat on it.
+        let y = if axes == Axes::LogLog || !b.line {
             b.plot.y1 - sc.i(20)
         } else {
             b.plot.y0 + sc.i(4)

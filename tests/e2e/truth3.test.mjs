@@ -148,6 +148,27 @@ test('defect 7: zoom stays on the data and about the state, the shade kept', asy
   assert.ok(shade > 0, 'the plot is shaded');
   const label = (await past.page.locator('[data-testid^="breakdown-label-"]').allTextContents()).join(' ');
   assert.match(label, /← breakdown/);
+  // Zoomed in on a state above the window, its off-scale value and the
+  // breakdown label do not overlap (both overlays share the canvas's
+  // device px as user units).
+  const z2 = await open('?ver=1&material=vhb4910&h_a0=0.3&scene=limits&V=11&zoom=10.5:12,0:300');
+  await z2.inView('chart-theta-v');
+  const boxes = await z2.page.evaluate(() =>
+    [...document.querySelectorAll('[data-testid^="breakdown-label-"], [data-testid="theta-v-offscale"]')]
+      .filter((t) => t.textContent.trim())
+      .map((t) => {
+        const b = t.getBBox();
+        return { t: t.textContent, x0: b.x, y0: b.y, x1: b.x + b.width, y1: b.y + b.height };
+      }),
+  );
+  assert.ok(boxes.some((b) => /breakdown/.test(b.t)) && boxes.some((b) => /θ = /.test(b.t)), JSON.stringify(boxes));
+  for (const a of boxes) {
+    for (const b of boxes) {
+      if (a === b || (/θ = /.test(a.t) === /θ = /.test(b.t))) continue;
+      const apart = a.x1 <= b.x0 || b.x1 <= a.x0 || a.y1 <= b.y0 || b.y1 <= a.y0;
+      assert.ok(apart, `"${a.t}" overlaps "${b.t}": ${JSON.stringify([a, b])}`);
+    }
+  }
 });
 
 /** Every text a canvas drew (`data-texts`), as boxes measured with the
