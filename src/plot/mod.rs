@@ -44,6 +44,7 @@ pub mod steady;
 pub mod table1;
 pub mod theta_p;
 pub mod theta_v;
+pub mod tools_overlay;
 pub mod tornado;
 
 use plotters::prelude::*;

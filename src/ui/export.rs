@@ -13,8 +13,7 @@ use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_futures::JsFuture;
 
 use super::link::{NoticeList, Notices};
-use super::state::{Derived, Design, LinkSignals};
-use crate::analysis::Solution;
+use super::state::{Derived, LinkSignals};
 use crate::plot::meta;
 use crate::plot::record::{self, Picture};
 use crate::{export, plot, share};
@@ -58,33 +57,27 @@ impl Chart {
     }
 }
 
+/// How the θ–V chart is drawn as the page shows it (its window and
+/// overlays), put in context by the chart's view
+/// (`theta_view::ThetaVView::provide`): the exports draw through it, so
+/// this module needs nothing of the view (the view's tools import the
+/// export buttons).
+#[derive(Clone, Copy)]
+pub struct ThetaVDrawing(pub StoredValue<DrawFn, LocalStorage>);
+
+/// Draws a chart on an export's recording at a scale; false if there is
+/// nothing to draw.
+pub type DrawFn = Box<dyn Fn(&DrawingArea<record::Recorder, Shift>, crate::plot::Scale) -> bool>;
+
 /// Draws `chart` from the current memos (untracked) on `area`, complete
 /// with the marker, legend and note that the page shows in HTML. False if
 /// there is nothing to draw (invalid design).
-fn draw_chart<DB: DrawingBackend>(
-    chart: Chart,
-    d: &Derived,
-    area: &DrawingArea<DB, Shift>,
-) -> bool {
+fn draw_chart(chart: Chart, d: &Derived, area: &DrawingArea<record::Recorder, Shift>) -> bool {
     match chart {
-        Chart::ThetaV => {
-            let marker = d.solution.with_untracked(|s| match s {
-                Ok(Solution::Ok(st)) => Some((st.v_kv, Some(st.theta_deg))),
-                Ok(Solution::NoEquilibrium { .. }) => {
-                    use_context::<Design>().map(|Design(p)| (p.with_untracked(|p| p.v_kv), None))
-                }
-                Err(_) => None,
-            });
-            d.curve.with_untracked(|c| match (c, marker) {
-                (Some(c), Some((v, theta))) => {
-                    let axes = d.axes.get_untracked();
-                    let w = plot::theta_v::Window::auto(&c.value, None, axes, None);
-                    let _ = plot::theta_v::draw(area, &c.value, axes, &w, v, theta);
-                    true
-                }
-                _ => false,
-            })
-        }
+        // As the page shows it: its window (automatic or zoomed), the
+        // limits, the σ band and the targets (`ThetaVView::draw`).
+        Chart::ThetaV => use_context::<ThetaVDrawing>()
+            .is_some_and(|f| f.0.with_value(|f| f(area, crate::plot::Scale::ONE))),
         Chart::Energy => d.energy.with_untracked(|e| match e {
             Some(e) => {
                 let _ = plot::energy::draw(area, &e.value);
