@@ -160,6 +160,12 @@ pub fn place(
     if let Some(c) = place_clear(candidates, (w, h), bounds, avoid) {
         return c;
     }
+    let boxed = |(x, y): (i32, i32)| Rect {
+        x0: x,
+        y0: y,
+        x1: x + w,
+        y1: y + h,
+    };
     // None fits as given: each moved inside `bounds`, the first clear of
     // `avoid` (a label pushed in from an edge must not land on the mark
     // it names); else the first, moved inside.
