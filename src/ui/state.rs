@@ -495,13 +495,21 @@ impl Derived {
                 }
             })
         });
-        // The energy chart's θ range and axes are held from one input to
-        // the next while they still fit (plot::steady), so a drag shows
-        // the curves and the minimum move on still axes.
+        // The energy chart's θ range and axes are held from one V input to
+        // the next while they still fit (plot::steady), so a V drag shows
+        // the curves and the minimum move on still axes. A change of the
+        // design starts afresh: the picture of a design does not depend
+        // on the designs shown before it.
+        let held_for = StoredValue::new(None::<Model>);
         let energy = Memo::new(move |prev: Option<&Option<Timed<EnergyCurves>>>| {
-            let prev = prev.and_then(Option::as_ref).map(|t| &t.value);
             let samples = nth.0.get();
             let m = model.get().ok()?;
+            let same = held_for.get_value() == Some(m);
+            held_for.set_value(Some(m));
+            let prev = prev
+                .and_then(Option::as_ref)
+                .map(|t| &t.value)
+                .filter(|_| same);
             solution.with(|sol| {
                 let sol = sol.as_ref().ok()?;
                 let (state, end) = match sol {

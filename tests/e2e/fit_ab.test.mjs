@@ -125,6 +125,8 @@ test('a pasted CSV fits like `dea fit`, Apply moves the design, the residuals dr
   assert.ok(ms < 50, `fit took ${ms} ms`);
   // The residual chart draws: one point per line, not a blank canvas.
   const chart = app.byId('chart-residuals');
+  // A chart draws when it is on screen: scrolled in first.
+  await app.inView('chart-residuals');
   await app.page.waitForFunction(() => document.querySelector('[data-testid="chart-residuals"]').width > 0);
   await app.settle();
   assert.equal(await chart.getAttribute('data-points'), '8');

@@ -1,7 +1,10 @@
 // Saves docs/screenshot-gripper.png (gripper scene under a tip load: the
 // blocked force, the θ–V curve, the force–angle work curve with the load
 // marked, the shape) and docs/screenshot-materials.png (materials scene:
-// preset picker and the θ–V overlay of every preset), 1280 px wide.
+// preset picker and the θ–V overlay of every preset), 1280 px wide; and
+// docs/screenshot-work-curve.png, the gripper's work curve at 9.5 kV, which
+// ends where the tip stops rising (133.6°) and keeps its axis on the
+// blocked-force part.
 // Run after a build: node tests/e2e/screenshot-materials.mjs
 import { mkdir } from 'node:fs/promises';
 import { join, resolve } from 'node:path';
@@ -30,6 +33,15 @@ try {
     }
     console.log(`screenshot in ${DOCS}/${name}`);
   }
+  const app = new Designer(await browser.context.newPage());
+  await app.open(server.url + '?ver=1&scene=gripper&V=9.5', { anyState: true });
+  await app.inView('chart-force');
+  await app.page.locator('figure.chart', { has: app.byId('chart-force') }).screenshot({ path: join(DOCS, 'screenshot-work-curve.png') });
+  if (app.errors.length) {
+    console.error(app.errors.join('\n'));
+    failed = true;
+  }
+  console.log(`screenshot in ${DOCS}/screenshot-work-curve.png`);
 } finally {
   await browser.close();
   await server.close();
