@@ -8,6 +8,7 @@ use super::paint::on_screen;
 use super::readouts::energy_symbol;
 use super::state::Derived;
 use crate::analysis::{Solution, State};
+use crate::model::effects::bending::Bending;
 use crate::model::effects::hyperelastic::Hyperelastic;
 use crate::model::effects::strain::Strain;
 use crate::model::kinematics::Kinematics;
@@ -76,11 +77,7 @@ fn substitutions(m: &Model, st: &State) -> Vec<String> {
     let lam = st.lambda1;
     let j = k.i1_minus_3;
     let [c1, c2, c3] = d.yeoh;
-    let bend_l = match d.bend_len {
-        BendLength::Deformed => st.l_m,
-        BendLength::Opp => g.l_opp,
-    };
-    let big_k = d.y * d.section.inertia_u / bend_l;
+    let (big_k, bend_l) = Bending::stiffness(d, st.l_m);
     let off = |u: Option<f64>| u.map_or("off (not in the sum)".to_string(), |u| eng(u, "J", 4));
     vec![
         [

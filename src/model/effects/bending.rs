@@ -10,9 +10,22 @@
 use num_dual::DualNum;
 
 use super::def::{EffectDef, EnergyFn, Term};
-use crate::model::schema::{field_spec, BendLength, ParamSpec};
+use crate::model::schema::{field_spec, BendLength, Design, ParamSpec};
 
 pub struct Bending;
+
+impl Bending {
+    /// The bending length L (m) and stiffness K = Y I_U / L (N·m/rad) of
+    /// design `d` at deformed length `l_m` (m): what Eq. 16 multiplies by
+    /// ½θ², for readers that show it (the teaching panel).
+    pub fn stiffness(d: &Design, l_m: f64) -> (f64, f64) {
+        let len = match d.bend_len {
+            BendLength::Deformed => l_m,
+            BendLength::Opp => d.geometry.l_opp,
+        };
+        (d.y * d.section.inertia_u / len, len)
+    }
+}
 
 impl EffectDef for Bending {
     const KEY: &'static str = "bending";
@@ -42,5 +55,29 @@ impl EffectDef for Bending {
             };
             Term::fixed(u)
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::kinematics::Kinematics;
+    use crate::model::Params;
+
+    #[test]
+    fn the_stiffness_times_half_theta_squared_is_the_energy() {
+        // K from `stiffness` against the energy function itself, both
+        // bending lengths: ½Kθ² equals U_bend to rounding (a few ulps of
+        // the product, 1e-14 relative).
+        for bend_len in [BendLength::Deformed, BendLength::Opp] {
+            let mut d = Params::default().validate().unwrap();
+            d.bend_len = bend_len;
+            let theta = 0.9;
+            let k = Kinematics::at(&d.geometry, theta);
+            let u = (Bending::energy::<f64>().unwrap())(&d, &k).fixed;
+            let (big_k, _) = Bending::stiffness(&d, k.l);
+            let half = 0.5 * big_k * theta * theta;
+            assert!((half / u - 1.0).abs() < 1e-14, "{bend_len:?}: {half} vs {u}");
+        }
     }
 }
