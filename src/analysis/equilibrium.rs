@@ -32,6 +32,7 @@ use serde::Serialize;
 use crate::model::effects::{Check, Effect, N_EFFECTS};
 use crate::model::energy::{count, Model, RestAtBound, Slope, ThetaBound, LAMBDA1_MAX};
 use crate::model::kinematics::{theta_at_stretch, tip, Kinematics};
+use crate::model::params::Geometry;
 use crate::numerics::solver::{self, find_root, Probe};
 
 /// Where the branch from θ = 0 ends.
@@ -186,6 +187,19 @@ pub enum Solution {
 }
 
 impl Solution {
+    /// The angle (rad) and stretch λ1 to draw the actuator at: the
+    /// state's, or past the end of the branch the end's angle with its
+    /// stretch from Eq. 4.
+    pub fn drawn_at(&self, g: &Geometry) -> (f64, f64) {
+        match self {
+            Solution::Ok(st) => (st.theta_rad, st.lambda1),
+            Solution::NoEquilibrium { end, .. } => {
+                let t = end.theta_rad();
+                (t, Kinematics::at(g, t).lambda1)
+            }
+        }
+    }
+
     pub fn state(&self) -> Option<&State> {
         match self {
             Solution::Ok(s) => Some(s),

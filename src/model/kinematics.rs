@@ -86,6 +86,12 @@ pub fn theta_at_stretch(g: &Geometry, lambda1: f64) -> f64 {
     theta_on_line2(g, lambda1)
 }
 
+/// The deformed active-layer thickness h_a = h_a0/λ1, m: the elastomer
+/// is incompressible and plane (λ2 = 1, λ3 = 1/λ1, Eq. 5).
+pub fn active_thickness(g: &Geometry, lambda1: f64) -> f64 {
+    g.h_a0 / lambda1
+}
+
 /// θ(λ1) = (λ1 − 1) l_0 / (h_B0 + ½ h_a0/λ1), the second line of Eq. 4
 /// solved for θ, on either root.
 fn theta_on_line2(g: &Geometry, lambda1: f64) -> f64 {

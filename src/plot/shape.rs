@@ -20,6 +20,7 @@ use super::format::{eng, sig};
 use super::layout::{place, text_height, text_width, Rect};
 use super::palette::{ORANGE, SKY_BLUE};
 use super::{nice_ceil, DrawResult, Scale, FONT, INK};
+use crate::model::kinematics::active_thickness;
 use crate::model::params::Geometry;
 
 const MM: f64 = 1e3;
@@ -61,7 +62,7 @@ impl Shape {
             l_opp: g.l_opp * MM,
             h_p0: g.h_p0 * MM,
             h_c0: g.h_c0 * MM,
-            h_a: g.h_a0 * MM / lambda1,
+            h_a: active_thickness(g, lambda1) * MM,
         }
     }
 

@@ -16,7 +16,6 @@ use super::state::{
     theta_with, Accuracy, Derived, Design, Effects, PinnedDesign, SweepPoints, VMax,
 };
 use crate::analysis::Solution;
-use crate::model::kinematics::Kinematics;
 use crate::model::scene::Chart;
 use crate::model::{Effect as PhysEffect, Model, Scene};
 use crate::plot::energy::EnergyCurves;
@@ -148,12 +147,9 @@ fn provide_pinned(derived: Derived) {
     let (theta_v, energy) = second_curves(derived, model, v_kv, Some(theta));
     let shape = Memo::new(move |_| {
         let g = model.get()?.design.geometry;
-        solution.with(|s| match s.as_ref()? {
-            Solution::Ok(st) => Some(Shape::new(&g, st.theta_rad, st.lambda1)),
-            Solution::NoEquilibrium { end, .. } => {
-                let t = end.theta_rad();
-                Some(Shape::new(&g, t, Kinematics::at(&g, t).lambda1))
-            }
+        solution.with(|s| {
+            let (t, l) = s.as_ref()?.drawn_at(&g);
+            Some(Shape::new(&g, t, l))
         })
     });
     let Effects(live_scene) = expect_context::<Effects>();

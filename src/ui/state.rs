@@ -5,7 +5,6 @@
 use leptos::prelude::*;
 
 use crate::analysis::{Limits, Solution, State};
-use crate::model::kinematics::Kinematics;
 use crate::model::params::ParamSpec;
 use crate::model::scene::Chart;
 use crate::model::{Effect as PhysEffect, Model, Params, Scene};
@@ -532,12 +531,9 @@ impl Derived {
         let shape = Memo::new(move |_| {
             let m = model.get().ok()?;
             let g = m.design.geometry;
-            solution.with(|sol| match sol.as_ref().ok()? {
-                Solution::Ok(st) => Some(Shape::new(&g, st.theta_rad, st.lambda1)),
-                Solution::NoEquilibrium { end, .. } => {
-                    let t = end.theta_rad();
-                    Some(Shape::new(&g, t, Kinematics::at(&g, t).lambda1))
-                }
+            solution.with(|sol| {
+                let (t, l) = sol.as_ref().ok()?.drawn_at(&g);
+                Some(Shape::new(&g, t, l))
             })
         });
         let blocked = Memo::new(move |_| {
