@@ -124,18 +124,24 @@ impl Scale {
 /// The error a chart's `draw` returns: whatever the backend reports.
 pub type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 
-/// A "nice" upper axis limit ≥ `v`: 1, 2, 2.5 or 5 times a power of ten.
+/// A "nice" upper axis limit ≥ `v`: 1, 1.2, 1.5, 2, 2.5, 3, 4, 5, 6 or 8
+/// times a power of ten.
 pub fn nice_ceil(v: f64) -> f64 {
     if !(v.is_finite() && v > 0.0) {
         return 1.0;
     }
+    ceil_on(&[1.0, 1.2, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0], v)
+}
+
+/// The smallest `m × 10ᵏ` ≥ `v` > 0 with `m` from `ladder` (ascending,
+/// in [1, 10)); a hair of tolerance keeps a `v` on a rung on it.
+pub(crate) fn ceil_on(ladder: &[f64], v: f64) -> f64 {
     let p = 10f64.powf(v.log10().floor());
-    for m in [1.0, 1.2, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0] {
-        if m * p >= v * (1.0 - 1e-12) {
-            return m * p;
-        }
-    }
-    10.0 * p
+    ladder
+        .iter()
+        .map(|m| m * p)
+        .find(|&x| x >= v * (1.0 - 1e-12))
+        .unwrap_or(10.0 * p)
 }
 
 /// An axis tick label: the value without trailing zeros ("2.5", "4000").

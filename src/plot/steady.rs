@@ -59,14 +59,7 @@ const LADDER: [f64; 6] = [1.0, 1.5, 2.0, 3.0, 5.0, 7.5];
 
 /// The smallest ladder value ≥ `x` > 0.
 pub(crate) fn ladder_up(x: f64) -> f64 {
-    let p = 10f64.powf(x.log10().floor());
-    for m in LADDER {
-        // A hair below, so x on a rung stays on it.
-        if m * p >= x * (1.0 - 1e-12) {
-            return m * p;
-        }
-    }
-    10.0 * p
+    super::ceil_on(&LADDER, x)
 }
 
 /// A marker is kept in a window `0..reach` while it lies between
