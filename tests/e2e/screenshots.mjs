@@ -1,6 +1,6 @@
 // Saves screenshots of the default page, of the θ–V chart on log–log axes,
-// and of a high-voltage state (V = 18 kV, the film coils about three
-// turns) under docs/.
+// of a high-voltage state (V = 18 kV, the film coils about three turns),
+// per viewport, and of presentation mode at 1920×1080 (9 kV) under docs/.
 // Run after a build: node tests/e2e/screenshots.mjs
 import { mkdir } from 'node:fs/promises';
 import { join, resolve } from 'node:path';
@@ -53,6 +53,19 @@ try {
       failed = true;
     }
     await page.page.close();
+  }
+  // Presentation mode on a 1920×1080 projector: the readouts and the
+  // three charts on one screen.
+  const present = new Designer(await browser.context.newPage());
+  await present.page.setViewportSize({ width: 1920, height: 1080 });
+  await present.open(server.url + '?ver=1&V=9');
+  await present.byId('present').click();
+  await present.settle();
+  await present.settle();
+  await present.page.screenshot({ path: join(DOCS, 'screenshot-present-1920x1080.png') });
+  if (present.errors.length) {
+    console.error(present.errors.join('\n'));
+    failed = true;
   }
   if (app.errors.length) {
     console.error(app.errors.join('\n'));
