@@ -54,19 +54,16 @@ for (const [width, height] of [[1024, 768], [1920, 1080]]) {
     for (const id of ['chart-energy', 'chart-shape']) assert.ok(await range(app, id, 'x'), `${id} drawn`);
     // Text scales with the charts: the readouts grow with the screen (at
     // 1024 px no smaller than in design mode), and the θ–V chart's tick
-    // text is drawn at the page's type size: its y label area (ticks and
-    // title) against the readouts' font, the same ratio at both sizes
-    // within 25 % (tick widths round to whole pixels).
+    // labels are drawn at the page's type size: their font (data-texts)
+    // against the readouts' within 15 % (ticks are at the root size, the
+    // readouts at 1.05 of it; device px round to whole pixels).
     const font = await app.byId('theta-deg').evaluate((e) => parseFloat(getComputedStyle(e).fontSize));
     assert.ok(font >= designFont, `readouts ${font} px in presentation ≥ ${designFont} px`);
     if (width === 1920) assert.ok(font >= 1.4 * designFont, `readouts ${font} px at 1920 px grow with the screen (design ${designFont} px)`);
-    const yArea = JSON.parse(await app.byId('chart-theta-v').getAttribute('data-labels')).yArea;
-    const ratio = yArea / font;
-    test.ratios ??= [];
-    test.ratios.push(ratio);
-    if (test.ratios.length === 2) {
-      const [a, b] = test.ratios;
-      assert.ok(Math.abs(a / b - 1) < 0.25, `chart text scales with the readouts: y area / font ${a.toFixed(2)} and ${b.toFixed(2)}`);
+    const ticks = JSON.parse(await app.byId('chart-theta-v').getAttribute('data-texts')).filter((t) => /^-?[0-9.]+$/.test(t.t));
+    assert.ok(ticks.length >= 4, `θ–V tick labels published: ${ticks.length}`);
+    for (const t of ticks) {
+      assert.ok(Math.abs(t.f / font - 1) < 0.15, `tick "${t.t}" at ${t.f} px against readouts at ${font} px`);
     }
     // The V slider drives it, and the layout holds while it does.
     const before = await box(app, '[data-testid="chart-energy"]');
