@@ -645,7 +645,7 @@ fn apply(state: &mut LinkState, key: &str, value: &str) -> Result<(), Notice> {
     if let Some(c) = choice(key) {
         let kept = c.value(&state.params).to_string();
         let i = c.parse(value).map_err(|e| invalid(e.message, kept))?;
-        state.params.cx[c.slot] = i as u8;
+        c.put(&mut state.params, i);
         return Ok(());
     }
     if key == "material" {

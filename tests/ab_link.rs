@@ -39,7 +39,7 @@ fn design() -> impl Strategy<Value = dea::model::Params> {
                 sp.put(&mut p, lo + f * (sp.max - lo));
             }
             for (c, i) in CHOICES.iter().zip(ch) {
-                p.cx[c.slot] = (i % c.options.len()) as u8;
+                c.put(&mut p, i % c.options.len());
             }
             p
         })

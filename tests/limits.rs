@@ -162,6 +162,7 @@ fn breakdown_below_one_volt() {
     assert!(v > 0.0 && v * 1e3 < 1.0 && t > 0.0 && t < 1e-10, "{b:?}");
     let r = ratio(
         &m.design,
+        &m.design.effects.breakdown,
         Kinematics::at(&m.design.geometry, t).lambda1,
         v * 1e3,
     );

@@ -278,7 +278,7 @@ fn neutral_buoyancy_weighs_exactly_nothing() {
             Effect::Weight,
         ]))
         .unwrap();
-    assert_eq!(line_weight(&with.design), 0.0);
+    assert_eq!(line_weight(&with.design, &with.design.effects.weight), 0.0);
     let without = p.model(Scene::SI).unwrap();
     let (a, b) = (ok(&with, 5.0), ok(&without, 5.0));
     assert_eq!(a.theta_rad.to_bits(), b.theta_rad.to_bits());
@@ -299,7 +299,10 @@ fn weight_matters_in_air_much_more_than_underwater() {
     let mut air = Params::default();
     air.set_choice("medium", "air").unwrap();
     let air = air.model(scene).unwrap();
-    let (qw, qa) = (line_weight(&water.design), line_weight(&air.design));
+    let (qw, qa) = (
+        line_weight(&water.design, &water.design.effects.weight),
+        line_weight(&air.design, &air.design.effects.weight),
+    );
     assert!(
         qw < 0.0 && qa > 0.0 && qa.abs() > 20.0 * qw.abs(),
         "{qw} {qa}"
@@ -318,7 +321,11 @@ fn presets_apply_and_say_when_modified() {
     for (i, mat) in MATERIALS.iter().enumerate() {
         let p = Params::default().with_material(i);
         assert_eq!(p.material().key, mat.key);
-        assert_eq!(p.choice("model"), Some(mat.model));
+        assert_eq!(p.effects.strain.model, mat.model);
+        assert_eq!(
+            p.choice("model"),
+            Some(dea::model::effects::Options::key(mat.model))
+        );
         let m = p
             .model(Scene::named(dea::model::SceneKind::Materials))
             .unwrap();
@@ -349,7 +356,7 @@ fn buoyancy_lifts_table2_about_nine_degrees_at_zero_volts() {
     ]);
     let m = Params::default().model(scene).unwrap();
     let st = ok(&m, 0.0);
-    let q = line_weight(&m.design);
+    let q = line_weight(&m.design, &m.design.effects.weight);
     let l = m.design.geometry.l_opp;
     let estimate = -q * l * l / (6.0 * st.stiffness);
     assert!(q < 0.0, "net upward: {q}");

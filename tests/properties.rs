@@ -71,7 +71,7 @@ fn params() -> impl Strategy<Value = Params> {
             sp.put(&mut p, x);
         }
         for (c, i) in choices.iter().zip(os) {
-            p.cx[c.slot] = i as u8;
+            c.put(&mut p, i);
         }
         p
     })
@@ -273,7 +273,7 @@ proptest! {
             prop_assert!(v.is_finite() && v > 0.0 && t.is_finite() && t >= 0.0);
             prop_assert!(v <= l.end.v_kv() * (1.0 + 1e-9), "{v} past {:?}", l.end);
             let lam = dea::model::kinematics::Kinematics::at(&m.design.geometry, t).lambda1;
-            let r = dea::model::effects::breakdown::ratio(&m.design, lam, v * 1e3);
+            let r = dea::model::effects::breakdown::ratio(&m.design, &m.design.effects.breakdown, lam, v * 1e3);
             // φ is solved to tol in log form: the ratio is 1 to ~tol,
             // plus rounding of the logs (1e-12 here).
             prop_assert!((r - 1.0).abs() <= 1e-9, "ratio {r}");

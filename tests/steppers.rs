@@ -12,8 +12,8 @@
 //!   every field (values, standard errors, covariance, residuals, path,
 //!   curve points, counters). They are digests of this platform's libm
 //!   (x86_64 Linux glibc); a deliberate change of the model changes them,
-//!   and the failure prints the new digest to record. Settings of effects
-//!   added since are cut from the printed designs ([`legacy`]).
+//!   and the failure prints the new digest to record. The printed designs
+//!   are rewritten in the form of then ([`legacy`]).
 //! * **Slicing does not matter.** Driving a stepper through arbitrary
 //!   interruptions (a clone taken mid-run and finished separately) gives
 //!   the same result as the one-shot function.
@@ -26,37 +26,82 @@ use dea::design::optimize::{optimize, OptimizeOptions, Optimizer};
 use dea::model::{Params, Scene};
 use dea::numerics::solver::Options;
 
-/// Slot settings and choices the registry had when the digests were
-/// recorded: the strain models' four (mu, c10, c01, Jm), F_tip, rho_e,
-/// rho_opp, h_opp, E_b, E_b_exp; `model` and `medium`.
-const LEGACY_SLOTS: usize = 10;
+/// Settings and choices the registry had when the digests were recorded,
+/// in registry order: the strain models' four (mu, c10, c01, Jm), F_tip,
+/// rho_e, rho_opp, h_opp, E_b, E_b_exp; `model` and `medium`.
+const LEGACY_SETTINGS: usize = 10;
 const LEGACY_CHOICES: usize = 2;
 
-/// `text` with every `fx: […]` and `cx: […]` of a printed design cut to
-/// its first [`LEGACY_SLOTS`] / [`LEGACY_CHOICES`] entries. Effects added
-/// since (the dynamics: inertia, drag, viscoelastic, supply) append their
-/// settings after those, at their defaults, and no fit, optimisation or
-/// boundary here varies them, so the cut text is what the code printed
-/// then if and only if every number is the same.
+/// `text` as the code at ec3e14d printed it: then a design's effect
+/// settings were a list of numbers (`fx: […]`, users' units, registry
+/// order) and its choices a list of option indices (`cx: […]`); now they
+/// are typed, one struct per effect (`effects: EffectInputs { strain:
+/// Input { mu: …, model: Yeoh }, … }`). Every printed `effects: {…}` is
+/// rewritten as the two lists, cut to the first [`LEGACY_SETTINGS`] /
+/// [`LEGACY_CHOICES`] entries: effects added since (the dynamics: inertia,
+/// drag, viscoelastic, supply) come after those, at their defaults, and
+/// no fit, optimisation or boundary here varies them. The numbers are
+/// printed by the same `Debug` of f64 (the shortest text that reads back
+/// to the same bits) in the same order, so the rewritten text is what the
+/// code printed then if and only if every number is the same.
 fn legacy(text: &str) -> String {
+    const TAG: &str = "effects: EffectInputs { ";
     let mut out = String::with_capacity(text.len());
     let mut rest = text;
-    loop {
-        let next = [("fx: [", LEGACY_SLOTS), ("cx: [", LEGACY_CHOICES)]
-            .into_iter()
-            .filter_map(|(tag, n)| rest.find(tag).map(|i| (i, tag, n)))
-            .min_by_key(|m| m.0);
-        let Some((i, tag, keep)) = next else {
-            out.push_str(rest);
-            return out;
-        };
-        let open = i + tag.len();
-        out.push_str(&rest[..open]);
-        let close = open + rest[open..].find(']').expect("a closed list");
-        let items: Vec<&str> = rest[open..close].split(", ").collect();
-        out.push_str(&items[..keep.min(items.len())].join(", "));
-        rest = &rest[close..];
+    while let Some(i) = rest.find(TAG) {
+        out.push_str(&rest[..i]);
+        // The block's end: its closing brace at depth 0.
+        let body = &rest[i + TAG.len() - 2..];
+        let mut depth = 0;
+        let end = body
+            .char_indices()
+            .find_map(|(k, c)| {
+                match c {
+                    '{' => depth += 1,
+                    '}' => depth -= 1,
+                    _ => {}
+                }
+                (depth == 0).then_some(k)
+            })
+            .expect("a closed block");
+        let (mut fx, mut cx) = (Vec::new(), Vec::new());
+        for field in body[1..end].split([',', '{', '}']) {
+            let Some((_, value)) = field.split_once(": ") else {
+                continue;
+            };
+            let value = value.trim();
+            if value == "Input" || value == "NoSettings" {
+                // An effect's struct (its fields follow) or one with none.
+            } else if value.parse::<f64>().is_ok() {
+                fx.push(value.to_string());
+            } else if !value.is_empty() {
+                cx.push(option_index(cx.len(), value).to_string());
+            }
+        }
+        fx.truncate(LEGACY_SETTINGS);
+        cx.truncate(LEGACY_CHOICES);
+        out.push_str(&format!("fx: [{}], cx: [{}]", fx.join(", "), cx.join(", ")));
+        rest = &body[end + 1..];
     }
+    out.push_str(rest);
+    out
+}
+
+/// The option index of the `k`-th choice's variant `variant` (`NeoHookean`
+/// is the option `neo_hookean`).
+fn option_index(k: usize, variant: &str) -> usize {
+    let mut snake = String::new();
+    for (i, c) in variant.chars().enumerate() {
+        if c.is_uppercase() && i > 0 {
+            snake.push('_');
+        }
+        snake.extend(c.to_lowercase());
+    }
+    let c = &dea::model::params::CHOICES[k];
+    c.options
+        .iter()
+        .position(|o| o.0 == snake)
+        .unwrap_or_else(|| panic!("{}: no option {variant}", c.key))
 }
 
 fn fnv(s: &str) -> u64 {

@@ -7,7 +7,7 @@ use num_dual::Dual64;
 use serde::Serialize;
 
 use crate::analysis::equilibrium::{BranchEnd, Cost, LoadPoint};
-use crate::model::effects::breakdown::{ratio, strength};
+use crate::model::effects::breakdown::ratio;
 use crate::model::energy::{count, Model};
 use crate::model::kinematics::Kinematics;
 use crate::model::Effect;
@@ -43,7 +43,8 @@ impl Model {
         }
         let d = &self.design;
         let g = &d.geometry;
-        let (eb, n) = strength(d);
+        let s = &d.effects.breakdown;
+        let (eb, n) = (s.e_b, s.e_b_exp);
         let target = (g.h_a0 * eb).ln();
         let lam = |theta: f64| Kinematics::at(g, theta).lambda1;
         let phi_of = |p: &LoadPoint| 0.5 * p.s.ln() + (1.0 - n) * lam(p.theta).ln() - target;
@@ -60,7 +61,7 @@ impl Model {
             }),
             BranchEnd::NoLoad | BranchEnd::Unrestrained | BranchEnd::RestAtBound(_) => None,
         };
-        let ratio_at_end = end_point.map_or(0.0, |p| ratio(d, lam(p.theta), p.s.sqrt()));
+        let ratio_at_end = end_point.map_or(0.0, |p| ratio(d, s, lam(p.theta), p.s.sqrt()));
         let mut points: Vec<LoadPoint> = trail.to_vec();
         points.extend(end_point);
         count(Effect::Breakdown, points.len() as u64);

@@ -24,7 +24,7 @@
 use num_dual::{Dual2_64, Dual64};
 use serde::Serialize;
 
-use crate::model::effects::supply::{self, Drive};
+use crate::model::effects::supply::Drive;
 use crate::model::effects::{count, drag, inertia, viscoelastic, Effect};
 use crate::model::kinematics::Kinematics;
 use crate::model::Model;
@@ -135,7 +135,11 @@ impl Dynamics {
         }
         let d = &model.design;
         let (drive, f_hz, r_s) = if sc.has(Effect::Supply) {
-            (supply::drive(d), supply::f_hz(d), supply::r_s_ohm(d))
+            (
+                d.effects.supply.drive,
+                d.effects.supply.f_hz,
+                d.effects.supply.r_s,
+            )
         } else {
             (Drive::Step, 1.0, 0.0)
         };
@@ -160,7 +164,9 @@ impl Dynamics {
             drive,
             f_hz,
             drag: sc.has(Effect::Drag),
-            prony: sc.has(Effect::Viscoelastic).then(|| viscoelastic::prony(d)),
+            prony: sc
+                .has(Effect::Viscoelastic)
+                .then(|| viscoelastic::prony(&d.effects.viscoelastic)),
             r_s,
             half: None,
         })
@@ -192,7 +198,8 @@ impl Dynamics {
     /// M(θ), kg·m².
     pub fn mass(&self, theta: f64) -> f64 {
         count(Effect::Inertia, 1);
-        inertia::mass(&self.model.design, theta)
+        let d = &self.model.design;
+        inertia::mass(d, &d.effects.weight, &d.effects.inertia, theta)
     }
 
     /// U″ at the rest state with V = 0, J/rad².
@@ -224,7 +231,9 @@ impl Dynamics {
             self.model.rest_theta(),
             false,
         );
-        (k / (inertia::line_masses(&self.model.design).0 * (q.a2 + q.b2))).sqrt()
+        let d = &self.model.design;
+        (k / (inertia::line_masses(d, &d.effects.weight, &d.effects.inertia).0 * (q.a2 + q.b2)))
+            .sqrt()
             / (2.0 * std::f64::consts::PI)
     }
 
@@ -245,7 +254,13 @@ impl Dynamics {
 
     /// Added over structural mass at the rest state.
     pub fn added_mass_ratio(&self) -> f64 {
-        inertia::added_mass_ratio(&self.model.design, self.model.rest_theta())
+        let d = &self.model.design;
+        inertia::added_mass_ratio(
+            d,
+            &d.effects.weight,
+            &d.effects.inertia,
+            self.model.rest_theta(),
+        )
     }
 
     /// Drive voltage V_s at t, V.
@@ -293,10 +308,15 @@ impl Dynamics {
             }
         }
         count(Effect::Inertia, 1);
-        let m = inertia::mass(d, Dual64::from_re(theta).derivative());
+        let m = inertia::mass(
+            d,
+            &d.effects.weight,
+            &d.effects.inertia,
+            Dual64::from_re(theta).derivative(),
+        );
         let q_drag = if self.drag {
             count(Effect::Drag, 1);
-            drag::force(d, theta, omega)
+            drag::force(d, &d.effects.weight, &d.effects.drag, theta, omega)
         } else {
             0.0
         };
@@ -588,7 +608,7 @@ impl ResponseJob {
         opts: &DynOptions,
     ) -> Result<Self, DynError> {
         let dy = Dynamics::new(model, v_kv)?;
-        let t_end = t_end.unwrap_or_else(|| supply::t_end_s(&model.design));
+        let t_end = t_end.unwrap_or(model.design.effects.supply.t_end_s);
         if !(t_end > 0.0 && t_end.is_finite()) {
             return Err(err(
                 "t_end_s",
@@ -663,7 +683,12 @@ impl ResponseJob {
     fn field(&self, t: f64, y: &[f64; N]) -> f64 {
         let k = Kinematics::at(&self.dy.model.design.geometry, y[0]);
         Effect::Breakdown
-            .check(&self.dy.model.design, &k, self.dy.v_c(t, y))
+            .check(
+                &self.dy.model.design,
+                &self.dy.model.design.effects,
+                &k,
+                self.dy.v_c(t, y),
+            )
             .map_or(f64::NEG_INFINITY, |c| c.value - 1.0)
     }
 

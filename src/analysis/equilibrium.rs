@@ -588,7 +588,7 @@ impl Model {
         let mut checks = [None; N_EFFECTS];
         for e in self.scene.effects() {
             energies[e as usize] = ev.term(e, s);
-            checks[e as usize] = e.check(&self.design, &k, v);
+            checks[e as usize] = e.check(&self.design, &self.design.effects, &k, v);
         }
         let (tip_x, tip_y, tip_d, capacitance) = match fill {
             Fill::All => self.tip_and_capacitance(theta, &k),

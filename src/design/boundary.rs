@@ -218,7 +218,7 @@ impl Problem {
                     return None;
                 }
                 let lam = Kinematics::at(&m.design.geometry, theta).lambda1;
-                ratio(&m.design, lam, s.sqrt()).ln()
+                ratio(&m.design, &m.design.effects.breakdown, lam, s.sqrt()).ln()
             }
         };
         let g = [sl.d1(s), g2];
@@ -248,10 +248,16 @@ impl Problem {
                     return None;
                 }
                 let k = Kinematics::at(&m.design.geometry, Dual64::from_re(theta).derivative());
-                let n = m.design.setting("E_b_exp");
+                let n = m.design.effects.breakdown.e_b_exp;
                 jac[0][0] = u_tt;
                 jac[1][0] = (1.0 - n) * k.lambda1.eps / k.lambda1.re;
-                ratio(&m.design, k.lambda1.re, s.sqrt()).ln()
+                ratio(
+                    &m.design,
+                    &m.design.effects.breakdown,
+                    k.lambda1.re,
+                    s.sqrt(),
+                )
+                .ln()
             }
         };
         for (c, f) in self.free.iter().enumerate() {

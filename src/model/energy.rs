@@ -183,7 +183,7 @@ impl Model {
         self.scene.energies().any(|e| {
             probe.iter().any(|&th| {
                 let k = Kinematics::at(g, num_dual::Dual64::from_re(th).derivative());
-                e.energy(&self.design, &k)
+                e.energy(&self.design, &self.design.effects, &k)
                     .is_some_and(|t| t.per_v2.re != 0.0 || t.per_v2.eps != 0.0)
             })
         })
@@ -294,7 +294,7 @@ impl Model {
         let kinematics = Kinematics::at(&self.design.geometry, theta);
         COUNTS.with(|c| {
             for e in self.scene.effects() {
-                if let Some(t) = e.energy(&self.design, &kinematics) {
+                if let Some(t) = e.energy(&self.design, &self.design.effects, &kinematics) {
                     c[e as usize].set(c[e as usize].get() + 1);
                     f(e, t);
                 }
@@ -364,7 +364,7 @@ impl Model {
         let theta = self
             .scene
             .effects()
-            .map(|e| e.theta_max(&self.design))
+            .map(|e| e.theta_max(&self.design, &self.design.effects))
             .fold(guard, f64::min);
         let kind = if theta < guard {
             ThetaBound::Locking
@@ -387,7 +387,7 @@ impl Model {
         let theta = self
             .scene
             .effects()
-            .map(|e| e.theta_min(&self.design))
+            .map(|e| e.theta_min(&self.design, &self.design.effects))
             .fold(guard.theta, f64::max);
         let kind = if theta > guard.theta {
             ThetaBound::Locking

@@ -7,6 +7,7 @@
 //! Link key `material`. Choosing a preset sets its values; later keys in a
 //! link override them, and a link writes the preset plus the overrides.
 
+use super::effects::hyperelastic::Hyperelastic;
 use super::params::{spec, Params};
 
 /// One preset.
@@ -16,7 +17,7 @@ pub struct Material {
     pub key: &'static str,
     pub label: &'static str,
     /// The `model` option.
-    pub model: &'static str,
+    pub model: Hyperelastic,
     /// (parameter key, value in its unit, source).
     pub values: &'static [(&'static str, f64, &'static str)],
 }
@@ -32,7 +33,7 @@ pub const MATERIALS: &[Material] = &[
     Material {
         key: "vhb4905",
         label: "VHB 4905 (Table 2)",
-        model: "yeoh",
+        model: Hyperelastic::Yeoh,
         values: &[
             ("c1", 0.014070, TABLE2_SRC),
             ("c2", -1.8493e-4, TABLE2_SRC),
@@ -47,7 +48,7 @@ pub const MATERIALS: &[Material] = &[
     Material {
         key: "vhb4910",
         label: "VHB 4910",
-        model: "gent",
+        model: Hyperelastic::Gent,
         values: &[
             ("mu", 0.045, "Gent fit widely used for VHB 4910 (μ ≈ 45 kPa), representative: 30–60 kPa reported"),
             ("Jm", 120.0, "Gent fit widely used for VHB 4910 (J_m ≈ 120), representative"),
@@ -61,7 +62,7 @@ pub const MATERIALS: &[Material] = &[
     Material {
         key: "elastosil2030",
         label: "Elastosil Film 2030 (silicone)",
-        model: "neo_hookean",
+        model: Hyperelastic::NeoHookean,
         values: &[
             ("mu", 0.2, "Wacker Elastosil Film 2030 data sheet (E ≈ 0.6 MPa), μ = E/3, representative"),
             ("eps_r", 2.8, "Wacker Elastosil Film 2030 data sheet (ε_r = 2.8)"),
@@ -74,7 +75,7 @@ pub const MATERIALS: &[Material] = &[
     Material {
         key: "sylgard186",
         label: "Sylgard 186 (silicone)",
-        model: "mooney_rivlin",
+        model: Hyperelastic::MooneyRivlin,
         values: &[
             ("c10", 0.1, "Mooney–Rivlin fits of Sylgard 186 (E ≈ 0.6–0.8 MPa), representative"),
             ("c01", 0.02, "Mooney–Rivlin fits of Sylgard 186, representative"),
@@ -88,7 +89,7 @@ pub const MATERIALS: &[Material] = &[
     Material {
         key: "ecoflex0030",
         label: "Ecoflex 00-30 (silicone)",
-        model: "gent",
+        model: Hyperelastic::Gent,
         values: &[
             ("mu", 0.023, "Smooth-On Ecoflex 00-30 data sheet (100 % modulus 0.069 MPa), μ ≈ E/3, representative"),
             ("Jm", 30.0, "Gent fits of Ecoflex 00-30, representative: 20–80 reported"),
@@ -114,8 +115,7 @@ impl Material {
     /// Sets this preset's model and values in `p` (and records it).
     pub fn apply(&self, index: usize, p: &mut Params) {
         p.material = index as u8;
-        p.set_choice("model", self.model)
-            .expect("preset models are valid options");
+        p.effects.strain.model = self.model;
         for &(k, v, _) in self.values {
             p.set(k, v).expect("preset values are in range");
         }
@@ -124,7 +124,7 @@ impl Material {
     /// Whether `p` differs from this preset in its model or any value: the
     /// page shows the preset as modified.
     pub fn modified(&self, p: &Params) -> bool {
-        p.choice("model") != Some(self.model)
+        p.effects.strain.model != self.model
             || self
                 .values
                 .iter()

@@ -1,7 +1,9 @@
 //! Design parameters: the one schema that the UI, share links and the CLI
-//! use, and its registry: [`SPECS`] and [`CHOICES`] are built here from the
-//! core specs (V and the geometry) and each registered effect's settings.
-//! The types are in [`super::schema`] (re-exported here), which effect
+//! use, and its registry: [`Params`] (users' units) and [`Design`] (SI)
+//! are composed here from the core (Table 2) and every registered
+//! effect's typed settings, and [`SPECS`] and [`CHOICES`] from the core
+//! specs (V and the geometry) and each effect's declared settings. The
+//! spec types are in [`super::schema`] (re-exported here), which effect
 //! files import, so the schema knows no effect.
 //!
 //! Keys and units (Supplementary Table 2 gives the defaults):
@@ -24,58 +26,117 @@
 //! every field against [`SPECS`] and yields a [`Design`] in SI units.
 
 use serde::Serialize;
-use std::fmt;
 
-use super::effects::Effect;
+use super::effects::{Effect, EffectInputs, EffectSettings};
 pub use super::geometry::Geometry;
 use super::scene::Scene;
 use super::schema::field_spec;
 pub use super::schema::{
-    clip_echo, clip_escaped, fmt_num, why_not_a_number, Access, BendLength, ChoiceSpec, Design,
-    Group, ParamError, ParamSpec, Params, EPS0, MAX_CHOICES, MAX_SLOTS,
+    clip_echo, clip_escaped, fmt_num, why_not_a_number, Access, BendLength, ChoiceSpec, Core,
+    CoreKey, Group, ParamError, ParamSpec, EPS0,
 };
 use super::section::Section;
 
-/// The text a derived `Debug` printed when `fx`/`cx` were arrays of
-/// exactly [`N_SLOTS`]/[`N_CHOICES`]: the slots past them (the schema's
-/// spare room, always 0) are left out, so a printed design reads as
-/// before (tests/steppers.rs digests it).
-impl fmt::Debug for Params {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.debug_struct("Params")
-            .field("v_kv", &self.v_kv)
-            .field("l_opp", &self.l_opp)
-            .field("h_p0", &self.h_p0)
-            .field("h_c0", &self.h_c0)
-            .field("h_a0", &self.h_a0)
-            .field("w_c0", &self.w_c0)
-            .field("w_m0", &self.w_m0)
-            .field("eps_r", &self.eps_r)
-            .field("c1", &self.c1)
-            .field("c2", &self.c2)
-            .field("c3", &self.c3)
-            .field("y", &self.y)
-            .field("bend_len", &self.bend_len)
-            .field("fx", &&self.fx[..N_SLOTS])
-            .field("cx", &&self.cx[..N_CHOICES])
-            .field("material", &self.material)
-            .finish()
+/// A design in user units (kV, mm, MPa), with the voltage it is driven at.
+/// Serializes as a map from the link keys (see [`SPECS`]) to values.
+///
+/// V is the load, not part of the design: [`Params::model`](crate::model::Params::model)
+/// builds a model without it, and the model is solved at V
+/// (`Model::solve(v_kv, …)`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Params {
+    /// Applied voltage, kV.
+    pub v_kv: f64,
+    /// OPP film length, mm. Also the initial active length l_0 (flat start).
+    pub l_opp: f64,
+    /// Top elastomer layer thickness, mm.
+    pub h_p0: f64,
+    /// Intermediate (chamber) layer thickness, mm.
+    pub h_c0: f64,
+    /// Bottom (active) layer thickness, mm.
+    pub h_a0: f64,
+    /// Chamber width, mm.
+    pub w_c0: f64,
+    /// Margin width on each side of the chamber, mm.
+    pub w_m0: f64,
+    /// Relative permittivity, dimensionless.
+    pub eps_r: f64,
+    /// Yeoh constant C_1, MPa.
+    pub c1: f64,
+    /// Yeoh constant C_2, MPa.
+    pub c2: f64,
+    /// Yeoh constant C_3, MPa.
+    pub c3: f64,
+    /// Young's modulus used for bending, MPa.
+    pub y: f64,
+    /// Length in the bending stiffness of Eq. 16.
+    pub bend_len: BendLength,
+    /// The settings of the effects added after the SI, each effect's in
+    /// the struct its file declares (`effects.tip_load.f_tip`, mN).
+    pub effects: EffectInputs,
+    /// The material preset last chosen (index into
+    /// [`super::materials::MATERIALS`]; 0 = VHB 4905, Table 2).
+    pub material: u8,
+}
+
+/// A validated design in SI units: the [`Core`] every effect reads (it
+/// derefs to it: `design.geometry`), and each effect's own settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Design {
+    pub core: Core,
+    /// Each effect's settings, SI (`effects.tip_load.f_tip`, N).
+    pub effects: EffectSettings,
+}
+
+impl std::ops::Deref for Design {
+    type Target = Core;
+    fn deref(&self) -> &Core {
+        &self.core
     }
 }
 
-/// As for [`Params`].
-impl fmt::Debug for Design {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.debug_struct("Design")
-            .field("geometry", &self.geometry)
-            .field("section", &self.section)
-            .field("eps_r", &self.eps_r)
-            .field("yeoh", &self.yeoh)
-            .field("y", &self.y)
-            .field("bend_len", &self.bend_len)
-            .field("fx", &&self.fx[..N_SLOTS])
-            .field("cx", &&self.cx[..N_CHOICES])
-            .finish()
+impl std::ops::DerefMut for Design {
+    fn deref_mut(&mut self) -> &mut Core {
+        &mut self.core
+    }
+}
+
+impl CoreKey {
+    /// The field's value in `p`.
+    pub fn get(self, p: &Params) -> f64 {
+        match self {
+            CoreKey::V => p.v_kv,
+            CoreKey::LOpp => p.l_opp,
+            CoreKey::HP0 => p.h_p0,
+            CoreKey::HC0 => p.h_c0,
+            CoreKey::HA0 => p.h_a0,
+            CoreKey::WC0 => p.w_c0,
+            CoreKey::WM0 => p.w_m0,
+            CoreKey::EpsR => p.eps_r,
+            CoreKey::C1 => p.c1,
+            CoreKey::C2 => p.c2,
+            CoreKey::C3 => p.c3,
+            CoreKey::Y => p.y,
+        }
+    }
+
+    /// Sets the field in `p`.
+    pub fn set(self, p: &mut Params, v: f64) {
+        let f = match self {
+            CoreKey::V => &mut p.v_kv,
+            CoreKey::LOpp => &mut p.l_opp,
+            CoreKey::HP0 => &mut p.h_p0,
+            CoreKey::HC0 => &mut p.h_c0,
+            CoreKey::HA0 => &mut p.h_a0,
+            CoreKey::WC0 => &mut p.w_c0,
+            CoreKey::WM0 => &mut p.w_m0,
+            CoreKey::EpsR => &mut p.eps_r,
+            CoreKey::C1 => &mut p.c1,
+            CoreKey::C2 => &mut p.c2,
+            CoreKey::C3 => &mut p.c3,
+            CoreKey::Y => &mut p.y,
+        };
+        *f = v;
     }
 }
 
@@ -111,8 +172,7 @@ pub const TABLE2: Params = Params {
     c3: 4.042e-6,
     y: 0.26,
     bend_len: BendLength::Deformed,
-    fx: slot_defaults(),
-    cx: choice_defaults(),
+    effects: EffectInputs::DEFAULT,
     material: 0,
 };
 
@@ -124,11 +184,27 @@ impl Default for Params {
 }
 
 impl ParamSpec {
+    /// This parameter's value in `p`.
+    pub fn value(&self, p: &Params) -> f64 {
+        match self.access {
+            Access::Core(k) => k.get(p),
+            Access::Own { effect, j } => Effect::ALL[effect].get(&p.effects, j),
+        }
+    }
+
+    /// Sets this parameter in `p` (unchecked; see [`ParamSpec::check`]).
+    pub fn put(&self, p: &mut Params, v: f64) {
+        match self.access {
+            Access::Core(k) => k.set(p, v),
+            Access::Own { effect, j } => Effect::ALL[effect].set(&mut p.effects, j, v),
+        }
+    }
+
     /// The default value of this parameter.
     pub fn default_value(&self) -> f64 {
         match self.access {
-            Access::Field { get, .. } => get(&TABLE2),
-            Access::Slot(_) => self.default,
+            Access::Core(k) => k.get(&TABLE2),
+            Access::Own { .. } => self.default,
         }
     }
 
@@ -150,13 +226,53 @@ impl ChoiceSpec {
     pub fn owner(&self) -> Option<Effect> {
         self.owner_ix.map(|i| Effect::ALL[i])
     }
+
+    /// The option index chosen in `p`.
+    pub fn option(&self, p: &Params) -> usize {
+        self.owner()
+            .map_or(self.default, |e| e.option(&p.effects, self.index))
+    }
+
+    /// The option key chosen in `p`.
+    pub fn value(&self, p: &Params) -> &'static str {
+        self.options[self.option(p).min(self.options.len() - 1)].0
+    }
+
+    /// Chooses option `i` in `p`.
+    pub fn put(&self, p: &mut Params, i: usize) {
+        if let Some(e) = self.owner() {
+            e.set_option(&mut p.effects, self.index, i);
+        }
+    }
+}
+
+impl Effect {
+    /// Every setting this effect owns, in [`SPECS`] (its Table 2 core
+    /// fields, then its own).
+    pub fn settings(self) -> &'static [ParamSpec] {
+        owned(SPECS, |s| s.owner_ix, self)
+    }
+
+    /// Every choice this effect owns, in [`CHOICES`].
+    pub fn choices(self) -> &'static [ChoiceSpec] {
+        owned(CHOICES, |c| c.owner_ix, self)
+    }
+}
+
+/// The run of `all` owned by `e` (the registry lays each effect's out
+/// together, in registry order).
+fn owned<T>(all: &'static [T], owner: fn(&T) -> Option<usize>, e: Effect) -> &'static [T] {
+    let mine = |x: &T| owner(x) == Some(e as usize);
+    let from = all.iter().position(mine).unwrap_or(all.len());
+    let len = all[from..].iter().take_while(|x| mine(x)).count();
+    &all[from..from + len]
 }
 
 /// The load V and the geometry: every scene has them.
 const CORE: &[ParamSpec] = &[
     field_spec!(
         "V",
-        v_kv,
+        V,
         "Applied voltage",
         "kV",
         Drive,
@@ -169,7 +285,7 @@ const CORE: &[ParamSpec] = &[
     ),
     field_spec!(
         "l_opp",
-        l_opp,
+        LOpp,
         "OPP film length",
         "mm",
         Geometry,
@@ -182,7 +298,7 @@ const CORE: &[ParamSpec] = &[
     ),
     field_spec!(
         "h_p0",
-        h_p0,
+        HP0,
         "Top layer thickness",
         "mm",
         Geometry,
@@ -195,7 +311,7 @@ const CORE: &[ParamSpec] = &[
     ),
     field_spec!(
         "h_c0",
-        h_c0,
+        HC0,
         "Chamber layer thickness",
         "mm",
         Geometry,
@@ -208,7 +324,7 @@ const CORE: &[ParamSpec] = &[
     ),
     field_spec!(
         "h_a0",
-        h_a0,
+        HA0,
         "Active layer thickness",
         "mm",
         Geometry,
@@ -221,7 +337,7 @@ const CORE: &[ParamSpec] = &[
     ),
     field_spec!(
         "w_c0",
-        w_c0,
+        WC0,
         "Chamber width",
         "mm",
         Geometry,
@@ -234,7 +350,7 @@ const CORE: &[ParamSpec] = &[
     ),
     field_spec!(
         "w_m0",
-        w_m0,
+        WM0,
         "Margin width",
         "mm",
         Geometry,
@@ -247,28 +363,15 @@ const CORE: &[ParamSpec] = &[
     ),
 ];
 
-const fn count_specs() -> (usize, usize) {
+const fn count_specs() -> usize {
     let mut n = CORE.len();
-    let mut slots = 0;
     let mut i = 0;
     while i < Effect::ALL.len() {
-        let s = Effect::ALL[i].settings();
-        n += s.len();
-        let mut j = 0;
-        while j < s.len() {
-            if let Access::Slot(_) = s[j].access {
-                slots += 1;
-            }
-            j += 1;
-        }
+        n += Effect::ALL[i].core_settings().len() + Effect::ALL[i].own_settings().len();
         i += 1;
     }
-    (n, slots)
+    n
 }
-
-/// Number of effect-owned slot settings ([`Params::fx`]).
-pub const N_SLOTS: usize = count_specs().1;
-const _: () = assert!(N_SLOTS <= MAX_SLOTS, "raise schema::MAX_SLOTS");
 
 const fn build_specs<const N: usize>() -> [ParamSpec; N] {
     let mut out = [CORE[0]; N];
@@ -277,19 +380,27 @@ const fn build_specs<const N: usize>() -> [ParamSpec; N] {
         out[n] = CORE[n];
         n += 1;
     }
-    let mut slot = 0;
     let mut i = 0;
     while i < Effect::ALL.len() {
         let e = Effect::ALL[i];
-        let s = e.settings();
+        let core = e.core_settings();
         let mut j = 0;
-        while j < s.len() {
-            let mut sp = s[j];
+        while j < core.len() {
+            let mut sp = core[j];
             sp.owner_ix = Some(e as usize);
-            if let Access::Slot(_) = sp.access {
-                sp.access = Access::Slot(slot);
-                slot += 1;
-            }
+            out[n] = sp;
+            n += 1;
+            j += 1;
+        }
+        let own = e.own_settings();
+        let mut j = 0;
+        while j < own.len() {
+            let mut sp = own[j];
+            sp.owner_ix = Some(e as usize);
+            sp.access = Access::Own {
+                effect: e as usize,
+                j,
+            };
             out[n] = sp;
             n += 1;
             j += 1;
@@ -299,21 +410,17 @@ const fn build_specs<const N: usize>() -> [ParamSpec; N] {
     out
 }
 
-const SPEC_ARRAY: [ParamSpec; count_specs().0] = build_specs();
+const SPEC_ARRAY: [ParamSpec; count_specs()] = build_specs();
 
 const fn count_choices() -> usize {
     let mut n = 0;
     let mut i = 0;
     while i < Effect::ALL.len() {
-        n += Effect::ALL[i].choices().len();
+        n += Effect::ALL[i].own_choices().len();
         i += 1;
     }
     n
 }
-
-/// Number of choices ([`Params::cx`]).
-pub const N_CHOICES: usize = count_choices();
-const _: () = assert!(N_CHOICES <= MAX_CHOICES, "raise schema::MAX_CHOICES");
 
 const fn build_choices<const N: usize>() -> [ChoiceSpec; N] {
     const NONE: ChoiceSpec = ChoiceSpec {
@@ -321,7 +428,7 @@ const fn build_choices<const N: usize>() -> [ChoiceSpec; N] {
         label: "",
         options: &[("", "")],
         default: 0,
-        slot: 0,
+        index: 0,
         owner_ix: None,
     };
     let mut out = [NONE; N];
@@ -329,12 +436,12 @@ const fn build_choices<const N: usize>() -> [ChoiceSpec; N] {
     let mut i = 0;
     while i < Effect::ALL.len() {
         let e = Effect::ALL[i];
-        let c = e.choices();
+        let c = e.own_choices();
         let mut j = 0;
         while j < c.len() {
             let mut sp = c[j];
             sp.owner_ix = Some(e as usize);
-            sp.slot = n;
+            sp.index = j;
             out[n] = sp;
             n += 1;
             j += 1;
@@ -344,7 +451,7 @@ const fn build_choices<const N: usize>() -> [ChoiceSpec; N] {
     out
 }
 
-const CHOICE_ARRAY: [ChoiceSpec; N_CHOICES] = build_choices();
+const CHOICE_ARRAY: [ChoiceSpec; count_choices()] = build_choices();
 
 /// Every choice, in registry order.
 pub const CHOICES: &[ChoiceSpec] = &CHOICE_ARRAY;
@@ -354,33 +461,11 @@ pub fn choice(key: &str) -> Option<&'static ChoiceSpec> {
     CHOICES.iter().find(|c| c.key == key)
 }
 
-const fn choice_defaults() -> [u8; MAX_CHOICES] {
-    let mut out = [0u8; MAX_CHOICES];
-    let mut i = 0;
-    while i < N_CHOICES {
-        out[i] = CHOICE_ARRAY[i].default as u8;
-        i += 1;
-    }
-    out
-}
-
 /// Every numeric parameter, in display order: V and the geometry, then
 /// each effect's settings in registry order. Ranges: thicknesses span
 /// 1 µm to 5 mm, lengths 1 mm to 1 m; material constants may take either
 /// sign where the Yeoh fit allows it (C_2 is negative for VHB).
 pub const SPECS: &[ParamSpec] = &SPEC_ARRAY;
-
-const fn slot_defaults() -> [f64; MAX_SLOTS] {
-    let mut out = [0.0; MAX_SLOTS];
-    let mut i = 0;
-    while i < SPEC_ARRAY.len() {
-        if let Access::Slot(k) = SPEC_ARRAY[i].access {
-            out[k] = SPEC_ARRAY[i].default;
-        }
-        i += 1;
-    }
-    out
-}
 
 /// Looks up a parameter's schema by key.
 pub fn spec(key: &str) -> Option<&'static ParamSpec> {
@@ -390,23 +475,6 @@ pub fn spec(key: &str) -> Option<&'static ParamSpec> {
 /// Every key a link or query may carry for the design, `bend_len` included.
 pub fn is_param_key(key: &str) -> bool {
     key == "bend_len" || spec(key).is_some()
-}
-
-impl Design {
-    /// The value of an effect's setting, user units (the spec's unit).
-    /// Effects read their settings by key through this, so no other file
-    /// names them; an unknown key is a programming error caught by tests.
-    pub fn setting(&self, key: &str) -> f64 {
-        match spec(key).map(|s| s.access) {
-            Some(Access::Slot(i)) => self.fx[i],
-            _ => f64::NAN,
-        }
-    }
-
-    /// The option key of an effect's choice ("" for an unknown key).
-    pub fn choice(&self, key: &str) -> &'static str {
-        choice(key).map_or("", |c| c.options[self.cx[c.slot] as usize].0)
-    }
 }
 
 impl Params {
@@ -424,7 +492,7 @@ impl Params {
     pub fn set_choice(&mut self, key: &str, text: &str) -> Result<(), ParamError> {
         let c =
             choice(key).ok_or_else(|| ParamError::new(key, text, "is not a choice".to_string()))?;
-        self.cx[c.slot] = c.parse(text)? as u8;
+        c.put(self, c.parse(text)?);
         Ok(())
     }
 
@@ -458,14 +526,15 @@ impl Params {
             w_m0: self.w_m0 * mm,
         };
         Ok(Design {
-            section: Section::of(&geometry),
-            geometry,
-            eps_r: self.eps_r,
-            yeoh: [self.c1 * 1e6, self.c2 * 1e6, self.c3 * 1e6],
-            y: self.y * 1e6,
-            bend_len: self.bend_len,
-            fx: self.fx,
-            cx: self.cx,
+            core: Core {
+                section: Section::of(&geometry),
+                geometry,
+                eps_r: self.eps_r,
+                yeoh: [self.c1 * 1e6, self.c2 * 1e6, self.c3 * 1e6],
+                y: self.y * 1e6,
+                bend_len: self.bend_len,
+            },
+            effects: self.effects.si(),
         })
     }
 
@@ -489,13 +558,9 @@ mod tests {
             assert!(!keys[..i].contains(k), "{k} declared twice");
         }
         for s in SPECS {
-            if let Access::Slot(i) = s.access {
-                assert_eq!(TABLE2.fx[i].to_bits(), s.default.to_bits(), "{}", s.key);
-                assert!(
-                    s.owner().is_some(),
-                    "{}: a slot belongs to an effect",
-                    s.key
-                );
+            if let Access::Own { effect, .. } = s.access {
+                assert_eq!(s.value(&TABLE2).to_bits(), s.default.to_bits(), "{}", s.key);
+                assert_eq!(s.owner(), Some(Effect::ALL[effect]), "{}", s.key);
             }
             let d = s.default_value();
             assert!(s.check(d).is_ok(), "{}", s.key);
@@ -546,5 +611,90 @@ mod tests {
         );
         assert_eq!(j["model"], "yeoh");
         assert_eq!(j["material"], "vhb4905");
+    }
+
+    #[test]
+    fn every_setting_and_choice_reaches_its_own_field() {
+        // Each setting written alone lands in its own field and nowhere
+        // else: the positions the registry numbers match the fields the
+        // `settings!` table declares.
+        for (i, sp) in SPECS.iter().enumerate() {
+            let mut p = TABLE2;
+            let v = sp.default_value() + 1.0;
+            sp.put(&mut p, v);
+            for (k, other) in SPECS.iter().enumerate() {
+                let want = if k == i { v } else { other.default_value() };
+                assert_eq!(
+                    other.value(&p).to_bits(),
+                    want.to_bits(),
+                    "{} via {}",
+                    other.key,
+                    sp.key
+                );
+            }
+        }
+        for c in CHOICES {
+            assert_eq!(c.option(&TABLE2), c.default, "{}", c.key);
+            for i in 0..c.options.len() {
+                let mut p = TABLE2;
+                c.put(&mut p, i);
+                assert_eq!(c.option(&p), i, "{}", c.key);
+                assert_eq!(c.value(&p), c.options[i].0, "{}", c.key);
+                let others = CHOICES.iter().filter(|o| o.key != c.key);
+                assert!(
+                    others.into_iter().all(|o| o.option(&p) == o.default),
+                    "{}",
+                    c.key
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_when_names_a_choice_of_its_own_effect_and_its_options() {
+        // `when` is data, compared by key: a typo would hide a setting
+        // silently, so every one is checked here.
+        for sp in SPECS.iter().filter(|s| s.when.is_some()) {
+            let (k, opts) = sp.when.unwrap();
+            let c = choice(k).unwrap_or_else(|| panic!("{}: no choice {k}", sp.key));
+            assert_eq!(c.owner(), sp.owner(), "{}", sp.key);
+            for o in opts {
+                assert!(
+                    c.options.iter().any(|x| x.0 == *o),
+                    "{}: {k} has no {o}",
+                    sp.key
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn validation_converts_each_setting_to_si_once() {
+        // The factors of the `settings!` tables: mN, µm, V/µm, MΩ, MPa.
+        let mut p = TABLE2;
+        for (k, v) in [
+            ("F_tip", 2.5),
+            ("h_opp", 20.0),
+            ("E_b", 30.0),
+            ("R_s", 4.0),
+            ("mu", 0.5),
+        ] {
+            p.set(k, v).unwrap();
+        }
+        p.set_choice("medium", "air").unwrap();
+        p.set_choice("model", "gent").unwrap();
+        let d = p.validate().unwrap();
+        let e = &d.effects;
+        assert_eq!(e.tip_load.f_tip, 2.5 * 1e-3);
+        assert_eq!(e.weight.h_opp, 20.0 * 1e-6);
+        assert_eq!(e.breakdown.e_b, 30.0 * 1e6);
+        assert_eq!(e.supply.r_s, 4.0 * 1e6);
+        assert_eq!(e.strain.mu, 0.5 * 1e6);
+        assert_eq!(e.strain.jm, 100.0, "dimensionless: unchanged");
+        assert_eq!(e.weight.medium, super::super::effects::weight::Medium::Air);
+        assert_eq!(
+            e.strain.model,
+            super::super::effects::hyperelastic::Hyperelastic::Gent
+        );
     }
 }

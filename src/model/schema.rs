@@ -1,24 +1,15 @@
-//! The schema of a design: [`Params`] (user units), the [`ParamSpec`] and
-//! [`ChoiceSpec`] an effect declares its settings with, [`Design`] (SI
-//! units) and [`ParamError`]. Knows no effect: the registry
-//! ([`crate::model::params`]) builds `SPECS` from the core specs and each
-//! effect's settings, and validates a `Params` into a `Design`.
+//! The schema of a design: the [`ParamSpec`] and [`ChoiceSpec`] an effect
+//! declares its settings with, the SI [`Core`] of a design (Table 2's
+//! parameters, which every effect may read) and [`ParamError`]. Knows no
+//! effect: the registry ([`crate::model::params`]) composes `Params` and
+//! `Design` from the core and each effect's settings, builds `SPECS`, and
+//! validates a `Params` into a `Design`.
 
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
 use super::geometry::Geometry;
 use super::section::Section;
-
-/// Room for the effects' slot settings in [`Params::fx`] and
-/// [`Design::fx`]: the registry uses the first
-/// [`N_SLOTS`](crate::model::params::N_SLOTS) and checks at compile time
-/// that they fit (raise this if an added effect needs more).
-pub const MAX_SLOTS: usize = 32;
-
-/// Room for the effects' choices in [`Params::cx`] and [`Design::cx`] (as
-/// [`MAX_SLOTS`]).
-pub const MAX_CHOICES: usize = 8;
 
 /// Permittivity of free space as given in Supplementary Table 2, F/m.
 pub const EPS0: f64 = 8.85e-12;
@@ -64,54 +55,6 @@ impl BendLength {
     }
 }
 
-/// A design in user units (kV, mm, MPa), with the voltage it is driven at.
-/// Serializes as a map from the link keys (see [`crate::model::params::SPECS`]) to values.
-///
-/// V is the load, not part of the design: [`Params::model`] builds a model
-/// without it, and the model is solved at V (`Model::solve(v_kv, …)`).
-/// `Debug` (in the registry, [`crate::model::params`]) prints the slots in
-/// use, as the derived `Debug` of an array of exactly that many would.
-#[derive(Clone, Copy, PartialEq)]
-pub struct Params {
-    /// Applied voltage, kV.
-    pub v_kv: f64,
-    /// OPP film length, mm. Also the initial active length l_0 (flat start).
-    pub l_opp: f64,
-    /// Top elastomer layer thickness, mm.
-    pub h_p0: f64,
-    /// Intermediate (chamber) layer thickness, mm.
-    pub h_c0: f64,
-    /// Bottom (active) layer thickness, mm.
-    pub h_a0: f64,
-    /// Chamber width, mm.
-    pub w_c0: f64,
-    /// Margin width on each side of the chamber, mm.
-    pub w_m0: f64,
-    /// Relative permittivity, dimensionless.
-    pub eps_r: f64,
-    /// Yeoh constant C_1, MPa.
-    pub c1: f64,
-    /// Yeoh constant C_2, MPa.
-    pub c2: f64,
-    /// Yeoh constant C_3, MPa.
-    pub c3: f64,
-    /// Young's modulus used for bending, MPa.
-    pub y: f64,
-    /// Length in the bending stiffness of Eq. 16.
-    pub bend_len: BendLength,
-    /// Settings of the effects added after the SI, by slot (see
-    /// [`Access::Slot`]); read them through
-    /// [`crate::model::params::SPECS`] (slots past the registry's
-    /// [`N_SLOTS`](crate::model::params::N_SLOTS) stay 0).
-    pub fx: [f64; MAX_SLOTS],
-    /// The effects' choices, by slot (option index; see
-    /// [`crate::model::params::CHOICES`]).
-    pub cx: [u8; MAX_CHOICES],
-    /// The material preset last chosen (index into
-    /// [`super::materials::MATERIALS`]; 0 = VHB 4905, Table 2).
-    pub material: u8,
-}
-
 /// Which control group a parameter belongs to in the UI.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Group {
@@ -124,18 +67,32 @@ pub enum Group {
     Dynamics,
 }
 
-/// Where a parameter's value lives in [`Params`].
+/// A parameter of the design's core: Table 2's, held in named fields of
+/// `Params` (ver=1 links name them).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CoreKey {
+    V,
+    LOpp,
+    HP0,
+    HC0,
+    HA0,
+    WC0,
+    WM0,
+    EpsR,
+    C1,
+    C2,
+    C3,
+    Y,
+}
+
+/// Where a parameter's value lives in `Params`.
 #[derive(Clone, Copy, Debug)]
 pub enum Access {
-    /// A named field (the SI's parameters, which ver=1 links name).
-    Field {
-        get: fn(&Params) -> f64,
-        set: fn(&mut Params, f64),
-    },
-    /// Slot `i` of [`Params::fx`]: the settings of effects added after the
-    /// SI. An effect file declares `Slot(k)` for its k-th setting; the
-    /// registry renumbers them globally (see [`SPECS`]).
-    Slot(usize),
+    /// A field of the core.
+    Core(CoreKey),
+    /// Setting `j` of effect `effect`'s own settings (its index in
+    /// `Effect::ALL`; the registry sets both when it builds `SPECS`).
+    Own { effect: usize, j: usize },
 }
 
 /// Schema of one numeric parameter.
@@ -158,8 +115,8 @@ pub struct ParamSpec {
     pub slider_min: f64,
     pub slider_max: f64,
     pub step: f64,
-    /// Default value of a slot; a field's default is its value in
-    /// [`TABLE2`] (use [`ParamSpec::default_value`]).
+    /// Default value of an effect's own setting; a core field's default
+    /// is its value in Table 2 (use `ParamSpec::default_value`).
     pub default: f64,
     pub access: Access,
     /// Index in `Effect::ALL` of the effect that owns it, set by the
@@ -172,7 +129,7 @@ pub struct ParamSpec {
 }
 
 /// Schema of a choice among named options (`model=gent`, `medium=air`),
-/// owned by an effect and stored in [`Params::cx`].
+/// owned by an effect and stored in its settings as an enum.
 #[derive(Clone, Copy, Debug)]
 pub struct ChoiceSpec {
     pub key: &'static str,
@@ -181,8 +138,8 @@ pub struct ChoiceSpec {
     pub options: &'static [(&'static str, &'static str)],
     /// Index of the default option.
     pub default: usize,
-    /// Slot in [`Params::cx`] (renumbered by the registry).
-    pub slot: usize,
+    /// Its position among its effect's choices (set by the registry).
+    pub index: usize,
     /// As [`ParamSpec::owner_ix`].
     pub owner_ix: Option<usize>,
 }
@@ -198,11 +155,6 @@ impl ChoiceSpec {
         })
     }
 
-    /// The option key chosen in `p`.
-    pub fn value(&self, p: &Params) -> &'static str {
-        self.options[p.cx[self.slot] as usize].0
-    }
-
     /// The option key chosen by default.
     pub fn default_key(&self) -> &'static str {
         self.options[self.default].0
@@ -210,22 +162,6 @@ impl ChoiceSpec {
 }
 
 impl ParamSpec {
-    /// This parameter's value in `p`.
-    pub fn value(&self, p: &Params) -> f64 {
-        match self.access {
-            Access::Field { get, .. } => get(p),
-            Access::Slot(i) => p.fx[i],
-        }
-    }
-
-    /// Sets this parameter in `p` (unchecked; see [`ParamSpec::check`]).
-    pub fn put(&self, p: &mut Params, v: f64) {
-        match self.access {
-            Access::Field { set, .. } => set(p, v),
-            Access::Slot(i) => p.fx[i] = v,
-        }
-    }
-
     /// Checks one value against the range, naming the key on failure.
     pub fn check(&self, v: f64) -> Result<f64, ParamError> {
         let ok = v.is_finite()
@@ -337,9 +273,9 @@ pub fn fmt_num(v: f64) -> String {
     }
 }
 
-/// The one [`ParamSpec`] constructor behind [`field_spec!`] and
-/// [`slot_spec!`], which differ only in where the value lives (`access`)
-/// and where its default comes from.
+/// The one [`ParamSpec`] constructor behind [`field_spec!`] and an
+/// effect's `settings!`, which differ only in where the value lives
+/// (`access`) and where its default comes from.
 macro_rules! param_spec {
     ($key:literal, $label:literal, $unit:literal, $group:ident, $min:expr, $excl:expr,
      $max:expr, $smin:expr, $smax:expr, $step:expr, $default:expr, $access:expr) => {
@@ -363,11 +299,10 @@ macro_rules! param_spec {
 }
 pub(crate) use param_spec;
 
-/// A parameter stored in a [`Params`] field:
-/// `field_spec!(key, field, label, unit, Group, min, min_exclusive, max,
-/// slider_min, slider_max, step)`; its default is the field's value in
-/// [`TABLE2`] (read at run time: TABLE2 itself is built from these specs'
-/// slot defaults, so the spec's own default is NaN).
+/// A parameter of the design's core, Table 2's:
+/// `field_spec!(key, CoreKey, label, unit, Group, min, min_exclusive, max,
+/// slider_min, slider_max, step)`; its default is its value in Table 2
+/// (read at run time, so the spec's own default is NaN).
 macro_rules! field_spec {
     ($key:literal, $field:ident, $label:literal, $unit:literal, $group:ident,
      $min:expr, $excl:expr, $max:expr, $smin:expr, $smax:expr, $step:expr) => {
@@ -383,38 +318,11 @@ macro_rules! field_spec {
             $smax,
             $step,
             f64::NAN,
-            $crate::model::schema::Access::Field {
-                get: |p| p.$field,
-                set: |p, v| p.$field = v,
-            }
+            $crate::model::schema::Access::Core($crate::model::schema::CoreKey::$field)
         )
     };
 }
 pub(crate) use field_spec;
-
-/// An effect's own setting, its k-th:
-/// `slot_spec!(k, key, label, unit, Group, min, min_exclusive, max,
-/// slider_min, slider_max, step, default)`.
-macro_rules! slot_spec {
-    ($k:expr, $key:literal, $label:literal, $unit:literal, $group:ident,
-     $min:expr, $excl:expr, $max:expr, $smin:expr, $smax:expr, $step:expr, $default:expr) => {
-        $crate::model::schema::param_spec!(
-            $key,
-            $label,
-            $unit,
-            $group,
-            $min,
-            $excl,
-            $max,
-            $smin,
-            $smax,
-            $step,
-            $default,
-            $crate::model::schema::Access::Slot($k)
-        )
-    };
-}
-pub(crate) use slot_spec;
 
 /// A rejected value: which key, what was given, and what is allowed.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -442,10 +350,11 @@ impl fmt::Display for ParamError {
 
 impl std::error::Error for ParamError {}
 
-/// A validated design in SI units, with the section properties computed once.
-/// `Debug` as for [`Params`].
-#[derive(Clone, Copy, PartialEq)]
-pub struct Design {
+/// The core of a validated design in SI units: the geometry with its
+/// section computed once, and Table 2's material constants. Every effect
+/// may read it; each effect's own settings come to it beside this.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Core {
     pub geometry: Geometry,
     pub section: Section,
     pub eps_r: f64,
@@ -454,8 +363,4 @@ pub struct Design {
     /// Young's modulus, Pa.
     pub y: f64,
     pub bend_len: BendLength,
-    /// Effect settings in user units, by slot (as in [`Params::fx`]).
-    pub fx: [f64; MAX_SLOTS],
-    /// Effect choices, by slot (as in [`Params::cx`]).
-    pub cx: [u8; MAX_CHOICES],
 }

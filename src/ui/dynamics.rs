@@ -62,7 +62,7 @@ fn resp_step(j: &mut RespJob) -> bool {
     match &mut j.job {
         Some(job) => job.step(),
         None => {
-            let t_end = crate::model::effects::supply::t_end_s(&j.model.design);
+            let t_end = j.model.design.effects.supply.t_end_s;
             let opts = DynOptions {
                 dt_out: Some(t_end / OUTPUTS),
                 max_steps: MAX_STEPS,
@@ -94,9 +94,9 @@ fn finish(job: ResponseJob) -> Dyn {
         added_mass: dy.added_mass_ratio(),
         glassy: dy.glassy_ratio(),
         tau_max_s: dy.tau_max_s(),
-        t_end_s: crate::model::effects::supply::t_end_s(&dy.model.design),
+        t_end_s: dy.model.design.effects.supply.t_end_s,
         l_opp_m: dy.model.design.geometry.l_opp,
-        drive: dy.drive.key(),
+        drive: crate::model::effects::Options::key(dy.drive),
     }
 }
 

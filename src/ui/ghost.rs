@@ -166,10 +166,7 @@ fn provide_pinned(derived: Derived) {
         let (free, f_tip) = pinned.with(|p| {
             let p = p.as_ref()?;
             let free = theta_with(&p.params, p.scene, v, &opts, |q| q.set("F_tip", 0.0).ok());
-            Some((
-                free.map(|s| s.theta_rad),
-                p.params.get("F_tip").unwrap_or(0.0),
-            ))
+            Some((free.map(|s| s.theta_rad), p.params.effects.tip_load.f_tip))
         })?;
         let now = theta.get();
         Some(ForceCurve::compute(&m, v, blocked, free, now, f_tip))

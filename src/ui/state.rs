@@ -554,7 +554,7 @@ impl Derived {
             let scene = effects.0.get();
             let (theta_free, f_tip) = design.0.with(|p| {
                 let free = theta_with(p, scene, v, &opts, |q| q.set("F_tip", 0.0).ok());
-                (free.map(|s| s.theta_rad), p.get("F_tip").unwrap_or(0.0))
+                (free.map(|s| s.theta_rad), p.effects.tip_load.f_tip)
             });
             let now = solution.with(|s| s.as_ref().ok()?.state().map(|st| st.theta_rad));
             model.with(|m| {

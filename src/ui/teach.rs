@@ -10,7 +10,6 @@ use super::state::Derived;
 use crate::analysis::{Solution, State};
 use crate::model::effects::bending::Bending;
 use crate::model::effects::hyperelastic::Hyperelastic;
-use crate::model::effects::strain::Strain;
 use crate::model::kinematics::Kinematics;
 use crate::model::params::{BendLength, EPS0};
 use crate::model::{Effect as PhysEffect, Model};
@@ -50,7 +49,7 @@ const EQS: [(&str, &str); 5] = [
 fn formula(i: usize, m: &Model) -> String {
     match EQS[i].0 {
         "Eq. 6" => {
-            let (name, w) = Strain::model(&m.design).formula();
+            let (name, w) = m.design.effects.strain.model.formula();
             format!("U_strain = l_0 w_c0 h_a0 W(I1), {name}: {w},  I1 = λ1² + λ2² + λ3²")
         }
         "Eq. 17" => {
@@ -100,7 +99,7 @@ fn substitutions(m: &Model, st: &State) -> Vec<String> {
         .join("\n"),
         [
                 format!("I1 − 3 = λ1² + 1 + λ3² − 3 = {}", sig(j, 5)),
-                match Strain::model(d) {
+                match d.effects.strain.model {
                     // The SI's model, with its constants substituted.
                     Hyperelastic::Yeoh => format!(
                         "U_strain = {} × {} × {} × ({} × {} + ({}) × ({})² + {} × ({})³)",

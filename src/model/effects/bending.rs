@@ -9,8 +9,8 @@
 
 use num_dual::DualNum;
 
-use super::def::{EffectDef, EnergyFn, Term};
-use crate::model::schema::{field_spec, BendLength, Design, ParamSpec};
+use super::def::{EffectDef, EnergyFn, NoSettings, Term};
+use crate::model::schema::{field_spec, BendLength, Core, ParamSpec};
 
 pub struct Bending;
 
@@ -18,7 +18,7 @@ impl Bending {
     /// The bending length L (m) and stiffness K = Y I_U / L (N·m/rad) of
     /// design `d` at deformed length `l_m` (m): what Eq. 16 multiplies by
     /// ½θ², for readers that show it (the teaching panel).
-    pub fn stiffness(d: &Design, l_m: f64) -> (f64, f64) {
+    pub fn stiffness(d: &Core, l_m: f64) -> (f64, f64) {
         let len = match d.bend_len {
             BendLength::Deformed => l_m,
             BendLength::Opp => d.geometry.l_opp,
@@ -31,9 +31,9 @@ impl EffectDef for Bending {
     const KEY: &'static str = "bending";
     const LABEL: &'static str = "U_bend (½Kθ², Eq. 16)";
     const LEGEND: &'static str = "ΔU_bend";
-    const SETTINGS: &'static [ParamSpec] = &[field_spec!(
+    const CORE_SETTINGS: &'static [ParamSpec] = &[field_spec!(
         "Y",
-        y,
+        Y,
         "Young's modulus",
         "MPa",
         Material,
@@ -45,8 +45,10 @@ impl EffectDef for Bending {
         0.001
     )];
 
-    fn energy<D: DualNum<f64> + Copy>() -> Option<EnergyFn<D>> {
-        Some(|d, k| {
+    type Input = NoSettings;
+
+    fn energy<D: DualNum<f64> + Copy>() -> Option<EnergyFn<NoSettings, D>> {
+        Some(|d, _, k| {
             let yi = d.y * d.section.inertia_u;
             let theta_sq = k.theta * k.theta;
             let u = match d.bend_len {
@@ -74,7 +76,7 @@ mod tests {
             d.bend_len = bend_len;
             let theta = 0.9;
             let k = Kinematics::at(&d.geometry, theta);
-            let u = (Bending::energy::<f64>().unwrap())(&d, &k).fixed;
+            let u = (Bending::energy::<f64>().unwrap())(&d, &NoSettings, &k).fixed;
             let (big_k, _) = Bending::stiffness(&d, k.l);
             let half = 0.5 * big_k * theta * theta;
             assert!((half / u - 1.0).abs() < 1e-14, "{bend_len:?}: {half} vs {u}");

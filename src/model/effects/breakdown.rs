@@ -33,11 +33,23 @@
 
 use num_dual::DualNum;
 
-use super::def::{slot_index, Check, EffectDef, EnergyFn};
+use super::def::{settings, Check, EffectDef, EnergyFn};
 use crate::model::kinematics::Kinematics;
-use crate::model::schema::{slot_spec, Design, ParamSpec};
+use crate::model::schema::Core;
 
 pub struct Breakdown;
+
+settings! {
+    settings {
+        /// Breakdown field of the unstretched layer E_b, V/m.
+        e_b: "E_b", "Breakdown field, unstretched", "V/µm" * 1e6, Limits,
+            range [0.0, true, 10000.0], slider [1.0, 200.0, 0.1], default 20.0;
+        /// Stretch exponent n of E_b(λ1) = E_b λ1ⁿ (dimensionless).
+        e_b_exp: "E_b_exp", "Breakdown stretch exponent n", "", Limits,
+            range [0.0, false, 3.0], slider [0.0, 2.0, 0.01], default 0.63;
+    }
+    choices {}
+}
 
 /// Output key of the per-state check.
 pub const RATIO_KEY: &str = "field_over_breakdown";
@@ -46,57 +58,21 @@ impl EffectDef for Breakdown {
     const KEY: &'static str = "breakdown";
     const LABEL: &'static str = "Breakdown (E = Vλ1/h_a0 ≤ E_b λ1ⁿ)";
     const CHECK_KEY: &'static str = RATIO_KEY;
-    const SETTINGS: &'static [ParamSpec] = &[
-        slot_spec!(
-            0,
-            "E_b",
-            "Breakdown field, unstretched",
-            "V/µm",
-            Limits,
-            0.0,
-            true,
-            10000.0,
-            1.0,
-            200.0,
-            0.1,
-            20.0
-        ),
-        slot_spec!(
-            1,
-            "E_b_exp",
-            "Breakdown stretch exponent n",
-            "",
-            Limits,
-            0.0,
-            false,
-            3.0,
-            0.0,
-            2.0,
-            0.01,
-            0.63
-        ),
-    ];
+    type Input = Input;
 
     /// A limit on the field, not a term of U.
-    fn energy<D: DualNum<f64> + Copy>() -> Option<EnergyFn<D>> {
+    fn energy<D: DualNum<f64> + Copy>() -> Option<EnergyFn<Settings, D>> {
         None
     }
 
-    fn check(d: &Design, k: &Kinematics<f64>, v: f64) -> Option<Check> {
+    fn check(c: &Core, s: &Settings, k: &Kinematics<f64>, v: f64) -> Option<Check> {
         Some(Check {
             key: RATIO_KEY,
-            value: ratio(d, k.lambda1, v),
+            value: ratio(c, s, k.lambda1, v),
         })
     }
 }
 
-const E_B: usize = slot_index::<Breakdown>("E_b");
-const E_B_EXP: usize = slot_index::<Breakdown>("E_b_exp");
-
-/// E_b in V/m and n.
-pub fn strength(d: &Design) -> (f64, f64) {
-    (d.fx[E_B] * 1e6, d.fx[E_B_EXP])
-}
 
 /// E / E_b(λ1) at stretch λ1 and voltage v (V).
 ///
@@ -105,7 +81,6 @@ pub fn strength(d: &Design) -> (f64, f64) {
 /// `breakdown` branch and called for every state of every scene (~3 % of
 /// a `dea sweep` row).
 #[inline(never)]
-pub fn ratio(d: &Design, lambda1: f64, v: f64) -> f64 {
-    let (eb, n) = strength(d);
-    v * lambda1.powf(1.0 - n) / (d.geometry.h_a0 * eb)
+pub fn ratio(c: &Core, s: &Settings, lambda1: f64, v: f64) -> f64 {
+    v * lambda1.powf(1.0 - s.e_b_exp) / (c.geometry.h_a0 * s.e_b)
 }

@@ -20,46 +20,45 @@
 
 use num_dual::DualNum;
 
-use super::def::{EnergyFn, slot_index, EffectDef};
-use super::weight::medium_density;
+use super::def::{settings, EffectDef, EnergyFn};
+use super::weight;
 use crate::model::motion::integrals;
-use crate::model::schema::{slot_spec, Design, ParamSpec};
+use crate::model::schema::Core;
 
 pub struct Drag;
 
-const C_D: usize = slot_index::<Drag>("C_d");
+settings! {
+    settings {
+        /// Drag coefficient (dimensionless).
+        // Flat plate normal to the flow (Hoerner 1965): C_d = 2.0.
+        c_d: "C_d", "Drag coefficient", "", Dynamics,
+            range [0.0, false, 10.0], slider [0.0, 5.0, 0.01], default 2.0;
+    }
+    choices {}
+}
 
-/// Q_drag at θ and θ̇ (rad/s), N·m.
-pub fn force<D: DualNum<f64> + Copy>(d: &Design, theta: D, omega: f64) -> D {
-    let g = &d.geometry;
+/// Q_drag at θ and θ̇ (rad/s), N·m, in the medium of the weight effect's
+/// settings `w`.
+pub fn force<D: DualNum<f64> + Copy>(
+    c: &Core,
+    w: &weight::Settings,
+    s: &Settings,
+    theta: D,
+    omega: f64,
+) -> D {
+    let g = &c.geometry;
     let b = g.w_c0 + 2.0 * g.w_m0;
     let q = integrals(g.l_opp, theta, true);
-    q.a3 * (-0.5 * medium_density(d) * d.fx[C_D] * b * omega * omega.abs())
+    q.a3 * (-0.5 * w.medium.density() * s.c_d * b * omega * omega.abs())
 }
 
 impl EffectDef for Drag {
     const KEY: &'static str = "drag";
     const LABEL: &'static str = "Drag (−½ρC_dBθ̇|θ̇|∫a³ds)";
-    const SETTINGS: &'static [ParamSpec] = &[
-        // Flat plate normal to the flow (Hoerner 1965): C_d = 2.0.
-        slot_spec!(
-            0,
-            "C_d",
-            "Drag coefficient",
-            "",
-            Dynamics,
-            0.0,
-            false,
-            10.0,
-            0.0,
-            5.0,
-            0.01,
-            2.0
-        ),
-    ];
+    type Input = Input;
 
     /// A dissipative force of the motion, not a term of U.
-    fn energy<D: DualNum<f64> + Copy>() -> Option<EnergyFn<D>> {
+    fn energy<D: DualNum<f64> + Copy>() -> Option<EnergyFn<Settings, D>> {
         None
     }
 }

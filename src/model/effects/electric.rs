@@ -10,14 +10,14 @@
 
 use num_dual::DualNum;
 
-use super::def::{EffectDef, EnergyFn, Term};
+use super::def::{EffectDef, EnergyFn, NoSettings, Term};
 use crate::model::kinematics::Kinematics;
-use crate::model::schema::{field_spec, Design, ParamSpec, EPS0};
+use crate::model::schema::{field_spec, Core, ParamSpec, EPS0};
 
 pub struct Electric;
 
 /// Capacitance C(θ), F.
-pub fn capacitance<D: DualNum<f64> + Copy>(d: &Design, k: &Kinematics<D>) -> D {
+pub fn capacitance<D: DualNum<f64> + Copy>(d: &Core, k: &Kinematics<D>) -> D {
     let g = &d.geometry;
     k.lambda1_sq() * (EPS0 * d.eps_r * g.l0() * g.w_c0 / g.h_a0)
 }
@@ -26,9 +26,9 @@ impl EffectDef for Electric {
     const KEY: &'static str = "electric";
     const LABEL: &'static str = "U_electric (−½CV², Eq. 7)";
     const LEGEND: &'static str = "ΔU_electric";
-    const SETTINGS: &'static [ParamSpec] = &[field_spec!(
+    const CORE_SETTINGS: &'static [ParamSpec] = &[field_spec!(
         "eps_r",
-        eps_r,
+        EpsR,
         "Relative permittivity",
         "",
         Material,
@@ -40,9 +40,9 @@ impl EffectDef for Electric {
         0.01
     )];
 
-    fn energy<D: DualNum<f64> + Copy>() -> Option<EnergyFn<D>> {
-        Some(|d, k| {
-            Term::per_v2(capacitance(d, k) * -0.5)
-        })
+    type Input = NoSettings;
+
+    fn energy<D: DualNum<f64> + Copy>() -> Option<EnergyFn<NoSettings, D>> {
+        Some(|c, _, k| Term::per_v2(capacitance(c, k) * -0.5))
     }
 }

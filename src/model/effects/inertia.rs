@@ -26,63 +26,56 @@
 
 use num_dual::DualNum;
 
-use super::def::{EnergyFn, slot_index, EffectDef};
-use super::weight::{areas, densities, medium_density, RHO_WATER};
+use super::def::{settings, EffectDef, EnergyFn};
+use super::weight::{self, areas, RHO_WATER};
 use crate::model::motion::integrals;
-use crate::model::schema::{slot_spec, Design, ParamSpec};
+use crate::model::schema::Core;
 
 pub struct Inertia;
 
-const C_A: usize = slot_index::<Inertia>("C_a");
+settings! {
+    settings {
+        /// Added-mass coefficient (dimensionless).
+        // Potential flow about a flat plate: C_a = 1.
+        c_a: "C_a", "Added-mass coefficient", "", Dynamics,
+            range [0.0, false, 10.0], slider [0.0, 3.0, 0.01], default 1.0;
+    }
+    choices {}
+}
 
-/// Structural line mass m′ and added line mass m_a′, kg/m.
-pub fn line_masses(d: &Design) -> (f64, f64) {
-    let (a_e, a_w, a_opp) = areas(d);
-    let (rho_e, rho_opp) = densities(d);
-    let m = rho_e * a_e + RHO_WATER * a_w + rho_opp * a_opp;
-    let g = &d.geometry;
+/// Structural line mass m′ and added line mass m_a′, kg/m, from the
+/// weight effect's densities and medium `w` and the added-mass
+/// coefficient in `s`.
+pub fn line_masses(c: &Core, w: &weight::Settings, s: &Settings) -> (f64, f64) {
+    let (a_e, a_w, a_opp) = areas(c, w);
+    let m = w.rho_e * a_e + RHO_WATER * a_w + w.rho_opp * a_opp;
+    let g = &c.geometry;
     let b = g.w_c0 + 2.0 * g.w_m0;
-    let m_a = d.fx[C_A] * medium_density(d) * std::f64::consts::PI * b * b / 4.0;
+    let m_a = s.c_a * w.medium.density() * std::f64::consts::PI * b * b / 4.0;
     (m, m_a)
 }
 
 /// M(θ), kg·m² (generic: a dual θ gives M′ too).
-pub fn mass<D: DualNum<f64> + Copy>(d: &Design, theta: D) -> D {
-    let (m, m_a) = line_masses(d);
-    let q = integrals(d.geometry.l_opp, theta, false);
+pub fn mass<D: DualNum<f64> + Copy>(c: &Core, w: &weight::Settings, s: &Settings, theta: D) -> D {
+    let (m, m_a) = line_masses(c, w, s);
+    let q = integrals(c.geometry.l_opp, theta, false);
     (q.a2 + q.b2) * m + q.a2 * m_a
 }
 
 /// Added mass over structural mass at θ: ∫m_a′a² / ∫m′(a² + b²).
-pub fn added_mass_ratio(d: &Design, theta: f64) -> f64 {
-    let (m, m_a) = line_masses(d);
-    let q = integrals(d.geometry.l_opp, theta, false);
+pub fn added_mass_ratio(c: &Core, w: &weight::Settings, s: &Settings, theta: f64) -> f64 {
+    let (m, m_a) = line_masses(c, w, s);
+    let q = integrals(c.geometry.l_opp, theta, false);
     m_a * q.a2 / (m * (q.a2 + q.b2))
 }
 
 impl EffectDef for Inertia {
     const KEY: &'static str = "inertia";
     const LABEL: &'static str = "Inertia (½M(θ)θ̇², with water's added mass)";
-    const SETTINGS: &'static [ParamSpec] = &[
-        // Potential flow about a flat plate: C_a = 1.
-        slot_spec!(
-            0,
-            "C_a",
-            "Added-mass coefficient",
-            "",
-            Dynamics,
-            0.0,
-            false,
-            10.0,
-            0.0,
-            3.0,
-            0.01,
-            1.0
-        ),
-    ];
+    type Input = Input;
 
     /// Kinetic energy of the motion, used by the dynamics, not a term of the static U.
-    fn energy<D: DualNum<f64> + Copy>() -> Option<EnergyFn<D>> {
+    fn energy<D: DualNum<f64> + Copy>() -> Option<EnergyFn<Settings, D>> {
         None
     }
 }

@@ -3,9 +3,11 @@
 //! An effect file declares, in one `impl EffectDef`:
 //!
 //! * its key (links, JSON, CLI: `U_<key>_J`), label and legend text;
-//! * the settings it owns, as [`ParamSpec`]s (key, unit, range, default,
-//!   slider) — the UI builds their controls, links carry them, `dea params`
-//!   lists them, and nothing outside the file names them;
+//! * the settings it owns, in one [`settings!`](def::settings) table (key,
+//!   unit and its factor to SI, range, default, slider; choices as enums),
+//!   which writes its `Input` (users' units) and `Settings` (SI) structs —
+//!   the UI builds their controls, links carry them, `dea params` lists
+//!   them;
 //! * its energy as a [`Term`] (`fixed + V²·per_v2`), or `None`: one
 //!   mandatory method, and the only place that says whether it has one;
 //! * an optional per-state check (breakdown is a limit, not an energy);
@@ -20,8 +22,9 @@
 //! location, the third derivative (`Dual3_64`).
 //!
 //! This file is the registry: the `effects!` list below names every
-//! effect (the `Effect` enum, its dispatch, each effect's [`Placed`]
-//! slots) and keeps the evaluation counters. An effect file imports
+//! effect (the `Effect` enum, its dispatch, and [`EffectInputs`] and
+//! [`EffectSettings`], every effect's settings side by side) and keeps the
+//! evaluation counters. An effect file imports
 //! [`def`](self::def) (what it implements), never this file.
 //!
 //! Adding an effect: write `effects/<name>.rs` with a unit struct that
@@ -35,7 +38,7 @@ pub mod hyperelastic;
 pub use electric::capacitance;
 
 mod def;
-pub use def::{choice_index, slot_index, Check, EffectDef, EnergyFn, Placed, Term};
+pub use def::{Check, EffectDef, EnergyFn, NoSettings, Options, SettingsOf, Term, UserSettings};
 
 use std::cell::Cell;
 
@@ -43,7 +46,7 @@ use num_dual::DualNum;
 use serde::{Deserialize, Serialize};
 
 use super::kinematics::Kinematics;
-use super::schema::{Access, ChoiceSpec, Design, ParamSpec};
+use super::schema::{ChoiceSpec, Core, ParamSpec};
 
 /// The registry: one line per effect, `Variant => module::Type`, in the
 /// order the SI sums the energies (Eq. 17), then the limits, then the
@@ -83,9 +86,15 @@ macro_rules! effects {
                 match self { $($(#[cfg($cfg)])? Effect::$variant => <$module::$ty as EffectDef>::LEGEND,)+ }
             }
 
-            /// The settings this effect owns.
-            pub const fn settings(self) -> &'static [ParamSpec] {
-                match self { $($(#[cfg($cfg)])? Effect::$variant => <$module::$ty as EffectDef>::SETTINGS,)+ }
+            /// The Table 2 parameters this effect owns (core fields).
+            pub const fn core_settings(self) -> &'static [ParamSpec] {
+                match self { $($(#[cfg($cfg)])? Effect::$variant => <$module::$ty as EffectDef>::CORE_SETTINGS,)+ }
+            }
+
+            /// The settings this effect owns in its own `Input`, as it
+            /// declares them (the registry numbers them in `SPECS`).
+            pub const fn own_settings(self) -> &'static [ParamSpec] {
+                match self { $($(#[cfg($cfg)])? Effect::$variant => <<$module::$ty as EffectDef>::Input as UserSettings>::SETTINGS,)+ }
             }
 
             /// Output key of its energy, as declared ("" for the default).
@@ -93,9 +102,29 @@ macro_rules! effects {
                 match self { $($(#[cfg($cfg)])? Effect::$variant => <$module::$ty as EffectDef>::ENERGY_KEY,)+ }
             }
 
-            /// The choices this effect owns.
-            pub const fn choices(self) -> &'static [ChoiceSpec] {
-                match self { $($(#[cfg($cfg)])? Effect::$variant => <$module::$ty as EffectDef>::CHOICES,)+ }
+            /// The choices this effect owns, as it declares them.
+            pub const fn own_choices(self) -> &'static [ChoiceSpec] {
+                match self { $($(#[cfg($cfg)])? Effect::$variant => <<$module::$ty as EffectDef>::Input as UserSettings>::CHOICES,)+ }
+            }
+
+            /// Its own numeric setting `j` in `inputs`, users' units.
+            pub fn get(self, inputs: &EffectInputs, j: usize) -> f64 {
+                match self { $($(#[cfg($cfg)])? Effect::$variant => inputs.$module.get(j),)+ }
+            }
+
+            /// Sets its own numeric setting `j` in `inputs` (unchecked).
+            pub fn set(self, inputs: &mut EffectInputs, j: usize, v: f64) {
+                match self { $($(#[cfg($cfg)])? Effect::$variant => inputs.$module.set(j, v),)+ }
+            }
+
+            /// The option index of its choice `j` in `inputs`.
+            pub fn option(self, inputs: &EffectInputs, j: usize) -> usize {
+                match self { $($(#[cfg($cfg)])? Effect::$variant => inputs.$module.option(j),)+ }
+            }
+
+            /// Sets its choice `j` in `inputs` to option `i`.
+            pub fn set_option(self, inputs: &mut EffectInputs, j: usize, i: usize) {
+                match self { $($(#[cfg($cfg)])? Effect::$variant => inputs.$module.set_option(j, i),)+ }
             }
 
             /// Output key of its per-state check ("" if none).
@@ -112,35 +141,58 @@ macro_rules! effects {
 
             /// Its energy at `k`, or None if it has no energy.
             #[inline]
-            pub fn energy<D: DualNum<f64> + Copy>(self, d: &Design, k: &Kinematics<D>) -> Option<Term<D>> {
-                match self { $($(#[cfg($cfg)])? Effect::$variant => <$module::$ty as EffectDef>::energy::<D>().map(|u| u(d, k)),)+ }
+            pub fn energy<D: DualNum<f64> + Copy>(self, c: &Core, s: &EffectSettings, k: &Kinematics<D>) -> Option<Term<D>> {
+                match self { $($(#[cfg($cfg)])? Effect::$variant => <$module::$ty as EffectDef>::energy::<D>().map(|u| u(c, &s.$module, k)),)+ }
             }
 
             /// Its check at voltage `v`, V (counted as one evaluation of
             /// the effect when it has one).
-            pub fn check(self, d: &Design, k: &Kinematics<f64>, v: f64) -> Option<Check> {
-                let c = match self { $($(#[cfg($cfg)])? Effect::$variant => <$module::$ty as EffectDef>::check(d, k, v),)+ };
-                if c.is_some() {
+            pub fn check(self, c: &Core, s: &EffectSettings, k: &Kinematics<f64>, v: f64) -> Option<Check> {
+                let r = match self { $($(#[cfg($cfg)])? Effect::$variant => <$module::$ty as EffectDef>::check(c, &s.$module, k, v),)+ };
+                if r.is_some() {
                     count(self, 1);
                 }
-                c
+                r
             }
 
             /// Largest θ it allows, rad.
-            pub fn theta_max(self, d: &Design) -> f64 {
-                match self { $($(#[cfg($cfg)])? Effect::$variant => <$module::$ty as EffectDef>::theta_max(d),)+ }
+            pub fn theta_max(self, c: &Core, s: &EffectSettings) -> f64 {
+                match self { $($(#[cfg($cfg)])? Effect::$variant => <$module::$ty as EffectDef>::theta_max(c, &s.$module),)+ }
             }
 
             /// Smallest θ it allows, rad.
-            pub fn theta_min(self, d: &Design) -> f64 {
-                match self { $($(#[cfg($cfg)])? Effect::$variant => <$module::$ty as EffectDef>::theta_min(d),)+ }
+            pub fn theta_min(self, c: &Core, s: &EffectSettings) -> f64 {
+                match self { $($(#[cfg($cfg)])? Effect::$variant => <$module::$ty as EffectDef>::theta_min(c, &s.$module),)+ }
             }
         }
 
-        $($(#[cfg($cfg)])? impl Placed for $module::$ty {
-            const FX0: usize = fx0(Effect::$variant);
-            const CX0: usize = cx0(Effect::$variant);
-        })+
+        /// Every effect's own settings in the users' units, one field per
+        /// effect, named as its module (`inputs.tip_load.f_tip`, mN).
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub struct EffectInputs {
+            $($(#[cfg($cfg)])? pub $module: <$module::$ty as EffectDef>::Input,)+
+        }
+
+        /// Every effect's own settings in SI units, one field per effect
+        /// (`settings.tip_load.f_tip`, N).
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub struct EffectSettings {
+            $($(#[cfg($cfg)])? pub $module: SettingsOf<$module::$ty>,)+
+        }
+
+        impl EffectInputs {
+            /// Every setting at its default.
+            pub const DEFAULT: EffectInputs = EffectInputs {
+                $($(#[cfg($cfg)])? $module: <<$module::$ty as EffectDef>::Input as UserSettings>::DEFAULT,)+
+            };
+
+            /// The same settings in SI units.
+            pub fn si(&self) -> EffectSettings {
+                EffectSettings {
+                    $($(#[cfg($cfg)])? $module: self.$module.si(),)+
+                }
+            }
+        }
     };
 }
 
@@ -173,47 +225,6 @@ effects! {
 
 /// Number of effects.
 pub const N_EFFECTS: usize = Effect::ALL.len();
-
-/// Slot settings of `e`; an effect numbers them `Slot(0)`, `Slot(1)`, … in
-/// order, so its k-th is slot [`Placed::FX0`] + k (checked at compile time).
-const fn slot_count(e: Effect) -> usize {
-    let s = e.settings();
-    let mut n = 0;
-    let mut j = 0;
-    while j < s.len() {
-        if let Access::Slot(k) = s[j].access {
-            assert!(
-                k == n,
-                "an effect numbers its slot settings 0, 1, … in order"
-            );
-            n += 1;
-        }
-        j += 1;
-    }
-    n
-}
-
-/// First `fx` slot of `e`: the slot settings of the effects before it.
-const fn fx0(e: Effect) -> usize {
-    let mut n = 0;
-    let mut i = 0;
-    while (Effect::ALL[i] as usize) < e as usize {
-        n += slot_count(Effect::ALL[i]);
-        i += 1;
-    }
-    n
-}
-
-/// First `cx` slot of `e`: the choices of the effects before it.
-const fn cx0(e: Effect) -> usize {
-    let mut n = 0;
-    let mut i = 0;
-    while (Effect::ALL[i] as usize) < e as usize {
-        n += Effect::ALL[i].choices().len();
-        i += 1;
-    }
-    n
-}
 
 thread_local! {
     /// Evaluations of each effect on this thread (read with [`counts`]).

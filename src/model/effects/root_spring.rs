@@ -21,38 +21,28 @@
 
 use num_dual::DualNum;
 
-use super::def::{slot_index, EffectDef, EnergyFn, Term};
-use crate::model::schema::{slot_spec, ParamSpec};
+use super::def::{settings, EffectDef, EnergyFn, Term};
 
 pub struct RootSpring;
 
-const K_ROOT: usize = slot_index::<RootSpring>("k_root");
-
-/// µN·m/rad (the unit users see) to N·m/rad.
-const MICRO: f64 = 1e-6;
+settings! {
+    settings {
+        /// Stiffness of the spring, N·m/rad.
+        // The slider spans a few times the SI design's own stiffness
+        // d²U/dθ² ≈ 48 µN·m/rad (Table 2, 5 kV); typed values go to 10 000.
+        k_root: "k_root", "Root torsion spring stiffness", "µN·m/rad" * 1e-6, Material,
+            range [0.0, false, 10000.0], slider [0.0, 200.0, 0.1], default 0.0;
+    }
+    choices {}
+}
 
 impl EffectDef for RootSpring {
     const KEY: &'static str = "root_spring";
     const LABEL: &'static str = "U_root_spring (½kθ², torsion spring at the root)";
     const LEGEND: &'static str = "ΔU_root_spring";
-    const SETTINGS: &'static [ParamSpec] = &[slot_spec!(
-        0,
-        "k_root",
-        "Root torsion spring stiffness",
-        "µN·m/rad",
-        Material,
-        0.0,
-        false,
-        10000.0,
-        // The slider spans a few times the SI design's own stiffness
-        // d²U/dθ² ≈ 48 µN·m/rad (Table 2, 5 kV); typed values go to 10 000.
-        0.0,
-        200.0,
-        0.1,
-        0.0
-    )];
+    type Input = Input;
 
-    fn energy<D: DualNum<f64> + Copy>() -> Option<EnergyFn<D>> {
-        Some(|d, k| Term::fixed(k.theta * k.theta * (0.5 * d.fx[K_ROOT] * MICRO)))
+    fn energy<D: DualNum<f64> + Copy>() -> Option<EnergyFn<Settings, D>> {
+        Some(|_, s, k| Term::fixed(k.theta * k.theta * (0.5 * s.k_root)))
     }
 }

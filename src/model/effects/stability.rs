@@ -5,7 +5,7 @@
 
 use num_dual::DualNum;
 
-use super::def::{EffectDef, EnergyFn};
+use super::def::{EffectDef, EnergyFn, NoSettings};
 
 pub struct Stability;
 
@@ -13,8 +13,10 @@ impl EffectDef for Stability {
     const KEY: &'static str = "stability";
     const LABEL: &'static str = "Stability (folds of V²(θ): pull-in, snap, release)";
 
+    type Input = NoSettings;
+
     /// An analysis of the branch, not a term of U.
-    fn energy<D: DualNum<f64> + Copy>() -> Option<EnergyFn<D>> {
+    fn energy<D: DualNum<f64> + Copy>() -> Option<EnergyFn<NoSettings, D>> {
         None
     }
 }

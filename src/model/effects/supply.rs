@@ -19,15 +19,28 @@
 
 use num_dual::DualNum;
 
-use super::def::{EnergyFn, choice_index, slot_index, EffectDef};
-use crate::model::schema::{slot_spec, ChoiceSpec, Design, ParamSpec};
+use super::def::{settings, EffectDef, EnergyFn, Options};
 
 pub struct Supply;
 
-const R_S: usize = slot_index::<Supply>("R_s");
-const F_HZ: usize = slot_index::<Supply>("f_Hz");
-const T_END: usize = slot_index::<Supply>("t_end_s");
-const DRIVE: usize = choice_index::<Supply>("drive");
+settings! {
+    settings {
+        /// Series resistance, Ω (0: ideal supply).
+        r_s: "R_s", "Series resistance (0: ideal)", "MΩ" * 1e6, Dynamics,
+            range [0.0, false, 1e6], slider [0.0, 1000.0, 1.0], default 0.0;
+        /// Drive frequency, Hz.
+        f_hz: "f_Hz", "Drive frequency", "Hz", Dynamics,
+            range [0.0, true, 1e4], slider [0.01, 50.0, 0.01], default 1.0,
+            when "drive" in ["sine", "square"];
+        /// Simulated time, s.
+        t_end_s: "t_end_s", "Simulated time", "s", Dynamics,
+            range [0.0, true, 1e4], slider [0.1, 20.0, 0.1], default 5.0;
+    }
+    choices {
+        /// The drive's waveform.
+        drive: Drive = "drive", "Drive", default Step;
+    }
+}
 
 /// The drive's waveform.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -38,19 +51,19 @@ pub enum Drive {
     Square,
 }
 
+impl Options for Drive {
+    const ALL: &'static [Self] = &[Drive::Step, Drive::Sine, Drive::Square];
+    const OPTIONS: &'static [(&'static str, &'static str)] = &[
+        ("step", "step: V from t = 0"),
+        ("sine", "sine: V(1 − cos 2πft)/2"),
+        ("square", "square: V, then 0, each half period"),
+    ];
+}
+
 impl Drive {
-    pub const ALL: [Drive; 3] = [Drive::Step, Drive::Sine, Drive::Square];
-
-    pub fn key(self) -> &'static str {
-        match self {
-            Drive::Step => "step",
-            Drive::Sine => "sine",
-            Drive::Square => "square",
-        }
-    }
-
+    /// From its link key.
     pub fn from_key(k: &str) -> Option<Drive> {
-        Drive::ALL.into_iter().find(|d| d.key() == k)
+        Drive::ALL.iter().copied().find(|d| d.key() == k)
     }
 
     /// V_s at t ≥ 0 for amplitude `v` and frequency `f`. `upper_half`
@@ -77,93 +90,13 @@ impl Drive {
     }
 }
 
-/// The chosen drive.
-pub fn drive(d: &Design) -> Drive {
-    Drive::ALL[d.cx[DRIVE] as usize % Drive::ALL.len()]
-}
-
-/// Series resistance, Ω (0: ideal supply).
-pub fn r_s_ohm(d: &Design) -> f64 {
-    d.fx[R_S] * 1e6
-}
-
-/// Drive frequency, Hz.
-pub fn f_hz(d: &Design) -> f64 {
-    d.fx[F_HZ]
-}
-
-/// Simulated time, s.
-pub fn t_end_s(d: &Design) -> f64 {
-    d.fx[T_END]
-}
-
-const PERIODIC: Option<(&str, &[&str])> = Some(("drive", &["sine", "square"]));
-
 impl EffectDef for Supply {
     const KEY: &'static str = "supply";
     const LABEL: &'static str = "Supply and drive (step, sine, square; series R_s)";
-    const CHOICES: &'static [ChoiceSpec] = &[ChoiceSpec {
-        key: "drive",
-        label: "Drive",
-        options: &[
-            ("step", "step: V from t = 0"),
-            ("sine", "sine: V(1 − cos 2πft)/2"),
-            ("square", "square: V, then 0, each half period"),
-        ],
-        default: 0,
-        slot: 0,
-        owner_ix: None,
-    }];
-    const SETTINGS: &'static [ParamSpec] = &[
-        slot_spec!(
-            0,
-            "R_s",
-            "Series resistance (0: ideal)",
-            "MΩ",
-            Dynamics,
-            0.0,
-            false,
-            1e6,
-            0.0,
-            1000.0,
-            1.0,
-            0.0
-        ),
-        ParamSpec {
-            when: PERIODIC,
-            ..slot_spec!(
-                1,
-                "f_Hz",
-                "Drive frequency",
-                "Hz",
-                Dynamics,
-                0.0,
-                true,
-                1e4,
-                0.01,
-                50.0,
-                0.01,
-                1.0
-            )
-        },
-        slot_spec!(
-            2,
-            "t_end_s",
-            "Simulated time",
-            "s",
-            Dynamics,
-            0.0,
-            true,
-            1e4,
-            0.1,
-            20.0,
-            0.1,
-            5.0
-        ),
-    ];
+    type Input = Input;
 
     /// The drive and its circuit, not a term of U.
-    fn energy<D: DualNum<f64> + Copy>() -> Option<EnergyFn<D>> {
+    fn energy<D: DualNum<f64> + Copy>() -> Option<EnergyFn<Settings, D>> {
         None
     }
 }

@@ -28,12 +28,18 @@
 
 use num_dual::DualNum;
 
-use super::def::{slot_index, EffectDef, EnergyFn, Term};
-use crate::model::schema::{slot_spec, ParamSpec};
+use super::def::{settings, EffectDef, EnergyFn, Term};
 
 pub struct TipLoad;
 
-const F_TIP: usize = slot_index::<TipLoad>("F_tip");
+settings! {
+    settings {
+        /// Tip force opposing the bending, N.
+        f_tip: "F_tip", "Tip force (opposing the bending)", "mN" * 1e-3, Drive,
+            range [0.0, false, 10000.0], slider [0.0, 20.0, 0.01], default 0.0;
+    }
+    choices {}
+}
 
 /// (1 − cos θ)/θ, exact near θ = 0 (series) and generic over duals.
 ///
@@ -71,26 +77,10 @@ impl EffectDef for TipLoad {
     const LABEL: &'static str = "U_load (F·y_tip, dead tip load)";
     const LEGEND: &'static str = "ΔU_load";
     const ENERGY_KEY: &'static str = ENERGY_KEY;
-    const SETTINGS: &'static [ParamSpec] = &[slot_spec!(
-        0,
-        "F_tip",
-        "Tip force (opposing the bending)",
-        "mN",
-        Drive,
-        0.0,
-        false,
-        10000.0,
-        0.0,
-        20.0,
-        0.01,
-        0.0
-    )];
+    type Input = Input;
 
-    fn energy<D: DualNum<f64> + Copy>() -> Option<EnergyFn<D>> {
-        Some(|d, k| {
-            let f = d.fx[F_TIP] * 1e-3;
-            Term::fixed(one_minus_cos_over(k.theta) * (f * d.geometry.l_opp))
-        })
+    fn energy<D: DualNum<f64> + Copy>() -> Option<EnergyFn<Settings, D>> {
+        Some(|c, s, k| Term::fixed(one_minus_cos_over(k.theta) * (s.f_tip * c.geometry.l_opp)))
     }
 }
 

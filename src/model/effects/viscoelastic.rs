@@ -27,52 +27,46 @@
 
 use num_dual::DualNum;
 
-use super::def::{EnergyFn, slot_index, EffectDef};
-use crate::model::schema::{slot_spec, Design, ParamSpec};
+use super::def::{settings, EffectDef, EnergyFn};
 
 pub struct Viscoelastic;
 
-const BETA1: usize = slot_index::<Viscoelastic>("beta1");
-const TAU1: usize = slot_index::<Viscoelastic>("tau1_s");
-const BETA2: usize = slot_index::<Viscoelastic>("beta2");
-const TAU2: usize = slot_index::<Viscoelastic>("tau2_s");
-const BETA3: usize = slot_index::<Viscoelastic>("beta3");
-const TAU3: usize = slot_index::<Viscoelastic>("tau3_s");
+settings! {
+    settings {
+        /// Relaxation strength β₁ (dimensionless).
+        beta1: "beta1", "Relaxation strength β₁", "", Dynamics,
+            range [0.0, false, 100.0], slider [0.0, 3.0, 0.01], default 1.0;
+        /// Relaxation time τ₁, s.
+        tau1_s: "tau1_s", "Relaxation time τ₁", "s", Dynamics,
+            range [0.0, true, 1e6], slider [0.001, 100.0, 0.001], default 0.1;
+        /// Relaxation strength β₂.
+        beta2: "beta2", "Relaxation strength β₂", "", Dynamics,
+            range [0.0, false, 100.0], slider [0.0, 3.0, 0.01], default 0.5;
+        /// Relaxation time τ₂, s.
+        tau2_s: "tau2_s", "Relaxation time τ₂", "s", Dynamics,
+            range [0.0, true, 1e6], slider [0.001, 100.0, 0.001], default 3.0;
+        /// Relaxation strength β₃.
+        beta3: "beta3", "Relaxation strength β₃", "", Dynamics,
+            range [0.0, false, 100.0], slider [0.0, 3.0, 0.01], default 0.3;
+        /// Relaxation time τ₃, s.
+        tau3_s: "tau3_s", "Relaxation time τ₃", "s", Dynamics,
+            range [0.0, true, 1e6], slider [0.001, 100.0, 0.001], default 60.0;
+    }
+    choices {}
+}
 
 /// The (β_k, τ_k in s) of the three processes.
-pub fn prony(d: &Design) -> [(f64, f64); 3] {
-    [
-        (d.fx[BETA1], d.fx[TAU1]),
-        (d.fx[BETA2], d.fx[TAU2]),
-        (d.fx[BETA3], d.fx[TAU3]),
-    ]
-}
-
-macro_rules! beta {
-    ($k:expr, $key:literal, $label:literal, $default:expr) => {
-        slot_spec!($k, $key, $label, "", Dynamics, 0.0, false, 100.0, 0.0, 3.0, 0.01, $default)
-    };
-}
-macro_rules! tau {
-    ($k:expr, $key:literal, $label:literal, $default:expr) => {
-        slot_spec!($k, $key, $label, "s", Dynamics, 0.0, true, 1e6, 0.001, 100.0, 0.001, $default)
-    };
+pub fn prony(s: &Settings) -> [(f64, f64); 3] {
+    [(s.beta1, s.tau1_s), (s.beta2, s.tau2_s), (s.beta3, s.tau3_s)]
 }
 
 impl EffectDef for Viscoelastic {
     const KEY: &'static str = "viscoelastic";
     const LABEL: &'static str = "Viscoelastic VHB (Prony series, 3 processes)";
-    const SETTINGS: &'static [ParamSpec] = &[
-        beta!(0, "beta1", "Relaxation strength β₁", 1.0),
-        tau!(1, "tau1_s", "Relaxation time τ₁", 0.1),
-        beta!(2, "beta2", "Relaxation strength β₂", 0.5),
-        tau!(3, "tau2_s", "Relaxation time τ₂", 3.0),
-        beta!(4, "beta3", "Relaxation strength β₃", 0.3),
-        tau!(5, "tau3_s", "Relaxation time τ₃", 60.0),
-    ];
+    type Input = Input;
 
     /// A relaxation of the elastomer force in time, not a term of the static U.
-    fn energy<D: DualNum<f64> + Copy>() -> Option<EnergyFn<D>> {
+    fn energy<D: DualNum<f64> + Copy>() -> Option<EnergyFn<Settings, D>> {
         None
     }
 }

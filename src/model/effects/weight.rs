@@ -20,8 +20,8 @@
 
 use num_dual::DualNum;
 
-use super::def::{choice_index, slot_index, EffectDef, EnergyFn, Term};
-use crate::model::schema::{slot_spec, ChoiceSpec, Design, ParamSpec};
+use super::def::{settings, EffectDef, EnergyFn, Options, Term};
+use crate::model::schema::Core;
 
 pub struct Weight;
 
@@ -32,10 +32,49 @@ pub const RHO_WATER: f64 = 997.0;
 /// Air at 20 °C and 1 atm, kg/m³.
 pub const RHO_AIR: f64 = 1.204;
 
-const RHO_E: usize = slot_index::<Weight>("rho_e");
-const RHO_OPP: usize = slot_index::<Weight>("rho_opp");
-const H_OPP: usize = slot_index::<Weight>("h_opp");
-const MEDIUM: usize = choice_index::<Weight>("medium");
+/// The fluid around the actuator.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Medium {
+    Water,
+    Air,
+}
+
+impl Medium {
+    /// Its density, kg/m³.
+    pub fn density(self) -> f64 {
+        match self {
+            Medium::Water => RHO_WATER,
+            Medium::Air => RHO_AIR,
+        }
+    }
+}
+
+impl Options for Medium {
+    const ALL: &'static [Self] = &[Medium::Water, Medium::Air];
+    const OPTIONS: &'static [(&'static str, &'static str)] =
+        &[("water", "water (997 kg/m³)"), ("air", "air (1.204 kg/m³)")];
+}
+
+settings! {
+    settings {
+        /// Elastomer density, kg/m³.
+        // VHB 4905/4910: 0.96 g/cm³ (3M data sheet).
+        rho_e: "rho_e", "Elastomer density", "kg/m³", Material,
+            range [0.0, false, 5000.0], slider [500.0, 2000.0, 1.0], default 960.0;
+        /// OPP film density, kg/m³.
+        // Biaxially oriented polypropylene: 0.905 g/cm³.
+        rho_opp: "rho_opp", "OPP film density", "kg/m³", Material,
+            range [0.0, false, 5000.0], slider [500.0, 2000.0, 1.0], default 905.0;
+        /// OPP film thickness, m.
+        // Table 2: h_opp = 20 µm.
+        h_opp: "h_opp", "OPP film thickness", "µm" * 1e-6, Geometry,
+            range [0.0, false, 1000.0], slider [0.0, 100.0, 0.1], default 20.0;
+    }
+    choices {
+        /// The surrounding medium.
+        medium: Medium = "medium", "Surrounding medium", default Water;
+    }
+}
 
 /// (θ − sin θ)/θ², exact near θ = 0 (series) and generic over duals.
 ///
@@ -65,101 +104,33 @@ pub fn theta_minus_sin_over_sq<D: DualNum<f64> + Copy>(theta: D) -> D {
     }
 }
 
-/// Density of the chosen medium, kg/m³.
-pub fn medium_density(d: &Design) -> f64 {
-    if d.cx[MEDIUM] == 1 {
-        RHO_AIR
-    } else {
-        RHO_WATER
-    }
-}
-
 /// Net weight per unit length q, N/m (negative: it floats).
-pub fn line_weight(d: &Design) -> f64 {
-    let rho_m = medium_density(d);
-    let (a_e, a_w, a_opp) = areas(d);
-    G * ((d.fx[RHO_E] - rho_m) * a_e + (RHO_WATER - rho_m) * a_w + (d.fx[RHO_OPP] - rho_m) * a_opp)
+pub fn line_weight(c: &Core, s: &Settings) -> f64 {
+    let rho_m = s.medium.density();
+    let (a_e, a_w, a_opp) = areas(c, s);
+    G * ((s.rho_e - rho_m) * a_e + (RHO_WATER - rho_m) * a_w + (s.rho_opp - rho_m) * a_opp)
 }
 
 /// Cross-section areas of the elastomer, the chamber water and the OPP
 /// film (A_e, A_w, A_opp), m² (the inertia effect uses them too).
-pub fn areas(d: &Design) -> (f64, f64, f64) {
-    let g = &d.geometry;
+pub fn areas(c: &Core, s: &Settings) -> (f64, f64, f64) {
+    let g = &c.geometry;
     let a_e = 2.0 * g.w_m0 * (g.h_b0() + g.h_a0) + g.w_c0 * (g.h_p0 + g.h_a0);
     let a_w = g.w_c0 * g.h_c0;
-    let a_opp = (g.w_c0 + 2.0 * g.w_m0) * d.fx[H_OPP] * 1e-6;
+    let a_opp = (g.w_c0 + 2.0 * g.w_m0) * s.h_opp;
     (a_e, a_w, a_opp)
-}
-
-/// Densities of the elastomer and the OPP film (ρ_e, ρ_opp), kg/m³.
-pub fn densities(d: &Design) -> (f64, f64) {
-    (d.fx[RHO_E], d.fx[RHO_OPP])
 }
 
 impl EffectDef for Weight {
     const KEY: &'static str = "weight";
     const LABEL: &'static str = "U_weight (line mass, weight − buoyancy)";
     const LEGEND: &'static str = "ΔU_weight";
-    const CHOICES: &'static [ChoiceSpec] = &[ChoiceSpec {
-        key: "medium",
-        label: "Surrounding medium",
-        options: &[("water", "water (997 kg/m³)"), ("air", "air (1.204 kg/m³)")],
-        default: 0,
-        slot: 0,
-        owner_ix: None,
-    }];
-    const SETTINGS: &'static [ParamSpec] = &[
-        // VHB 4905/4910: 0.96 g/cm³ (3M data sheet).
-        slot_spec!(
-            0,
-            "rho_e",
-            "Elastomer density",
-            "kg/m³",
-            Material,
-            0.0,
-            false,
-            5000.0,
-            500.0,
-            2000.0,
-            1.0,
-            960.0
-        ),
-        // Biaxially oriented polypropylene: 0.905 g/cm³.
-        slot_spec!(
-            1,
-            "rho_opp",
-            "OPP film density",
-            "kg/m³",
-            Material,
-            0.0,
-            false,
-            5000.0,
-            500.0,
-            2000.0,
-            1.0,
-            905.0
-        ),
-        // Table 2: h_opp = 20 µm.
-        slot_spec!(
-            2,
-            "h_opp",
-            "OPP film thickness",
-            "µm",
-            Geometry,
-            0.0,
-            false,
-            1000.0,
-            0.0,
-            100.0,
-            0.1,
-            20.0
-        ),
-    ];
+    type Input = Input;
 
-    fn energy<D: DualNum<f64> + Copy>() -> Option<EnergyFn<D>> {
-        Some(|d, k| {
-            let l = d.geometry.l_opp;
-            Term::fixed(theta_minus_sin_over_sq(k.theta) * (line_weight(d) * l * l))
+    fn energy<D: DualNum<f64> + Copy>() -> Option<EnergyFn<Settings, D>> {
+        Some(|c, s, k| {
+            let l = c.geometry.l_opp;
+            Term::fixed(theta_minus_sin_over_sq(k.theta) * (line_weight(c, s) * l * l))
         })
     }
 }

@@ -40,14 +40,19 @@ impl Hyperelastic {
             Hyperelastic::Gent => ("Gent", "W = −½ μ J_m ln(1 − (I1 − 3)/J_m)"),
         }
     }
+}
 
-    /// From the option index of the `model` choice.
-    pub fn from_index(i: u8) -> Self {
-        match i {
-            1 => Hyperelastic::NeoHookean,
-            2 => Hyperelastic::MooneyRivlin,
-            3 => Hyperelastic::Gent,
-            _ => Hyperelastic::Yeoh,
-        }
-    }
+impl crate::model::effects::def::Options for Hyperelastic {
+    const ALL: &'static [Self] = &[
+        Hyperelastic::Yeoh,
+        Hyperelastic::NeoHookean,
+        Hyperelastic::MooneyRivlin,
+        Hyperelastic::Gent,
+    ];
+    const OPTIONS: &'static [(&'static str, &'static str)] = &[
+        ("yeoh", "Yeoh (SI, Eq. 5)"),
+        ("neo_hookean", "neo-Hookean"),
+        ("mooney_rivlin", "Mooney–Rivlin"),
+        ("gent", "Gent"),
+    ];
 }
