@@ -222,12 +222,9 @@ fn frequency_in_slices(
     (freq, freq_ms)
 }
 
-#[component]
-pub fn DynamicsPanel() -> impl IntoView {
-    let d = expect_context::<Derived>();
-    let Effects(effects) = expect_context::<Effects>();
-    let shown = Memo::new(move |_| effects.with(|s| s.has(PhysEffect::Inertia)));
-    // The response, in slices; a newer design or V drops the running job.
+/// The response to the drive, run in slices: a newer design or V drops
+/// the running job. None while it runs, or without inertia.
+fn response_in_slices(d: Derived, shown: Memo<bool>) -> RwSignal<Option<Timed<Dyn>>> {
     let timed = RwSignal::new(None::<Timed<Dyn>>);
     let generation = StoredValue::new(0u64);
     Effect::new(move |_| {
@@ -269,118 +266,34 @@ pub fn DynamicsPanel() -> impl IntoView {
             },
         );
     });
+    timed
+}
+
+#[component]
+pub fn DynamicsPanel() -> impl IntoView {
+    let d = expect_context::<Derived>();
+    let Effects(effects) = expect_context::<Effects>();
+    let shown = Memo::new(move |_| effects.with(|s| s.has(PhysEffect::Inertia)));
+    let timed = response_in_slices(d, shown);
     let data = Memo::new(move |_| timed.with(|t| t.as_ref().map(|t| t.value.clone())));
-
-    // Play: the time shown, and the animation's speed.
-    let cursor = RwSignal::new(None::<f64>);
-    let slow = RwSignal::new(false);
-    let playing = RwSignal::new(false);
-    let frame = move || {
-        fn tick(
-            start_ms: f64,
-            cursor: RwSignal<Option<f64>>,
-            slow: RwSignal<bool>,
-            playing: RwSignal<bool>,
-            t_end: f64,
-        ) {
-            if !playing.get_untracked() {
-                return;
-            }
-            let rate = if slow.get_untracked() { 0.1 } else { 1.0 };
-            let t = (now_ms() - start_ms) * 1e-3 * rate;
-            if t >= t_end {
-                cursor.set(Some(t_end));
-                playing.set(false);
-                return;
-            }
-            cursor.set(Some(t));
-            request_animation_frame(move || tick(start_ms, cursor, slow, playing, t_end));
-        }
-        let Some(t_end) = data.with_untracked(|x| x.as_ref().map(|x| x.t_end_s)) else {
-            return;
-        };
-        playing.set(true);
-        let start = now_ms();
-        request_animation_frame(move || tick(start, cursor, slow, playing, t_end));
-    };
-    // A new response resets the cursor.
-    Effect::new(move |_| {
-        data.track();
-        playing.set(false);
-        cursor.set(None);
-    });
-
-    let response_node = NodeRef::<Canvas>::new();
-    let chart = Memo::new(move |_| {
-        let c = cursor.get();
-        data.with(|x| {
-            x.as_ref().map(|x| ResponseChart {
-                t_s: x.response.t_s.clone(),
-                theta_deg: x.response.theta_deg.clone(),
-                static_deg: x.response.summary.theta_static_deg,
-                cursor_s: c,
-            })
-        })
-    });
-    keep_painted(response_node, chart, |a, c, scale| {
-        let _ = draw_response(a, c, scale);
-        None
-    });
-    let side_node = NodeRef::<Canvas>::new();
-    let side = Memo::new(move |_| {
-        let c = cursor.get();
-        data.with(|x| {
-            let x = x.as_ref()?;
-            let t = c.unwrap_or(x.response.t_stop_s);
-            let th = x.response.theta_deg_at(t);
-            Some(SideView {
-                points: arc_points(x.l_opp_m, th.to_radians(), 48),
-                half_m: x.l_opp_m,
-                t_s: t,
-                theta_deg: th,
-            })
-        })
-    });
-    keep_painted(side_node, side, |a, c, scale| {
-        let _ = draw_side(a, c, scale);
-        None
-    });
-
     let (freq, freq_ms) = frequency_in_slices(d, shown);
-    let freq_node = NodeRef::<Canvas>::new();
-    let freq_chart = Memo::new(move |_| {
-        let fnat = data.with(|x| x.as_ref().map(|x| x.f_natural_hz));
-        freq.with(|f| {
-            f.as_ref().map(|(rows, _, range)| FrequencyChart {
-                rows: rows
-                    .iter()
-                    .map(|r| (r.f_hz, r.theta_pp_deg, r.speed_deg_s))
-                    .collect(),
-                f_range: *range,
-                f_natural_hz: fnat,
-            })
-        })
-    });
-    keep_painted(freq_node, freq_chart, |a, c, scale| {
-        let _ = draw_frequency(a, c, scale);
-        None
-    });
+    view! {
+        <Show when=move || shown.get()>
+            <section class="panel dynamics" data-testid="dynamics" aria-label="Dynamics">
+                <h2>"Dynamics: how fast it bends"</h2>
+                <DynamicsReadouts data freq />
+                <ResponseFigure data timed />
+                <FrequencyFigures data freq freq_ms />
+                <DynamicsLesson data />
+            </section>
+        </Show>
+    }
+}
 
-    let table_node = NodeRef::<Canvas>::new();
-    let table = Memo::new(move |_| {
-        freq.with(|f| {
-            let (rows, summary, _) = f.as_ref()?;
-            summary.as_ref()?;
-            let best = rows
-                .iter()
-                .max_by(|a, b| a.speed_deg_s.total_cmp(&b.speed_deg_s));
-            Some(Table1Chart::speeds(best.map(|r| (r.speed_deg_s, r.f_hz))))
-        })
-    });
-    keep_painted(table_node, table, |a, t, scale| {
-        let _ = crate::plot::table1::draw(a, t, scale);
-        None
-    });
+/// The readouts of a response and its frequency sweep, with what stopped
+/// the run.
+#[component]
+fn DynamicsReadouts(data: Memo<Option<Dyn>>, freq: RwSignal<Option<FreqState>>) -> impl IntoView {
     let f_natural = move || {
         data.with(|x| {
             x.as_ref()
@@ -464,6 +377,205 @@ pub fn DynamicsPanel() -> impl IntoView {
             (!out.is_empty()).then(|| out.join(" "))
         })
     };
+    view! {
+        <dl class="readout-grid dynamics-readouts">
+            {readout("f-natural", "f_natural (small signal)", f_natural)}
+            {readout("rise-time", "rise time 10→90 %", rise)}
+            {readout("overshoot", "overshoot", overshoot)}
+            {readout("speed-max", "speed_max (θ_pp·f)", speed_max)}
+            {readout("added-mass", "added mass / own mass", added)}
+        </dl>
+        <p class="note" data-testid="rise-note">{rise_note}</p>
+        <p class="note warn" data-testid="dynamics-events">{events}</p>
+    }
+}
+
+/// θ(t) with its play cursor, and the film's side view at that time.
+#[component]
+fn ResponseFigure(data: Memo<Option<Dyn>>, timed: RwSignal<Option<Timed<Dyn>>>) -> impl IntoView {
+    // Play: the time shown, and the animation's speed.
+    let cursor = RwSignal::new(None::<f64>);
+    let slow = RwSignal::new(false);
+    let playing = RwSignal::new(false);
+    let frame = move || {
+        fn tick(
+            start_ms: f64,
+            cursor: RwSignal<Option<f64>>,
+            slow: RwSignal<bool>,
+            playing: RwSignal<bool>,
+            t_end: f64,
+        ) {
+            if !playing.get_untracked() {
+                return;
+            }
+            let rate = if slow.get_untracked() { 0.1 } else { 1.0 };
+            let t = (now_ms() - start_ms) * 1e-3 * rate;
+            if t >= t_end {
+                cursor.set(Some(t_end));
+                playing.set(false);
+                return;
+            }
+            cursor.set(Some(t));
+            request_animation_frame(move || tick(start_ms, cursor, slow, playing, t_end));
+        }
+        let Some(t_end) = data.with_untracked(|x| x.as_ref().map(|x| x.t_end_s)) else {
+            return;
+        };
+        playing.set(true);
+        let start = now_ms();
+        request_animation_frame(move || tick(start, cursor, slow, playing, t_end));
+    };
+    // A new response resets the cursor.
+    Effect::new(move |_| {
+        data.track();
+        playing.set(false);
+        cursor.set(None);
+    });
+
+    let response_node = NodeRef::<Canvas>::new();
+    let chart = Memo::new(move |_| {
+        let c = cursor.get();
+        data.with(|x| {
+            x.as_ref().map(|x| ResponseChart {
+                t_s: x.response.t_s.clone(),
+                theta_deg: x.response.theta_deg.clone(),
+                static_deg: x.response.summary.theta_static_deg,
+                cursor_s: c,
+            })
+        })
+    });
+    keep_painted(response_node, chart, |a, c, scale| {
+        let _ = draw_response(a, c, scale);
+        None
+    });
+    let side_node = NodeRef::<Canvas>::new();
+    let side = Memo::new(move |_| {
+        let c = cursor.get();
+        data.with(|x| {
+            let x = x.as_ref()?;
+            let t = c.unwrap_or(x.response.t_stop_s);
+            let th = x.response.theta_deg_at(t);
+            Some(SideView {
+                points: arc_points(x.l_opp_m, th.to_radians(), 48),
+                half_m: x.l_opp_m,
+                t_s: t,
+                theta_deg: th,
+            })
+        })
+    });
+    keep_painted(side_node, side, |a, c, scale| {
+        let _ = draw_side(a, c, scale);
+        None
+    });
+
+    view! {
+        <figure class="chart">
+            <figcaption class="chart-head">
+                <span>{move || data.with(|x| x.as_ref().map(|x| format!("θ(t), {} drive, from rest", x.drive)))}</span>
+                <button type="button" data-testid="dynamics-play" on:click=move |_| frame()>
+                    {move || if playing.get() { "Playing…" } else { "Play" }}
+                </button>
+                <label class="check">
+                    <input type="checkbox" data-testid="dynamics-slow" prop:checked=move || slow.get() on:change=move |ev| slow.set(event_target_checked(&ev)) />
+                    "10× slower"
+                </label>
+            </figcaption>
+            <canvas
+                node_ref=response_node
+                data-testid="chart-response"
+                data-ms=move || timed.with(|t| t.as_ref().map(|t| format!("{:.2}", t.ms)))
+                data-steps=move || data.with(|x| x.as_ref().map(|x| x.response.steps.to_string()))
+                data-evaluations=move || data.with(|x| x.as_ref().map(|x| x.response.evaluations.to_string()))
+                role="img"
+                aria-label="Bending angle against time from rest, with the static angle dashed"
+            ></canvas>
+            <canvas
+                node_ref=side_node
+                class="side-view"
+                data-testid="chart-side"
+                data-t=move || side.with(|s| s.as_ref().map(|s| s.t_s.to_string()))
+                role="img"
+                aria-label="Side view of the film at the time shown"
+            ></canvas>
+        </figure>
+    }
+}
+
+/// The frequency response and the SI's Table 1 speed column.
+#[component]
+fn FrequencyFigures(
+    data: Memo<Option<Dyn>>,
+    freq: RwSignal<Option<FreqState>>,
+    freq_ms: RwSignal<Option<f64>>,
+) -> impl IntoView {
+    let freq_node = NodeRef::<Canvas>::new();
+    let freq_chart = Memo::new(move |_| {
+        let fnat = data.with(|x| x.as_ref().map(|x| x.f_natural_hz));
+        freq.with(|f| {
+            f.as_ref().map(|(rows, _, range)| FrequencyChart {
+                rows: rows
+                    .iter()
+                    .map(|r| (r.f_hz, r.theta_pp_deg, r.speed_deg_s))
+                    .collect(),
+                f_range: *range,
+                f_natural_hz: fnat,
+            })
+        })
+    });
+    keep_painted(freq_node, freq_chart, |a, c, scale| {
+        let _ = draw_frequency(a, c, scale);
+        None
+    });
+
+    let table_node = NodeRef::<Canvas>::new();
+    let table = Memo::new(move |_| {
+        freq.with(|f| {
+            let (rows, summary, _) = f.as_ref()?;
+            summary.as_ref()?;
+            let best = rows
+                .iter()
+                .max_by(|a, b| a.speed_deg_s.total_cmp(&b.speed_deg_s));
+            Some(Table1Chart::speeds(best.map(|r| (r.speed_deg_s, r.f_hz))))
+        })
+    });
+    keep_painted(table_node, table, |a, t, scale| {
+        let _ = crate::plot::table1::draw(a, t, scale);
+        None
+    });
+    view! {
+        <figure class="chart">
+            <figcaption class="chart-head">
+                <span>"Frequency response: unipolar sine V(1 − cos 2πft)/2, steady state"</span>
+            </figcaption>
+            <canvas
+                node_ref=freq_node
+                data-testid="chart-frequency"
+                data-rows=move || freq.with(|f| f.as_ref().map(|f| f.0.len().to_string()))
+                data-done=move || freq.with(|f| f.as_ref().map(|f| f.1.is_some().to_string()))
+                data-ms=move || freq_ms.get().map(|m| format!("{m:.1}"))
+                role="img"
+                aria-label="Peak-to-peak angle and speed against drive frequency, log axes, natural frequency dashed"
+            ></canvas>
+        </figure>
+        <figure class="chart">
+            <figcaption class="chart-head">
+                <span>"The SI's Table 1, speed column: this design's speed_max beside the cited actuators"</span>
+            </figcaption>
+            <canvas
+                node_ref=table_node
+                class="table1"
+                data-testid="chart-table1-speed"
+                data-this=move || table.with(|t| t.as_ref().and_then(|t| t.entries.last().and_then(|e| e.deg)).map(|v| v.to_string()))
+                role="img"
+                aria-label="Actuation speeds of the nine underwater DEA robots of the SI's Table 1 and this design's"
+            ></canvas>
+        </figure>
+    }
+}
+
+/// What the numbers mean, and what the model leaves out.
+#[component]
+fn DynamicsLesson(data: Memo<Option<Dyn>>) -> impl IntoView {
     let lesson = move || {
         data.with(|x| {
             let x = x.as_ref()?;
@@ -484,79 +596,9 @@ pub fn DynamicsPanel() -> impl IntoView {
         })
     };
     view! {
-        <Show when=move || shown.get()>
-            <section class="panel dynamics" data-testid="dynamics" aria-label="Dynamics">
-                <h2>"Dynamics: how fast it bends"</h2>
-                <dl class="readout-grid dynamics-readouts">
-                    {readout("f-natural", "f_natural (small signal)", f_natural)}
-                    {readout("rise-time", "rise time 10→90 %", rise)}
-                    {readout("overshoot", "overshoot", overshoot)}
-                    {readout("speed-max", "speed_max (θ_pp·f)", speed_max)}
-                    {readout("added-mass", "added mass / own mass", added)}
-                </dl>
-                <p class="note" data-testid="rise-note">{rise_note}</p>
-                <p class="note warn" data-testid="dynamics-events">{events}</p>
-                <figure class="chart">
-                    <figcaption class="chart-head">
-                        <span>{move || data.with(|x| x.as_ref().map(|x| format!("θ(t), {} drive, from rest", x.drive)))}</span>
-                        <button type="button" data-testid="dynamics-play" on:click=move |_| frame()>
-                            {move || if playing.get() { "Playing…" } else { "Play" }}
-                        </button>
-                        <label class="check">
-                            <input type="checkbox" data-testid="dynamics-slow" prop:checked=move || slow.get() on:change=move |ev| slow.set(event_target_checked(&ev)) />
-                            "10× slower"
-                        </label>
-                    </figcaption>
-                    <canvas
-                        node_ref=response_node
-                        data-testid="chart-response"
-                        data-ms=move || timed.with(|t| t.as_ref().map(|t| format!("{:.2}", t.ms)))
-                        data-steps=move || data.with(|x| x.as_ref().map(|x| x.response.steps.to_string()))
-                        data-evaluations=move || data.with(|x| x.as_ref().map(|x| x.response.evaluations.to_string()))
-                        role="img"
-                        aria-label="Bending angle against time from rest, with the static angle dashed"
-                    ></canvas>
-                    <canvas
-                        node_ref=side_node
-                        class="side-view"
-                        data-testid="chart-side"
-                        data-t=move || side.with(|s| s.as_ref().map(|s| s.t_s.to_string()))
-                        role="img"
-                        aria-label="Side view of the film at the time shown"
-                    ></canvas>
-                </figure>
-                <figure class="chart">
-                    <figcaption class="chart-head">
-                        <span>"Frequency response: unipolar sine V(1 − cos 2πft)/2, steady state"</span>
-                    </figcaption>
-                    <canvas
-                        node_ref=freq_node
-                        data-testid="chart-frequency"
-                        data-rows=move || freq.with(|f| f.as_ref().map(|f| f.0.len().to_string()))
-                        data-done=move || freq.with(|f| f.as_ref().map(|f| f.1.is_some().to_string()))
-                        data-ms=move || freq_ms.get().map(|m| format!("{m:.1}"))
-                        role="img"
-                        aria-label="Peak-to-peak angle and speed against drive frequency, log axes, natural frequency dashed"
-                    ></canvas>
-                </figure>
-                <figure class="chart">
-                    <figcaption class="chart-head">
-                        <span>"The SI's Table 1, speed column: this design's speed_max beside the cited actuators"</span>
-                    </figcaption>
-                    <canvas
-                        node_ref=table_node
-                        class="table1"
-                        data-testid="chart-table1-speed"
-                        data-this=move || table.with(|t| t.as_ref().and_then(|t| t.entries.last().and_then(|e| e.deg)).map(|v| v.to_string()))
-                        role="img"
-                        aria-label="Actuation speeds of the nine underwater DEA robots of the SI's Table 1 and this design's"
-                    ></canvas>
-                </figure>
-                <p class="lesson" data-testid="dynamics-lesson">{lesson}</p>
-                <p class="note" data-testid="dynamics-limits">
-                    "One mode: the film keeps the SI's constant-curvature arc in motion, so f_natural is the Rayleigh estimate of that shape (27 % above a uniform cantilever's first bending mode). Higher modes, tangential friction and the flow's memory (vortex shedding) are not modelled. f_natural uses the long-term stiffness; speed is θ_pp·f, as Table 1 of the SI estimates it from the driving frequency."
-                </p>
-            </section>
-        </Show>
+        <p class="lesson" data-testid="dynamics-lesson">{lesson}</p>
+        <p class="note" data-testid="dynamics-limits">
+            "One mode: the film keeps the SI's constant-curvature arc in motion, so f_natural is the Rayleigh estimate of that shape (27 % above a uniform cantilever's first bending mode). Higher modes, tangential friction and the flow's memory (vortex shedding) are not modelled. f_natural uses the long-term stiffness; speed is θ_pp·f, as Table 1 of the SI estimates it from the driving frequency."
+        </p>
     }
 }
