@@ -3,6 +3,7 @@
 
 use std::fmt::Write;
 
+use crate::analysis::curves::{EnergyCurves, ForceCurve, MaterialsOverlay, ThetaVCurve};
 use crate::analysis::stability::Direction;
 use crate::analysis::{State, Sweep};
 use crate::decimal::Out;
@@ -10,7 +11,6 @@ use crate::design::map::{Cell, MapOut};
 use crate::design::sensitivity::{default_uncertainty, Sensitivity};
 use crate::model::Model;
 use crate::model::Scene;
-use crate::plot::energy::EnergyCurves;
 
 /// Header of [`sweep_csv`] for the SI scene.
 pub const SWEEP_HEADER: &str =
@@ -130,6 +130,37 @@ pub fn energy_csv(c: &EnergyCurves) -> String {
             let _ = write!(out, ",{}", s.values_j[i]);
         }
         out.push('\n');
+    }
+    out
+}
+
+/// The θ–V curve as drawn: `V_kV,theta_deg`, the sweep's points and the
+/// approach to the branch's end (`dea curve theta-v --format csv`).
+pub fn theta_v_csv(c: &ThetaVCurve) -> String {
+    let mut out = String::from("V_kV,theta_deg\n");
+    for (v, t) in &c.points {
+        let _ = writeln!(out, "{v},{t}");
+    }
+    out
+}
+
+/// The force–angle work curve: `theta_deg,F_mN` (`dea curve force`).
+pub fn force_csv(c: &ForceCurve) -> String {
+    let mut out = String::from("theta_deg,F_mN\n");
+    for (t, f) in &c.points {
+        let _ = writeln!(out, "{t},{f}");
+    }
+    out
+}
+
+/// Every preset's θ–V curve: `material,V_kV,theta_deg`, one row a point,
+/// the presets in turn (`dea curve materials`).
+pub fn materials_csv(o: &MaterialsOverlay) -> String {
+    let mut out = String::from("material,V_kV,theta_deg\n");
+    for c in &o.curves {
+        for (v, t) in &c.points {
+            let _ = writeln!(out, "{},{v},{t}", c.key);
+        }
     }
     out
 }
@@ -263,7 +294,7 @@ mod tests {
                 crate::model::Effect::Electric,
             ]))
             .unwrap();
-        let c = EnergyCurves::compute(&m, 5.0, 1.0, 5, None);
+        let c = crate::analysis::curves::energy_curves(&m, 5.0, 1.0, 5, None);
         let csv = energy_csv(&c);
         let lines: Vec<&str> = csv.lines().collect();
         assert_eq!(lines[0], "theta_deg,dU_strain_J,dU_electric_J,dU_total_J");

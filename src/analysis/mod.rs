@@ -3,7 +3,8 @@
 //! the fold structure ([`stability`]), the breakdown limit
 //! ([`breakdown`]), what limits a design ([`limits`]), the blocked force
 //! ([`blocked_force`]), the time and frequency response ([`dynamics`]),
-//! the double-double reference solution
+//! the data of the page's curves ([`curves`]: θ–V, energy, force–angle,
+//! the materials overlay), the double-double reference solution
 //! ([`reference`]) and the accuracy measurement of the solver against it
 //! ([`accuracy`]). Most are `impl Model` blocks, so call sites read
 //! `model.solve(…)`. Imports `crate::model` and `crate::numerics` only.
@@ -11,6 +12,7 @@
 pub mod accuracy;
 pub mod blocked_force;
 pub mod breakdown;
+pub mod curves;
 pub mod dynamics;
 pub mod equilibrium;
 pub mod limits;

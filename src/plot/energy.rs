@@ -14,35 +14,16 @@ use super::format::sig;
 use super::layout::{place, plot_rect, text_height, text_width, y_label_area, Label, Layout, Rect};
 use super::palette::{BLACK, BLUE, BLUISH_GREEN, VERMILLION};
 use super::{energy_unit, legend, steady, tick, Scale, FONT, GRID, INK};
+use crate::analysis::curves::{energy_range_rad, EnergyCurves};
 use crate::analysis::{BranchEnd, State};
-use crate::model::{Effect, Model};
+use crate::model::Effect;
 use plotters::style::RGBColor;
 
-/// One plotted energy series.
+/// The energy chart: the curves ([`energy_curves`](crate::analysis::curves::energy_curves))
+/// and the axes they are drawn on (held steady along a drag: [`EnergyChart::new`]).
 #[derive(Clone, Debug, PartialEq)]
-pub struct Series {
-    /// The effect, or None for the total.
-    pub effect: Option<Effect>,
-    /// ΔU at each θ sample, J.
-    pub values_j: Vec<f64>,
-}
-
-/// Sampled energy curves at one voltage.
-#[derive(Clone, Debug, PartialEq)]
-pub struct EnergyCurves {
-    /// θ samples, degrees, from 0.
-    pub theta_deg: Vec<f64>,
-    /// One series per enabled effect, in summation order, then the total.
-    pub series: Vec<Series>,
-    /// The equilibrium (θ deg, ΔU_total J), if there is one.
-    pub equilibrium: Option<(f64, f64)>,
-    /// ΔU_total sampled finely around the equilibrium (θ deg, J): 49
-    /// points over ±2 grid steps, so the drawn minimum is smooth even where
-    /// it is shallow (near the fold). Drawn, not exported.
-    pub total_detail: Vec<(f64, f64)>,
-    /// Voltage, kV.
-    pub v_kv: f64,
-    /// The axes it is drawn on (held steady along a drag: [`Self::held`]).
+pub struct EnergyChart {
+    pub curves: EnergyCurves,
     pub axes: EnergyAxes,
 }
 
@@ -88,159 +69,71 @@ pub fn series_label(effect: Option<Effect>) -> &'static str {
     }
 }
 
+/// [`energy_range_rad`] held steady along a drag: the previous reach
+/// `prev` (rad) while the equilibrium (or the branch's end) lies
+/// between a quarter and 1/1.25 of it, else the wanted range rounded
+/// up to 1, 1.5, 2, 3, 5 or 7.5 × 10ᵏ degrees ([`steady::reach`]).
+pub fn held_range_rad(prev: Option<f64>, state: Option<&State>, end: &BranchEnd) -> f64 {
+    let want = energy_range_rad(state, end);
+    let at = match state {
+        Some(st) => st.theta_rad,
+        None => end.theta_rad(),
+    };
+    if !(at.is_finite() && at.abs() > 1e-6) {
+        return want;
+    }
+    steady::reach(
+        prev.map(f64::to_degrees),
+        at.to_degrees(),
+        want.to_degrees(),
+    )
+    .to_radians()
+}
+
+impl EnergyChart {
+    /// The curves on axes kept from `prev` (the axes they were drawn on at
+    /// the previous input) where they still fit ([`steady`]); fresh axes
+    /// without `prev`.
+    pub fn new(curves: EnergyCurves, prev: Option<&EnergyAxes>) -> Self {
+        let axes = axes_after(&curves, prev);
+        EnergyChart { curves, axes }
+    }
+
+    /// Whether the total is on its own (right) axis: when its span is under
+    /// [`OWN_AXIS_FRACTION`] of the shared axis its minimum would be a few
+    /// pixels deep there (ΔU_electric sets the scale near the fold). Held
+    /// with the axes ([`EnergyAxes`]).
+    pub fn total_on_own_axis(&self) -> bool {
+        self.axes.own
+    }
+}
+
+/// The axes after `prev` for curves `c`. The total gets its own axis when
+/// its span falls under [`OWN_AXIS_FRACTION`] of the shared span, and
+/// leaves it above twice that (hysteresis: no flip back and forth at one
+/// voltage).
+fn axes_after(c: &EnergyCurves, prev: Option<&EnergyAxes>) -> EnergyAxes {
+    let (lo, hi) = c.value_range();
+    let (tlo, thi) = c.total_range();
+    let ratio = (thi - tlo) / (hi - lo);
+    let own = match prev {
+        Some(p) if p.own => ratio < 2.0 * OWN_AXIS_FRACTION,
+        _ => ratio < OWN_AXIS_FRACTION,
+    };
+    let total_y = if own {
+        steady::window(prev.filter(|p| p.own).map(|p| p.total_y), (tlo, thi))
+    } else {
+        (0.0, 0.0)
+    };
+    EnergyAxes {
+        y: steady::window(prev.map(|p| p.y), (lo, hi)),
+        own,
+        total_y,
+    }
+}
+
+/// The view's ranges and points of the analysis's curves.
 impl EnergyCurves {
-    /// The θ range worth showing, rad: 1.6 θ_eq around an equilibrium, or
-    /// 1.3 θ_end past the end of the branch (U_total then only falls), or
-    /// 60° when both are zero.
-    pub fn range_rad(state: Option<&State>, end: &BranchEnd) -> f64 {
-        let fallback = 60f64.to_radians();
-        // Signed: a tip load bending the actuator backwards (θ < 0) is
-        // shown on 1.6 θ..0.
-        let r = match state {
-            Some(st) => 1.6 * st.theta_rad,
-            None => 1.3 * end.theta_rad(),
-        };
-        if r.is_finite() && r.abs() > 1e-6 {
-            r
-        } else {
-            fallback
-        }
-    }
-
-    /// [`Self::range_rad`] held steady along a drag: the previous reach
-    /// `prev` (rad) while the equilibrium (or the branch's end) lies
-    /// between a quarter and 1/1.25 of it, else the wanted range rounded
-    /// up to 1, 1.5, 2, 3, 5 or 7.5 × 10ᵏ degrees ([`steady::reach`]).
-    pub fn held_range_rad(prev: Option<f64>, state: Option<&State>, end: &BranchEnd) -> f64 {
-        let want = Self::range_rad(state, end);
-        let at = match state {
-            Some(st) => st.theta_rad,
-            None => end.theta_rad(),
-        };
-        if !(at.is_finite() && at.abs() > 1e-6) {
-            return want;
-        }
-        steady::reach(
-            prev.map(f64::to_degrees),
-            at.to_degrees(),
-            want.to_degrees(),
-        )
-        .to_radians()
-    }
-
-    /// Samples `n` ≥ 2 angles on 0..=theta_hi_rad at voltage `v_kv`.
-    /// `equilibrium_rad` is the solved θ (marked on the total).
-    pub fn compute(
-        model: &Model,
-        v_kv: f64,
-        theta_hi_rad: f64,
-        n: usize,
-        equilibrium_rad: Option<f64>,
-    ) -> Self {
-        let n = n.max(2);
-        let v = v_kv * 1e3;
-        let s = v * v;
-        let effects: Vec<Effect> = model.scene.energies().collect();
-        let base = model.evaluate(0.0);
-        let base_terms: Vec<f64> = effects
-            .iter()
-            .map(|&e| base.term(e, s).unwrap_or(0.0))
-            .collect();
-        let base_total = base.total(s);
-        let mut theta_deg = Vec::with_capacity(n);
-        let mut series: Vec<Series> = effects
-            .iter()
-            .map(|&e| Series {
-                effect: Some(e),
-                values_j: Vec::with_capacity(n),
-            })
-            .chain(std::iter::once(Series {
-                effect: None,
-                values_j: Vec::with_capacity(n),
-            }))
-            .collect();
-        for i in 0..n {
-            let theta = theta_hi_rad * i as f64 / (n - 1) as f64;
-            let ev = model.evaluate(theta);
-            theta_deg.push(theta.to_degrees());
-            for (k, &e) in effects.iter().enumerate() {
-                series[k]
-                    .values_j
-                    .push(ev.term(e, s).unwrap_or(0.0) - base_terms[k]);
-            }
-            series[effects.len()]
-                .values_j
-                .push(ev.total(s) - base_total);
-        }
-        let equilibrium = equilibrium_rad
-            .filter(|t| t.is_finite())
-            .map(|t| (t.to_degrees(), model.evaluate(t).total(s) - base_total));
-        let step = theta_hi_rad / (n - 1) as f64;
-        let total_detail = match equilibrium_rad.filter(|t| t.is_finite()) {
-            Some(t) => (0..=48)
-                .map(|i| (t - 2.0 * step) + 4.0 * step * f64::from(i) / 48.0)
-                .filter(|th| *th >= 0.0 && *th <= theta_hi_rad)
-                .map(|th| (th.to_degrees(), model.evaluate(th).total(s) - base_total))
-                .collect(),
-            None => Vec::new(),
-        };
-        let mut c = EnergyCurves {
-            theta_deg,
-            series,
-            equilibrium,
-            total_detail,
-            v_kv: v * 1e-3,
-            axes: EnergyAxes {
-                y: (0.0, 0.0),
-                own: false,
-                total_y: (0.0, 0.0),
-            },
-        };
-        c.axes = c.axes_after(None);
-        c
-    }
-
-    /// The same curves on axes kept from `prev` (the axes they were drawn
-    /// on at the previous input) where they still fit ([`steady`]).
-    pub fn held(mut self, prev: Option<&EnergyAxes>) -> Self {
-        self.axes = self.axes_after(prev);
-        self
-    }
-
-    /// The axes after `prev` for these curves. The total gets its own axis
-    /// when its span falls under [`OWN_AXIS_FRACTION`] of the shared
-    /// span, and leaves it above twice that (hysteresis: no flip back and
-    /// forth at one voltage).
-    fn axes_after(&self, prev: Option<&EnergyAxes>) -> EnergyAxes {
-        let (lo, hi) = self.value_range();
-        let (tlo, thi) = self.total_range();
-        let ratio = (thi - tlo) / (hi - lo);
-        let own = match prev {
-            Some(p) if p.own => ratio < 2.0 * OWN_AXIS_FRACTION,
-            _ => ratio < OWN_AXIS_FRACTION,
-        };
-        let total_y = if own {
-            steady::window(prev.filter(|p| p.own).map(|p| p.total_y), (tlo, thi))
-        } else {
-            (0.0, 0.0)
-        };
-        EnergyAxes {
-            y: steady::window(prev.map(|p| p.y), (lo, hi)),
-            own,
-            total_y,
-        }
-    }
-
-    /// The far end of the θ samples, rad.
-    pub fn reach_rad(&self) -> f64 {
-        self.theta_deg.last().copied().unwrap_or(0.0).to_radians()
-    }
-
-    /// The total series (always present, last).
-    pub fn total(&self) -> &Series {
-        self.series.last().expect("the total is always present")
-    }
-
     /// Smallest and largest plotted value, J (finite values only).
     pub fn value_range(&self) -> (f64, f64) {
         let mut lo = 0.0f64;
@@ -258,7 +151,7 @@ impl EnergyCurves {
 /// Draws every series, a legend, and the equilibrium on the total.
 pub fn draw<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    c: &EnergyCurves,
+    c: &EnergyChart,
 ) -> Result<Layout, DrawingAreaErrorKind<DB::ErrorType>> {
     draw_with(area, c, None, true, Scale::ONE)
 }
@@ -294,14 +187,6 @@ impl EnergyCurves {
         )
     }
 
-    /// Whether the total is on its own (right) axis: when its span is under
-    /// [`OWN_AXIS_FRACTION`] of the shared axis its minimum would be a few
-    /// pixels deep there (ΔU_electric sets the scale near the fold). Held
-    /// with the axes ([`EnergyAxes`]).
-    pub fn total_on_own_axis(&self) -> bool {
-        self.axes.own
-    }
-
     /// The total's points to draw: the grid and the fine samples around
     /// the equilibrium, in θ order.
     pub fn total_points(&self) -> Vec<(f64, f64)> {
@@ -322,11 +207,11 @@ impl EnergyCurves {
 /// in HTML instead, which screen readers read and which costs no redraw),
 /// and a faded `ghost` (the curves before an effect was switched off).
 /// The total is drawn on its own right axis when it is small beside the
-/// other terms ([`EnergyCurves::total_on_own_axis`]). Returns where its
+/// other terms ([`EnergyChart::total_on_own_axis`]). Returns where its
 /// text went.
 pub fn draw_with<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    c: &EnergyCurves,
+    c: &EnergyChart,
     ghost: Option<&EnergyCurves>,
     legend_on: bool,
     sc: Scale,
@@ -339,7 +224,7 @@ pub fn draw_with<DB: DrawingBackend>(
 /// sampled on the same θ grid, at A's own voltage).
 pub fn draw_compare<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    c: &EnergyCurves,
+    chart: &EnergyChart,
     ghost: Option<&EnergyCurves>,
     pinned: Option<&EnergyCurves>,
     legend_on: bool,
@@ -355,9 +240,10 @@ pub fn draw_compare<DB: DrawingBackend>(
     area.fill(&WHITE)?;
     // The held axes (EnergyAxes), widened only when a ghost or A does
     // not fit them.
-    let own = c.axes.own;
-    let (mut lo, mut hi) = c.axes.y;
-    let (mut tlo, mut thi) = c.axes.total_y;
+    let c = &chart.curves;
+    let own = chart.axes.own;
+    let (mut lo, mut hi) = chart.axes.y;
+    let (mut tlo, mut thi) = chart.axes.total_y;
     let widen = |w: (f64, f64), d: (f64, f64)| {
         if d.0 < w.0 || d.1 > w.1 {
             steady::fresh((w.0.min(d.0), w.1.max(d.1)))
@@ -599,15 +485,19 @@ pub fn draw_compare<DB: DrawingBackend>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::{Params, Scene};
+    use crate::analysis::curves::energy_curves;
+    use crate::model::{Model, Params, Scene};
     use crate::numerics::solver::Options;
     use crate::plot::test_util::svg;
 
     #[test]
     fn the_pinned_designs_total_is_drawn_dashed() {
         let (m, st, end) = at(5.0, Scene::default());
-        let hi = EnergyCurves::range_rad(st.as_ref(), &end);
-        let c = EnergyCurves::compute(&m, 5.0, hi, 201, st.map(|s| s.theta_rad));
+        let hi = energy_range_rad(st.as_ref(), &end);
+        let c = EnergyChart::new(
+            energy_curves(&m, 5.0, hi, 201, st.map(|s| s.theta_rad)),
+            None,
+        );
         // A: stiffer (Y doubled) at 6 kV, on the same θ grid.
         let pa = Params {
             y: 0.52,
@@ -619,7 +509,7 @@ mod tests {
             .solve(6.0, &Options::default())
             .state()
             .map(|s| s.theta_rad);
-        let a = EnergyCurves::compute(&ma, 6.0, hi, 201, ta);
+        let a = energy_curves(&ma, 6.0, hi, 201, ta);
         let with = svg(560, 320, |ar| {
             draw_compare(ar, &c, None, Some(&a), false, Scale::ONE).unwrap();
         });
@@ -645,32 +535,33 @@ mod tests {
     fn total_is_the_sum_and_its_minimum_is_the_equilibrium() {
         let (m, st, end) = at(5.0, Scene::default());
         let st = st.unwrap();
-        let hi = EnergyCurves::range_rad(Some(&st), &end);
+        let hi = energy_range_rad(Some(&st), &end);
         assert!((hi - 1.6 * st.theta_rad).abs() < 1e-15);
-        let c = EnergyCurves::compute(&m, 5.0, hi, 401, Some(st.theta_rad));
-        assert_eq!(c.series.len(), 4);
-        assert_eq!(c.theta_deg.len(), 401);
+        let c = EnergyChart::new(energy_curves(&m, 5.0, hi, 401, Some(st.theta_rad)), None);
+        assert_eq!(c.curves.series.len(), 4);
+        assert_eq!(c.curves.theta_deg.len(), 401);
         for i in 0..401 {
-            let sum: f64 = c.series[..3].iter().map(|s| s.values_j[i]).sum();
-            let tot = c.total().values_j[i];
+            let sum: f64 = c.curves.series[..3].iter().map(|s| s.values_j[i]).sum();
+            let tot = c.curves.total().values_j[i];
             assert!((sum - tot).abs() <= 1e-12 * tot.abs().max(1e-9), "{i}");
         }
         // Every term starts at 0 (relative to the flat state).
-        assert!(c.series.iter().all(|s| s.values_j[0] == 0.0));
+        assert!(c.curves.series.iter().all(|s| s.values_j[0] == 0.0));
         // The sampled minimum of the total sits at the solved θ, within
         // one grid step (1.6 θ/400).
         let (imin, _) = c
+            .curves
             .total()
             .values_j
             .iter()
             .enumerate()
             .min_by(|a, b| a.1.total_cmp(b.1))
             .unwrap();
-        let step = c.theta_deg[1];
-        assert!((c.theta_deg[imin] - st.theta_deg).abs() <= step);
-        let (te, ue) = c.equilibrium.unwrap();
+        let step = c.curves.theta_deg[1];
+        assert!((c.curves.theta_deg[imin] - st.theta_deg).abs() <= step);
+        let (te, ue) = c.curves.equilibrium.unwrap();
         assert_eq!(te, st.theta_deg);
-        assert!(ue <= c.total().values_j[imin] + 1e-18);
+        assert!(ue <= c.curves.total().values_j[imin] + 1e-18);
     }
 
     #[test]
@@ -683,8 +574,11 @@ mod tests {
             ]),
         );
         let st = st.unwrap();
-        let c = EnergyCurves::compute(&m, 5.0, EnergyCurves::range_rad(Some(&st), &end), 400, None);
-        let effects: Vec<_> = c.series.iter().map(|s| s.effect).collect();
+        let c = EnergyChart::new(
+            energy_curves(&m, 5.0, energy_range_rad(Some(&st), &end), 400, None),
+            None,
+        );
+        let effects: Vec<_> = c.curves.series.iter().map(|s| s.effect).collect();
         assert_eq!(
             effects,
             [Some(Effect::Electric), Some(Effect::Bending), None]
@@ -699,9 +593,9 @@ mod tests {
     fn past_the_fold_the_range_covers_the_end() {
         let (m, st, end) = at(22.0, Scene::default());
         assert!(st.is_none());
-        let hi = EnergyCurves::range_rad(None, &end);
+        let hi = energy_range_rad(None, &end);
         assert!((hi - 1.3 * end.theta_rad()).abs() < 1e-12);
-        let c = EnergyCurves::compute(&m, 22.0, hi, 400, None);
+        let c = EnergyChart::new(energy_curves(&m, 22.0, hi, 400, None), None);
         let s = svg(640, 360, |a| {
             draw(a, &c).unwrap();
         });
@@ -716,12 +610,15 @@ mod tests {
         for v in (1..=19).map(f64::from) {
             let (m, st, end) = at(v, Scene::default());
             let Some(st) = st else { continue };
-            let c = EnergyCurves::compute(
-                &m,
-                v,
-                EnergyCurves::range_rad(Some(&st), &end),
-                400,
-                Some(st.theta_rad),
+            let c = EnergyChart::new(
+                energy_curves(
+                    &m,
+                    v,
+                    energy_range_rad(Some(&st), &end),
+                    400,
+                    Some(st.theta_rad),
+                ),
+                None,
             );
             for size in [(640, 360), (330, 240), (1200, 260), (300, 150)] {
                 let (pic, l) = crate::plot::record::record(size, |a| {
@@ -755,12 +652,15 @@ mod tests {
     fn draws_svg_with_legend_and_marker() {
         let (m, st, end) = at(5.0, Scene::default());
         let st = st.unwrap();
-        let c = EnergyCurves::compute(
-            &m,
-            5.0,
-            EnergyCurves::range_rad(Some(&st), &end),
-            400,
-            Some(st.theta_rad),
+        let c = EnergyChart::new(
+            energy_curves(
+                &m,
+                5.0,
+                energy_range_rad(Some(&st), &end),
+                400,
+                Some(st.theta_rad),
+            ),
+            None,
         );
         let s = svg(640, 360, |a| {
             draw(a, &c).unwrap();
@@ -784,15 +684,18 @@ mod tests {
         // ~10⁴ times the depth of the total's minimum.
         let (m, st, end) = at(20.04, Scene::default());
         let st = st.unwrap();
-        let c = EnergyCurves::compute(
-            &m,
-            20.04,
-            EnergyCurves::range_rad(Some(&st), &end),
-            401,
-            Some(st.theta_rad),
+        let c = EnergyChart::new(
+            energy_curves(
+                &m,
+                20.04,
+                energy_range_rad(Some(&st), &end),
+                401,
+                Some(st.theta_rad),
+            ),
+            None,
         );
         assert!(c.total_on_own_axis());
-        assert_eq!(c.total_detail.len(), 49);
+        assert_eq!(c.curves.total_detail.len(), 49);
         let s = svg(640, 360, |a| {
             draw(a, &c).unwrap();
         });
@@ -800,12 +703,15 @@ mod tests {
         // At 5 kV the total is a third of the shared range: one axis.
         let (m, st, end) = at(5.0, Scene::default());
         let st = st.unwrap();
-        let c = EnergyCurves::compute(
-            &m,
-            5.0,
-            EnergyCurves::range_rad(Some(&st), &end),
-            401,
-            Some(st.theta_rad),
+        let c = EnergyChart::new(
+            energy_curves(
+                &m,
+                5.0,
+                energy_range_rad(Some(&st), &end),
+                401,
+                Some(st.theta_rad),
+            ),
+            None,
         );
         assert!(!c.total_on_own_axis());
     }
@@ -831,12 +737,15 @@ mod tests {
                 continue;
             };
             let end = m.branch_end(&o);
-            let c = EnergyCurves::compute(
-                &m,
-                v,
-                EnergyCurves::range_rad(Some(&st), &end),
-                401,
-                Some(st.theta_rad),
+            let c = EnergyChart::new(
+                energy_curves(
+                    &m,
+                    v,
+                    energy_range_rad(Some(&st), &end),
+                    401,
+                    Some(st.theta_rad),
+                ),
+                None,
             );
             let mut layout = None;
             svg(640, 360, |a| {

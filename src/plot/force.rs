@@ -9,7 +9,7 @@
 //! (y_tip′ = 0 at tan(θ/2) = θ, 133.6°, [`tip_rise_end`]): the curve ends
 //! short of it, the pole is drawn as a dashed line, and the F axis holds
 //! the part of the curve where the tip's lever arm is at least
-//! [`USEFUL_LEVER_ARM`] of its value at θ = 0 (the rise towards the pole
+//! [`USEFUL_LEVER_ARM`](crate::analysis::curves::USEFUL_LEVER_ARM) of its value at θ = 0 (the rise towards the pole
 //! leaves the top of the axis).
 
 use plotters::coord::Shift;
@@ -22,90 +22,10 @@ use super::layout::{
 };
 use super::palette::{BLUE, VERMILLION};
 use super::{tick, DrawResult, Scale, FONT, GRID, INK};
-use crate::analysis::blocked_force::{lever_arm_falls_to, tip_rise_end};
-use crate::model::Model;
+use crate::analysis::curves::ForceCurve;
 
-/// Points on the curve on each side of θ = 0.
-const N: usize = 96;
-
-/// The F axis holds the curve where the tip's lever arm y_tip′(θ) is at
-/// least this share of y_tip′(0) (|θ| ≤ 110°): there F is within about
-/// four times what the same actuator slope needs at θ = 0; nearer the
-/// pole F grows as 1/y_tip′ without bound.
-pub const USEFUL_LEVER_ARM: f64 = 0.25;
-
-/// What the chart shows: θ in degrees, F in mN.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ForceCurve {
-    /// The voltage, kV.
-    pub v_kv: f64,
-    /// (θ deg, F mN), θ increasing; only finite points.
-    pub points: Vec<(f64, f64)>,
-    /// The blocked force, mN (F at θ = 0).
-    pub blocked_mn: f64,
-    /// The free angle (F = 0), deg; None without an equilibrium at F = 0.
-    pub theta_free_deg: Option<f64>,
-    /// The current state (θ deg, F_tip mN), if in equilibrium.
-    pub current: Option<(f64, f64)>,
-    /// The pole of the curve, deg (+ or −), when the curve was ended
-    /// short of it (the free or current angle lies past it).
-    pub pole_deg: Option<f64>,
-    /// |θ| (deg) up to which the F axis holds the curve
-    /// ([`USEFUL_LEVER_ARM`]).
-    pub useful_deg: f64,
-}
-
+/// The chart's view of the analysis's curve: its θ span and axis ranges.
 impl ForceCurve {
-    /// The work curve of `m` at `v_kv`, from θ = 0 to the free angle
-    /// `theta_free` (rad, the equilibrium without the tip load), extended
-    /// below zero to the current angle `theta_now` (rad) when the load bends
-    /// the actuator backwards; `f_tip` (mN) marks the current load.
-    pub fn compute(
-        m: &Model,
-        v_kv: f64,
-        blocked_mn: f64,
-        theta_free: Option<f64>,
-        theta_now: Option<f64>,
-        f_tip: f64,
-    ) -> Self {
-        let deg = |(f, t): (f64, f64)| (t.to_degrees(), f);
-        let mut points = Vec::with_capacity(2 * N);
-        let mut pole_deg = None;
-        // Below zero: from the current (negative) angle, a little past it.
-        if let Some(t) = theta_now.filter(|t| *t < 0.0 && t.is_finite()) {
-            let (neg, cut) = m.work_curve(v_kv, 1.15 * t, N);
-            if cut {
-                pole_deg = Some(-tip_rise_end().to_degrees());
-            }
-            let mut neg: Vec<_> = neg.into_iter().map(deg).collect();
-            neg.reverse();
-            neg.pop(); // θ = 0 comes from the positive side (or is added below).
-            points.extend(neg);
-        }
-        match theta_free.filter(|t| *t > 0.0 && t.is_finite()) {
-            Some(tf) => {
-                let (pos, cut) = m.work_curve(v_kv, tf, N);
-                if cut {
-                    pole_deg = Some(tip_rise_end().to_degrees());
-                }
-                points.extend(pos.into_iter().map(deg));
-            }
-            None => points.push((0.0, blocked_mn)),
-        }
-        points.retain(|p| p.0.is_finite() && p.1.is_finite());
-        ForceCurve {
-            v_kv,
-            points,
-            blocked_mn,
-            theta_free_deg: theta_free.filter(|t| t.is_finite()).map(f64::to_degrees),
-            current: theta_now
-                .filter(|t| t.is_finite())
-                .map(|t| (t.to_degrees(), f_tip)),
-            pole_deg,
-            useful_deg: lever_arm_falls_to(USEFUL_LEVER_ARM).to_degrees(),
-        }
-    }
-
     /// The θ range of the drawn curve, deg (None without points).
     pub fn theta_span(&self) -> Option<(f64, f64)> {
         Some((self.points.first()?.0, self.points.last()?.0))
@@ -113,7 +33,7 @@ impl ForceCurve {
 
     /// Axis ranges (θ deg, F mN), with 0 on both axes: θ over everything
     /// drawn (the free angle and the pole too), F over the blocked force,
-    /// the current load and the curve where |θ| ≤ [`Self::useful_deg`].
+    /// the current load and the curve where |θ| ≤ `useful_deg`.
     pub fn ranges(&self) -> ((f64, f64), (f64, f64)) {
         let mut t = (0.0f64, 0.0f64);
         let mut f = (0.0f64, self.blocked_mn.max(0.0));
@@ -346,6 +266,7 @@ pub fn draw_ab<DB: DrawingBackend>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::analysis::curves::force_curve;
     use crate::model::scene::SceneKind;
     use crate::model::{Params, Scene};
 
@@ -354,7 +275,7 @@ mod tests {
         let p = Params::default();
         let m = p.model(Scene::named(SceneKind::Gripper)).unwrap();
         let b = m.blocked_force(5.0).unwrap();
-        let c = ForceCurve::compute(&m, 5.0, b, Some(0.7), Some(-0.1), 30.0);
+        let c = force_curve(&m, 5.0, b, Some(0.7), Some(-0.1), 30.0);
         assert_eq!(c.points.first().unwrap().0, (-0.1f64 * 1.15).to_degrees());
         // y_tip′(0) = l/2 exactly vs. the dual-number derivative: rounding.
         let at0 = c.points.iter().find(|p| p.0 == 0.0).unwrap();
@@ -389,7 +310,7 @@ mod tests {
         let m = p.model(Scene::named(SceneKind::Gripper)).unwrap();
         let b = m.blocked_force(9.5).unwrap();
         let free = 2.9082516224264365; // dea solve 'scene=gripper&V=9.5', F_tip = 0
-        let c = ForceCurve::compute(&m, 9.5, b, Some(free), Some(free), 0.0);
+        let c = force_curve(&m, 9.5, b, Some(free), Some(free), 0.0);
         assert_eq!(c.pole_deg, Some(pole.to_degrees()));
         let (lo, hi) = c.theta_span().unwrap();
         assert!(
@@ -407,7 +328,7 @@ mod tests {
         assert!(svg.contains("tip stops rising, 133.6°") && !svg.contains("NaN"));
 
         // Below the pole nothing changes: V = 5, free at 41°.
-        let c5 = ForceCurve::compute(
+        let c5 = force_curve(
             &m,
             5.0,
             m.blocked_force(5.0).unwrap(),

@@ -1,19 +1,18 @@
 //! The materials overlay: the θ–V curve of every material preset at the
 //! current geometry, each ending at its own limit (breakdown or pull-in,
 //! from [`Model::limits`](crate::model::Model::limits)) or at the end of its branch, with a legend.
-//! Computed once per design (not per V: the page keeps it in a memo).
+//! The data: [`materials_overlay`](crate::analysis::curves::materials_overlay),
+//! computed once per design (not per V: the page keeps it in a memo).
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::palette::{BLACK, BLUE, BLUISH_GREEN, ORANGE, REDDISH_PURPLE, SKY_BLUE, VERMILLION};
 use super::{nice_ceil, tick, DrawResult, Scale, FONT, GRID, INK};
+use crate::analysis::curves::{MaterialsOverlay, PresetCurve, ThetaVCurve};
 use crate::analysis::LimitedBy;
-use crate::model::materials::MATERIALS;
-use crate::model::{Params, Scene};
-use crate::numerics::solver::Options;
 
-/// Colours of the presets, in [`MATERIALS`] order (Okabe–Ito).
+/// Colours of the presets, in [`MATERIALS`](crate::model::materials::MATERIALS) order (Okabe–Ito).
 const COLOURS: [RGBColor; 7] = [
     BLUE,
     VERMILLION,
@@ -29,79 +28,8 @@ pub fn colour(i: usize) -> RGBColor {
     COLOURS[i % COLOURS.len()]
 }
 
-/// One preset's curve.
-#[derive(Clone, Debug, PartialEq)]
-pub struct PresetCurve {
-    pub key: &'static str,
-    pub label: &'static str,
-    /// (V kV, θ deg) along the branch, to the limit.
-    pub points: Vec<(f64, f64)>,
-    /// The limit it ends at: (V kV, what), None if the branch reaches
-    /// V_max (or the design is invalid with this preset).
-    pub limit: Option<(f64, LimitedBy)>,
-    /// Why there is no curve (the preset gives an invalid design).
-    pub error: Option<String>,
-}
-
-/// Every preset's curve.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Overlay {
-    pub v_max_kv: f64,
-    pub curves: Vec<PresetCurve>,
-}
-
-impl Overlay {
-    /// The presets applied over `p` (its geometry and other settings), each
-    /// swept in `scene` from 0 to the lower of its limit and `v_max_kv`
-    /// with `steps` voltages.
-    pub fn compute(p: &Params, scene: Scene, v_max_kv: f64, steps: usize, opts: &Options) -> Self {
-        let v_max_kv = if v_max_kv.is_finite() && v_max_kv > 0.0 {
-            v_max_kv
-        } else {
-            1.0
-        };
-        let curves = MATERIALS
-            .iter()
-            .enumerate()
-            .map(|(i, mat)| {
-                let q = p.with_material(i);
-                match q.model(scene) {
-                    Err(e) => PresetCurve {
-                        key: mat.key,
-                        label: mat.label,
-                        points: Vec::new(),
-                        limit: None,
-                        error: Some(e.to_string()),
-                    },
-                    Ok(m) => {
-                        let limit = m.limits(opts).limit().filter(|l| l.0 <= v_max_kv);
-                        let v_end = limit.map_or(v_max_kv, |l| l.0);
-                        let sweep = m.sweep(0.0, v_end, steps.max(2), opts);
-                        let points = sweep
-                            .points
-                            .iter()
-                            .map_while(|(v, st)| st.as_ref().map(|s| (*v, s.theta_deg)))
-                            .filter(|(v, t)| v.is_finite() && t.is_finite())
-                            .collect();
-                        PresetCurve {
-                            key: mat.key,
-                            label: mat.label,
-                            points,
-                            limit,
-                            error: None,
-                        }
-                    }
-                }
-            })
-            .collect();
-        Overlay { v_max_kv, curves }
-    }
-
-    /// Curves with at least two points (what the chart draws).
-    pub fn drawn(&self) -> usize {
-        self.curves.iter().filter(|c| c.points.len() >= 2).count()
-    }
-
+/// The chart's θ axis for the analysis's overlay.
+impl MaterialsOverlay {
     /// θ axis (deg): 0 (or below, for a negative angle) to a round number
     /// above the largest angle.
     pub fn theta_range(&self) -> (f64, f64) {
@@ -140,7 +68,7 @@ pub fn legend_text(c: &PresetCurve) -> String {
 /// on the canvas (the page shows the legend in HTML instead).
 pub fn draw_with<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    o: &Overlay,
+    o: &MaterialsOverlay,
     annotate: bool,
     sc: Scale,
 ) -> DrawResult<DB> {
@@ -152,8 +80,8 @@ pub fn draw_with<DB: DrawingBackend>(
 /// axis (A's own branch may run far past the presets' limits).
 pub fn draw_compare<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    o: &Overlay,
-    pinned: Option<&super::theta_v::ThetaCurve>,
+    o: &MaterialsOverlay,
+    pinned: Option<&ThetaVCurve>,
     annotate: bool,
     sc: Scale,
 ) -> DrawResult<DB> {
@@ -224,17 +152,21 @@ pub fn draw_compare<DB: DrawingBackend>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::analysis::curves::materials_overlay;
+    use crate::model::materials::MATERIALS;
     use crate::model::scene::SceneKind;
+    use crate::model::{Params, Scene};
+    use crate::numerics::solver::Options;
 
     #[test]
     fn the_pinned_design_is_drawn_on_the_overlay() {
         let scene = Scene::named(SceneKind::Materials);
-        let o = Overlay::compute(&Params::default(), scene, 15.0, 24, &Options::default());
+        let o = materials_overlay(&Params::default(), scene, 15.0, 24, &Options::default());
         let pa = Params {
             h_a0: 0.4,
             ..Params::default()
         };
-        let a = crate::plot::theta_v::ThetaCurve::compute(
+        let a = crate::analysis::curves::theta_v_curve(
             &pa.model(scene).unwrap(),
             15.0,
             61,
@@ -252,7 +184,7 @@ mod tests {
 
     #[test]
     fn one_curve_per_preset_each_to_its_limit() {
-        let o = Overlay::compute(
+        let o = materials_overlay(
             &Params::default(),
             Scene::named(SceneKind::Materials),
             30.0,

@@ -1,9 +1,8 @@
-//! Bending angle θ against voltage V along the stable branch from V = 0.
-//!
-//! The curve comes from one continuation sweep ([`Model::sweep`]) and ends
-//! where the branch ends: at a fold (pull-in) the last points approach it
-//! geometrically in V, so the steep final rise θ ∝ θ_f − c√(V_f − V) is
-//! drawn, not cut off at the last grid voltage.
+//! Bending angle θ against voltage V along the stable branch from V = 0:
+//! the chart of [`ThetaVCurve`] (its data from
+//! [`theta_v_curve`](crate::analysis::curves::theta_v_curve), which ends
+//! where the branch ends, approaching a fold so its steep final rise
+//! θ ∝ θ_f − c√(V_f − V) is drawn, not cut off at the last grid voltage).
 
 use plotters::coord::ranged1d::Ranged;
 use plotters::coord::types::RangedCoordf64;
@@ -17,70 +16,11 @@ use super::layout::{
 };
 use super::palette::{BLUE, VERMILLION};
 use super::{nice_ceil, tick, DrawResult, Scale, FONT, GRID, INK};
+use crate::analysis::curves::ThetaVCurve;
 use crate::analysis::BranchEnd;
-use crate::model::Model;
-use crate::numerics::solver::Options;
 
-/// Points of the θ–V curve, in the units shown (kV, degrees).
-#[derive(Clone, Debug, PartialEq)]
-pub struct ThetaCurve {
-    /// Right end of the V axis, kV.
-    pub v_max_kv: f64,
-    /// (V, θ) along the stable branch, in increasing V, kV and degrees.
-    pub points: Vec<(f64, f64)>,
-    /// Where the branch ends, if that is inside 0..=v_max: (V kV, θ deg).
-    pub end: Option<(f64, f64)>,
-    /// How the branch ends (whether inside the range or not).
-    pub branch_end: BranchEnd,
-    /// Solver cost of the whole curve.
-    pub iterations: u32,
-    pub evaluations: u32,
-}
-
-impl ThetaCurve {
-    /// Sweeps `steps` voltages over 0..=v_max_kv (≥ 2) and, if the branch
-    /// ends inside, adds 24 points closing in on the end.
-    pub fn compute(model: &Model, v_max_kv: f64, steps: usize, opts: &Options) -> Self {
-        let v_max_kv = if v_max_kv.is_finite() && v_max_kv > 0.0 {
-            v_max_kv
-        } else {
-            1.0
-        };
-        let sweep = model.sweep(0.0, v_max_kv, steps.max(2), opts);
-        let mut iterations = sweep.iterations;
-        let mut evaluations = sweep.evaluations;
-        let mut points: Vec<(f64, f64)> = sweep
-            .points
-            .iter()
-            .map_while(|(v, st)| st.as_ref().map(|s| (*v, s.theta_deg)))
-            .collect();
-        let v_end = sweep.end.v_kv();
-        let end_in_range = match sweep.end {
-            BranchEnd::Fold { .. } | BranchEnd::StretchLimit { .. } => v_end <= v_max_kv,
-            _ => false,
-        };
-        let end = if end_in_range {
-            let theta_end = sweep.end.theta_rad().to_degrees();
-            // Close in on the end: warm-started solves in the model.
-            let close = model.approach_end(&sweep, 24, opts);
-            iterations += close.iterations;
-            evaluations += close.evaluations;
-            points.extend(close.states.iter().map(|(v, st)| (*v, st.theta_deg)));
-            points.push((v_end, theta_end));
-            Some((v_end, theta_end))
-        } else {
-            None
-        };
-        ThetaCurve {
-            v_max_kv,
-            points,
-            end,
-            branch_end: sweep.end,
-            iterations,
-            evaluations,
-        }
-    }
-
+/// The θ axis of a curve (pure view maths on the analysis's data).
+impl ThetaVCurve {
     /// Bottom of the θ axis: 0, or a round number below the smallest
     /// angle when a load bends the actuator backwards (θ < 0).
     pub fn theta_axis_min(&self) -> f64 {
@@ -147,7 +87,7 @@ pub struct LogView {
 
 impl LogView {
     /// The log–log view of `curve`.
-    pub fn of(curve: &ThetaCurve) -> Self {
+    pub fn of(curve: &ThetaVCurve) -> Self {
         let v_hi = curve.v_max_kv;
         let v_lo = v_hi * LOG_V_MIN_FRACTION;
         let points: Vec<(f64, f64)> = curve
@@ -201,7 +141,7 @@ pub const WORKING_THETA_DEG: f64 = 180.0;
 /// `false`. The page shows one or the other under the automatic view (a
 /// design change that brings the whole branch into view swaps a
 /// sentence, not the layout). None without points.
-pub fn branch_note(curve: &ThetaCurve, w: &Window) -> Option<(String, bool)> {
+pub fn branch_note(curve: &ThetaVCurve, w: &Window) -> Option<(String, bool)> {
     let top = w.theta.1;
     let max = curve
         .points
@@ -262,12 +202,12 @@ impl Window {
     /// and to a round θ above the largest angle; log–log as [`LogView`].
     /// `theta_max` (the θ-range control, degrees) replaces the top.
     pub fn auto(
-        curve: &ThetaCurve,
-        ghost: Option<&ThetaCurve>,
+        curve: &ThetaVCurve,
+        ghost: Option<&ThetaVCurve>,
         axes: Axes,
         theta_max: Option<f64>,
     ) -> Self {
-        let top = ghost.map_or(0.0, ThetaCurve::theta_axis_max);
+        let top = ghost.map_or(0.0, ThetaVCurve::theta_axis_max);
         let top = curve.theta_axis_max().max(top);
         let theta_max = theta_max.filter(|t| t.is_finite() && *t > 0.0);
         match axes {
@@ -276,7 +216,7 @@ impl Window {
                 theta: (
                     curve
                         .theta_axis_min()
-                        .min(ghost.map_or(0.0, ThetaCurve::theta_axis_min)),
+                        .min(ghost.map_or(0.0, ThetaVCurve::theta_axis_min)),
                     theta_max.unwrap_or(top),
                 ),
             },
@@ -574,14 +514,14 @@ pub(crate) fn log_frame<'a, DB: DrawingBackend>(
 /// design pinned as A in an A/B comparison (dashed, labelled A).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Extras<'a> {
-    pub ghost: Option<&'a ThetaCurve>,
-    pub pinned: Option<&'a ThetaCurve>,
+    pub ghost: Option<&'a ThetaVCurve>,
+    pub pinned: Option<&'a ThetaVCurve>,
 }
 
 /// Draws the whole chart: [`draw_base`] then [`draw_marker`].
 pub fn draw<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    curve: &ThetaCurve,
+    curve: &ThetaVCurve,
     axes: Axes,
     window: &Window,
     current_v_kv: f64,
@@ -605,7 +545,7 @@ pub fn draw<DB: DrawingBackend>(
 /// text went.
 pub fn draw_base<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    curve: &ThetaCurve,
+    curve: &ThetaVCurve,
     axes: Axes,
     window: &Window,
     extras: Extras<'_>,
@@ -799,7 +739,7 @@ fn visible(points: &[(f64, f64)], axes: Axes, w: &Window) -> Vec<Vec<(f64, f64)>
 /// band's left edge, px. Shared by the drawing and the marker overlay,
 /// which starts its V line below them.
 fn end_labels(
-    curve: &ThetaCurve,
+    curve: &ThetaVCurve,
     plot: Rect,
     end_px: Option<(i32, i32)>,
     band_x0: Option<i32>,
@@ -872,7 +812,7 @@ fn end_labels(
 /// The end point and band in pixels, for [`end_labels`].
 fn end_geometry<DB, X, Y>(
     chart: &ChartContext<'_, DB, Cartesian2d<X, Y>>,
-    curve: &ThetaCurve,
+    curve: &ThetaVCurve,
     w: &Window,
 ) -> (Option<(i32, i32)>, Option<i32>)
 where
@@ -895,7 +835,7 @@ where
 fn draw_branch<DB, X, Y>(
     area: &DrawingArea<DB, Shift>,
     chart: &mut ChartContext<'_, DB, Cartesian2d<X, Y>>,
-    curve: &ThetaCurve,
+    curve: &ThetaVCurve,
     axes: Axes,
     w: &Window,
     extras: Extras<'_>,
@@ -1063,7 +1003,7 @@ pub struct MarkerPx {
 #[allow(clippy::too_many_arguments)]
 fn marker_in<DB, X, Y>(
     chart: &ChartContext<'_, DB, Cartesian2d<X, Y>>,
-    _curve: &ThetaCurve,
+    _curve: &ThetaVCurve,
     w: &Window,
     sc: Scale,
     base_labels: &[Label],
@@ -1202,7 +1142,7 @@ where
 /// an overlay that moves without redrawing any canvas. A V or θ off the
 /// window gives an edge indicator, never a point that is not the state.
 pub fn marker_px(
-    curve: &ThetaCurve,
+    curve: &ThetaVCurve,
     axes: Axes,
     window: &Window,
     size: (u32, u32),
@@ -1235,7 +1175,7 @@ pub fn marker_px(
 /// the marker to keep clear of.
 fn base_labels<DB, X, Y>(
     chart: &ChartContext<'_, DB, Cartesian2d<X, Y>>,
-    curve: &ThetaCurve,
+    curve: &ThetaVCurve,
     axes: Axes,
     w: &Window,
     sc: Scale,
@@ -1269,7 +1209,7 @@ where
 /// it can go over [`draw_base`] (exports draw both).
 pub fn draw_marker<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    curve: &ThetaCurve,
+    curve: &ThetaVCurve,
     axes: Axes,
     window: &Window,
     sc: Scale,
@@ -1314,19 +1254,21 @@ pub fn draw_marker<DB: DrawingBackend>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::analysis::curves::theta_v_curve;
     use crate::model::{Params, Scene};
+    use crate::numerics::solver::Options;
     use crate::plot::test_util::svg;
 
-    fn curve(v_max: f64) -> ThetaCurve {
+    fn curve(v_max: f64) -> ThetaVCurve {
         let m = Params::default().model(Scene::default()).unwrap();
-        ThetaCurve::compute(&m, v_max, 241, &Options::default())
+        theta_v_curve(&m, v_max, 241, &Options::default())
     }
 
-    fn auto(c: &ThetaCurve, axes: Axes) -> Window {
+    fn auto(c: &ThetaVCurve, axes: Axes) -> Window {
         Window::auto(c, None, axes, None)
     }
 
-    fn layout(c: &ThetaCurve, axes: Axes, w: &Window, size: (u32, u32)) -> Layout {
+    fn layout(c: &ThetaVCurve, axes: Axes, w: &Window, size: (u32, u32)) -> Layout {
         let mut out = None;
         svg(size.0, size.1, |a| {
             out = Some(draw_base(a, c, axes, w, Extras::default(), Scale::ONE).unwrap())
@@ -1367,7 +1309,7 @@ mod tests {
                 crate::model::Effect::Bending,
             ]))
             .unwrap();
-        let c = ThetaCurve::compute(&m, 25.0, 200, &Options::default());
+        let c = theta_v_curve(&m, 25.0, 200, &Options::default());
         assert!(c.end.is_none());
         assert!(c.points.iter().all(|p| p.1 == 0.0));
     }
@@ -1486,7 +1428,7 @@ mod tests {
         ];
         for p in cases {
             let m = p.model(Scene::default()).unwrap();
-            let c = ThetaCurve::compute(&m, 100.0, 301, &Options::default());
+            let c = theta_v_curve(&m, 100.0, 301, &Options::default());
             for axes in [Axes::Linear, Axes::LogLog] {
                 let w = auto(&c, axes);
                 let l = layout(&c, axes, &w, (640, 400));
@@ -1642,7 +1584,7 @@ mod tests {
             ..Params::default()
         };
         let m = stiffer.model(Scene::default()).unwrap();
-        let a = ThetaCurve::compute(&m, 25.0, 241, &Options::default());
+        let a = theta_v_curve(&m, 25.0, 241, &Options::default());
         let w = Window::auto(&c, Some(&a), Axes::Linear, None);
         let hex = crate::plot::css_hex(PINNED).to_uppercase();
         for axes in [Axes::Linear, Axes::LogLog] {
@@ -1678,7 +1620,7 @@ mod tests {
                 crate::model::Effect::Electric,
             ]))
             .unwrap();
-        let without_bending = ThetaCurve::compute(&m, 25.0, 241, &Options::default());
+        let without_bending = theta_v_curve(&m, 25.0, 241, &Options::default());
         let w = Window::auto(&without_bending, Some(&c), Axes::Linear, None);
         let s = svg(640, 360, |a| {
             draw_base(
@@ -1822,7 +1764,7 @@ mod tests {
                 crate::model::Effect::Bending,
             ]))
             .unwrap();
-        let flat = ThetaCurve::compute(&m0, 25.0, 50, &Options::default());
+        let flat = theta_v_curve(&m0, 25.0, 50, &Options::default());
         let fw = auto(&flat, Axes::LogLog);
         let s = svg(640, 360, |a| {
             draw(a, &flat, Axes::LogLog, &fw, 5.0, Some(0.0)).unwrap()

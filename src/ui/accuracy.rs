@@ -39,15 +39,16 @@ use super::state::{
     now_ms, Accuracy, Debounce, Derived, EnergyPoints, SweepPoints, VMax, Viewport,
 };
 use crate::analysis::accuracy::{self, options, CurveError, Row, TOLS};
+use crate::analysis::curves::{energy_curves, theta_v_curve};
 use crate::analysis::reference::Reference;
 use crate::analysis::Solution;
 use crate::model::Model;
 use crate::numerics::solver::{Method, Options};
 use crate::plot;
 use crate::plot::accuracy::{AccuracyChart, Hits, Point};
-use crate::plot::energy::EnergyCurves;
+use crate::plot::energy::EnergyChart;
 use crate::plot::format::{sig, tol as fmt_tol};
-use crate::plot::theta_v::{Axes, ThetaCurve, Window};
+use crate::plot::theta_v::{Axes, Window};
 use crate::plot::Scale;
 use crate::share::{self, NPTS_RANGE, NTH_RANGE};
 
@@ -373,8 +374,7 @@ impl Engine {
                     return true;
                 }
                 let o = i.opts;
-                sw.timers[k]
-                    .batch(|| drop(std::hint::black_box(ThetaCurve::compute(m, i.v_max, n, &o))));
+                sw.timers[k].batch(|| drop(std::hint::black_box(theta_v_curve(m, i.v_max, n, &o))));
             }
             Item::Energy(k) => {
                 let n = NTH_CANDIDATES[k];
@@ -386,12 +386,9 @@ impl Engine {
                     return true;
                 }
                 en.timers[k].batch(|| {
-                    drop(std::hint::black_box(EnergyCurves::compute(
-                        m,
-                        v,
-                        hi,
-                        n,
-                        Some(eq),
+                    drop(std::hint::black_box(EnergyChart::new(
+                        energy_curves(m, v, hi, n, Some(eq)),
+                        None,
                     )))
                 });
             }
@@ -867,9 +864,10 @@ pub fn AccuracyPanel() -> impl IntoView {
             })
         });
         // The energy chart's own θ range (held along a drag).
-        let energy_span = derived
-            .energy
-            .with_untracked(|e| e.as_ref().map(|e| e.value.reach_rad().abs().to_degrees()));
+        let energy_span = derived.energy.with_untracked(|e| {
+            e.as_ref()
+                .map(|e| e.value.curves.reach_rad().abs().to_degrees())
+        });
         let per = |span: Option<f64>, len: Option<f64>| {
             span.zip(len)
                 .filter(|(s, l)| *s > 0.0 && *l > 0.0)
@@ -903,7 +901,7 @@ pub fn AccuracyPanel() -> impl IntoView {
             // The range the energy chart samples (held along a drag).
             let reach = derived
                 .energy
-                .with(|e| e.as_ref().map(|e| e.value.reach_rad()));
+                .with(|e| e.as_ref().map(|e| e.value.curves.reach_rad()));
             let energy = derived.solution.with(|s| match s {
                 Ok(Solution::Ok(st)) => reach.map(|r| (r, st.theta_rad)),
                 _ => None,

@@ -262,8 +262,9 @@ pub fn ExportPanel() -> impl IntoView {
         save_text("dea-sweep.csv", "text/csv", &text)
     };
     let export_energy = move || match d.energy.with_untracked(|e| {
-        e.as_ref()
-            .map(|e| meta::csv_link_comment(&design_link(&link)) + &export::energy_csv(&e.value))
+        e.as_ref().map(|e| {
+            meta::csv_link_comment(&design_link(&link)) + &export::energy_csv(&e.value.curves)
+        })
     }) {
         Some(text) => save_text("dea-energy.csv", "text/csv", &text),
         None => "Nothing to export: the design is invalid".to_string(),

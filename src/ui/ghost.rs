@@ -12,16 +12,15 @@
 
 use leptos::prelude::*;
 
-use super::state::{
-    theta_with, Accuracy, Derived, Design, Effects, PinnedDesign, SweepPoints, VMax,
+use super::state::{Accuracy, Derived, Design, Effects, PinnedDesign, SweepPoints, VMax};
+use crate::analysis::curves::{
+    energy_curves, force_curve, free_angle_rad, theta_v_curve, EnergyCurves, ForceCurve,
+    ThetaVCurve,
 };
 use crate::analysis::Solution;
 use crate::model::scene::Chart;
 use crate::model::{Effect as PhysEffect, Model, Scene};
-use crate::plot::energy::EnergyCurves;
-use crate::plot::force::ForceCurve;
 use crate::plot::shape::Shape;
-use crate::plot::theta_v::ThetaCurve;
 
 /// The scene the ghost curves are drawn for (None: no ghost), in context.
 #[derive(Clone, Copy)]
@@ -54,7 +53,7 @@ impl Ghost {
 /// The ghost's curves, derived like the live ones.
 #[derive(Clone, Copy)]
 pub struct GhostCurves {
-    pub theta_v: Memo<Option<ThetaCurve>>,
+    pub theta_v: Memo<Option<ThetaVCurve>>,
     pub energy: Memo<Option<EnergyCurves>>,
 }
 
@@ -94,13 +93,13 @@ fn second_curves(
     model: Memo<Option<Model>>,
     v_kv: Memo<f64>,
     theta: Option<Memo<Option<f64>>>,
-) -> (Memo<Option<ThetaCurve>>, Memo<Option<EnergyCurves>>) {
+) -> (Memo<Option<ThetaVCurve>>, Memo<Option<EnergyCurves>>) {
     let Accuracy(acc) = expect_context::<Accuracy>();
     let VMax(v_max) = expect_context::<VMax>();
     let SweepPoints(npts) = expect_context::<SweepPoints>();
     let theta_v = Memo::new(move |_| {
         let m = model.get()?;
-        Some(ThetaCurve::compute(&m, v_max.get(), npts.get(), &acc.get()))
+        Some(theta_v_curve(&m, v_max.get(), npts.get(), &acc.get()))
     });
     let energy = Memo::new(move |_| {
         let m = model.get()?;
@@ -108,14 +107,8 @@ fn second_curves(
         let at = theta.and_then(|t| t.get());
         derived.energy.with(|e| {
             let e = e.as_ref()?;
-            let hi = e.value.theta_deg.last()?.to_radians();
-            Some(EnergyCurves::compute(
-                &m,
-                v,
-                hi,
-                e.value.theta_deg.len(),
-                at,
-            ))
+            let hi = e.value.curves.theta_deg.last()?.to_radians();
+            Some(energy_curves(&m, v, hi, e.value.curves.theta_deg.len(), at))
         })
     });
     (theta_v, energy)
@@ -129,7 +122,7 @@ pub struct PinnedCurves {
     /// A's own voltage, kV.
     pub v_kv: Memo<f64>,
     pub solution: Memo<Option<Solution>>,
-    pub theta_v: Memo<Option<ThetaCurve>>,
+    pub theta_v: Memo<Option<ThetaVCurve>>,
     pub energy: Memo<Option<EnergyCurves>>,
     pub shape: Memo<Option<Shape>>,
     /// A's work curve at A's V (when both scenes have the tip load).
@@ -165,14 +158,11 @@ fn provide_pinned(derived: Derived) {
         let blocked = m.blocked_force(v).filter(|f| f.is_finite())?;
         let (free, f_tip) = pinned.with(|p| {
             let p = p.as_ref()?;
-            let free = theta_with(&p.params, p.scene, v, &opts, |q| q.set("F_tip", 0.0).ok());
-            Some((
-                free.map(|s| s.theta_rad),
-                p.params.get("F_tip").unwrap_or(0.0),
-            ))
+            let free = free_angle_rad(&p.params, p.scene, v, &opts);
+            Some((free, p.params.get("F_tip").unwrap_or(0.0)))
         })?;
         let now = theta.get();
-        Some(ForceCurve::compute(&m, v, blocked, free, now, f_tip))
+        Some(force_curve(&m, v, blocked, free, now, f_tip))
     });
     provide_context(PinnedCurves {
         model,

@@ -12,12 +12,14 @@ use crate::model::{Effect as PhysEffect, Model, Params, Scene};
 /// θ–V sweeps run since the page loaded (shown to tests as `data-sweeps`
 /// on the θ–V chart: a change of V must not rerun the sweep).
 pub static SWEEPS: std::sync::atomic::AtomicU32 = std::sync::atomic::AtomicU32::new(0);
+use crate::analysis::curves::{
+    energy_curves, force_curve, free_angle_rad, materials_overlay, theta_v_curve, ForceCurve,
+    MaterialsOverlay, ThetaVCurve, MATERIALS_MAX_STEPS,
+};
 use crate::numerics::solver::Options;
-use crate::plot::energy::EnergyCurves;
-use crate::plot::force::ForceCurve;
-use crate::plot::materials::Overlay;
+use crate::plot::energy::{held_range_rad, EnergyChart};
 use crate::plot::shape::Shape;
-use crate::plot::theta_v::{Axes, ThetaCurve};
+use crate::plot::theta_v::Axes;
 use crate::share::{LinkState, Pinned, View};
 
 /// The design being edited, in user units (kV, mm, MPa).
@@ -402,9 +404,9 @@ pub struct Derived {
     pub limits: Memo<Option<Limits>>,
     /// θ–V curve. It depends on everything except V, so dragging V does
     /// not recompute it.
-    pub curve: Memo<Option<Timed<ThetaCurve>>>,
+    pub curve: Memo<Option<Timed<ThetaVCurve>>>,
     /// Energy terms against θ at the current V, with the time they took.
-    pub energy: Memo<Option<Timed<EnergyCurves>>>,
+    pub energy: Memo<Option<Timed<EnergyChart>>>,
     /// The shape to draw: the equilibrium, or the end of the branch.
     pub shape: Memo<Option<Shape>>,
     /// The θ–V chart's axes (from the link's `loglog`).
@@ -418,7 +420,7 @@ pub struct Derived {
     pub media: Memo<Option<(Option<f64>, Option<f64>)>>,
     /// θ–V curves of every material preset (materials scene). Recomputed
     /// when the design other than V changes, never for V alone.
-    pub overlay: Memo<Option<Timed<Overlay>>>,
+    pub overlay: Memo<Option<Timed<MaterialsOverlay>>>,
 }
 
 /// Material-overlay computations since the page loaded (`data-computes`
@@ -487,7 +489,7 @@ impl Derived {
             model.get().ok().map(|m| {
                 SWEEPS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
                 let t0 = now_ms();
-                let value = ThetaCurve::compute(&m, v_max, steps, &opts);
+                let value = theta_v_curve(&m, v_max, steps, &opts);
                 Timed {
                     value,
                     ms: now_ms() - t0,
@@ -500,7 +502,7 @@ impl Derived {
         // design starts afresh: the picture of a design does not depend
         // on the designs shown before it.
         let held_for = StoredValue::new(None::<Model>);
-        let energy = Memo::new(move |prev: Option<&Option<Timed<EnergyCurves>>>| {
+        let energy = Memo::new(move |prev: Option<&Option<Timed<EnergyChart>>>| {
             let samples = nth.0.get();
             let m = model.get().ok()?;
             let same = held_for.get_value() == Some(m);
@@ -516,12 +518,10 @@ impl Derived {
                     Solution::NoEquilibrium { end, .. } => (None, Some(*end)),
                 };
                 let end = end.unwrap_or(crate::analysis::BranchEnd::NoLoad);
-                let hi =
-                    EnergyCurves::held_range_rad(prev.map(EnergyCurves::reach_rad), state, &end);
+                let hi = held_range_rad(prev.map(|p| p.curves.reach_rad()), state, &end);
                 let t0 = now_ms();
-                let value =
-                    EnergyCurves::compute(&m, v_kv.get(), hi, samples, state.map(|s| s.theta_rad))
-                        .held(prev.map(|p| &p.axes));
+                let curves = energy_curves(&m, v_kv.get(), hi, samples, state.map(|s| s.theta_rad));
+                let value = EnergyChart::new(curves, prev.map(|p| &p.axes));
                 Some(Timed {
                     value,
                     ms: now_ms() - t0,
@@ -553,13 +553,13 @@ impl Derived {
             let v = v_kv.get();
             let scene = effects.0.get();
             let (theta_free, f_tip) = design.0.with(|p| {
-                let free = theta_with(p, scene, v, &opts, |q| q.set("F_tip", 0.0).ok());
-                (free.map(|s| s.theta_rad), p.get("F_tip").unwrap_or(0.0))
+                let free = free_angle_rad(p, scene, v, &opts);
+                (free, p.get("F_tip").unwrap_or(0.0))
             });
             let now = solution.with(|s| s.as_ref().ok()?.state().map(|st| st.theta_rad));
             model.with(|m| {
                 let m = m.as_ref().ok()?;
-                Some(ForceCurve::compute(m, v, b, theta_free, now, f_tip))
+                Some(force_curve(m, v, b, theta_free, now, f_tip))
             })
         });
         let media = Memo::new(move |_| {
@@ -584,12 +584,11 @@ impl Derived {
             }
             let opts = accuracy.0.get();
             let v_max = v_max.0.get();
-            // Five presets: at most 151 voltages each keeps the overlay to
-            // tens of ms (the θ–V chart keeps the full npts).
-            let steps = npts.0.get().min(151);
+            // The θ–V chart keeps the full npts.
+            let steps = npts.0.get().min(MATERIALS_MAX_STEPS);
             OVERLAYS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
             let t0 = now_ms();
-            let value = design_no_v.with(|p| Overlay::compute(p, scene, v_max, steps, &opts));
+            let value = design_no_v.with(|p| materials_overlay(p, scene, v_max, steps, &opts));
             Some(Timed {
                 value,
                 ms: now_ms() - t0,
