@@ -1,6 +1,7 @@
-//! A scene: a named set of effects, and what the page shows for it.
-//! Plain data. Disabled effects are never evaluated, and outputs that only
-//! a disabled effect needs are never computed.
+//! A scene: a named set of effects. Plain data. Disabled effects are
+//! never evaluated, and outputs that only a disabled effect needs are
+//! never computed. (Which charts the page shows for a scene is the
+//! page's: `ui/scenes.rs`.)
 //!
 //! Built-in scenes (link and CLI key `scene`):
 //!
@@ -30,21 +31,6 @@ pub enum SceneKind {
     Dynamics,
 }
 
-/// A chart the page can show.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Chart {
-    /// θ against V along the branch.
-    ThetaV,
-    /// The energy terms against θ at the current V.
-    Energy,
-    /// The actuator drawn to scale.
-    Shape,
-    /// Tip force against θ at the current V: the work curve.
-    Force,
-    /// θ–V curves of every material preset at the current geometry.
-    MaterialsOverlay,
-}
-
 /// A built-in scene's definition.
 #[derive(Clone, Copy, Debug)]
 pub struct SceneDef {
@@ -57,11 +43,7 @@ pub struct SceneDef {
     pub about: &'static str,
     /// The effects it enables (for `custom`: its starting set).
     pub effects: &'static [Effect],
-    /// The charts it shows.
-    pub charts: &'static [Chart],
 }
-
-const ALL_CHARTS: &[Chart] = &[Chart::ThetaV, Chart::Energy, Chart::Shape];
 
 /// Every built-in scene, in picker order.
 pub const SCENES: &[SceneDef] = &[
@@ -71,7 +53,6 @@ pub const SCENES: &[SceneDef] = &[
         label: "SI model",
         about: "The three energy terms of Supplementary Note 1 (Eq. 17), nothing else.",
         effects: &[Effect::Strain, Effect::Electric, Effect::Bending],
-        charts: ALL_CHARTS,
     },
     SceneDef {
         kind: SceneKind::Limits,
@@ -85,7 +66,6 @@ pub const SCENES: &[SceneDef] = &[
             Effect::Breakdown,
             Effect::Stability,
         ],
-        charts: ALL_CHARTS,
     },
     SceneDef {
         kind: SceneKind::Custom,
@@ -93,7 +73,6 @@ pub const SCENES: &[SceneDef] = &[
         label: "Custom",
         about: "Any set of effects, switched on and off one by one.",
         effects: &[Effect::Strain, Effect::Electric, Effect::Bending],
-        charts: ALL_CHARTS,
     },
     SceneDef {
         kind: SceneKind::Gripper,
@@ -108,7 +87,6 @@ pub const SCENES: &[SceneDef] = &[
             Effect::Weight,
             Effect::Breakdown,
         ],
-        charts: &[Chart::ThetaV, Chart::Force, Chart::Energy, Chart::Shape],
     },
     SceneDef {
         kind: SceneKind::Materials,
@@ -116,7 +94,6 @@ pub const SCENES: &[SceneDef] = &[
         label: "Materials",
         about: "Hyperelastic model and material preset, with breakdown; the θ–V curve of every preset at this geometry, each to its own limit.",
         effects: &[Effect::Strain, Effect::Electric, Effect::Bending, Effect::Breakdown],
-        charts: &[Chart::ThetaV, Chart::MaterialsOverlay, Chart::Energy, Chart::Shape],
     },
     SceneDef {
         kind: SceneKind::Dynamics,
@@ -134,7 +111,6 @@ pub const SCENES: &[SceneDef] = &[
             Effect::Viscoelastic,
             Effect::Supply,
         ],
-        charts: ALL_CHARTS,
     },
 ];
 
@@ -229,11 +205,6 @@ impl Scene {
     /// The enabled effects that add an energy term.
     pub fn energies(&self) -> impl Iterator<Item = Effect> + '_ {
         self.effects().filter(|e| e.has_energy())
-    }
-
-    /// Whether the page shows `chart`.
-    pub fn shows(&self, chart: Chart) -> bool {
-        self.def().charts.contains(&chart)
     }
 
     /// Comma-separated keys of the enabled effects, as in links:

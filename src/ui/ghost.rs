@@ -12,13 +12,13 @@
 
 use leptos::prelude::*;
 
+use super::scenes::{scene_shows, Chart};
 use super::state::{Accuracy, Derived, Design, Effects, PinnedDesign, SweepPoints, VMax};
 use crate::analysis::curves::{
     energy_curves, force_curve, free_angle_rad, theta_v_curve, EnergyCurves, ForceCurve,
     ThetaVCurve,
 };
 use crate::analysis::Solution;
-use crate::model::scene::Chart;
 use crate::model::{Effect as PhysEffect, Model, Scene};
 use crate::plot::shape::Shape;
 
@@ -147,7 +147,7 @@ fn provide_pinned(derived: Derived) {
     });
     let Effects(live_scene) = expect_context::<Effects>();
     let force = Memo::new(move |_| {
-        if !live_scene.with(|s| s.shows(Chart::Force)) {
+        if !live_scene.with(|s| scene_shows(s, Chart::Force)) {
             return None;
         }
         let m = model.get()?;

@@ -32,7 +32,6 @@ pub mod tools;
 use leptos::prelude::*;
 
 use crate::model::params::Group;
-use crate::model::scene::Chart;
 use accuracy::AccuracyPanel;
 use charts::{EnergyChart, ForceChart, MaterialsChart, Presentation, ShapeChart, ThetaVChart};
 use controls::{
@@ -43,7 +42,7 @@ use later::{Later, Stage};
 use link::{NoticeArea, Notices, ShareButton, UndoButtons};
 use loads::{LoadReadouts, WeightLesson};
 use readouts::Readouts;
-use scenes::{LimitReadouts, ScenePicker, StabilityLesson};
+use scenes::{Chart, LimitReadouts, ScenePicker, StabilityLesson};
 use state::{Derived, LinkSignals, Viewport};
 use teach::TeachingPanel;
 use tools::ToolsPanel;

@@ -10,7 +10,7 @@ use leptos::prelude::*;
 use super::state::{Derived, Effects};
 use crate::analysis::stability::Hysteresis;
 use crate::analysis::{LimitedBy, Limits};
-use crate::model::scene::{Chart, SceneKind, SCENES};
+use crate::model::scene::{SceneKind, SCENES};
 use crate::model::{Effect as PhysEffect, Scene};
 use crate::plot::format::sig;
 use crate::plot::limits::{limits_px, polyline_px, LimitMarks, BREAKDOWN_SHADE_ALPHA};
@@ -62,12 +62,48 @@ pub fn past_limit(l: &Limits, v_kv: f64) -> Option<String> {
     })
 }
 
+/// A chart the page can show.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Chart {
+    /// θ against V along the branch.
+    ThetaV,
+    /// The energy terms against θ at the current V.
+    Energy,
+    /// The actuator drawn to scale.
+    Shape,
+    /// Tip force against θ at the current V: the work curve.
+    Force,
+    /// θ–V curves of every material preset at the current geometry.
+    MaterialsOverlay,
+}
+
+/// The charts the page shows for a kind of scene (a custom scene shows
+/// the three of the SI's, whatever its effects).
+pub fn charts(kind: SceneKind) -> &'static [Chart] {
+    const ALL: &[Chart] = &[Chart::ThetaV, Chart::Energy, Chart::Shape];
+    match kind {
+        SceneKind::Si | SceneKind::Limits | SceneKind::Custom | SceneKind::Dynamics => ALL,
+        SceneKind::Gripper => &[Chart::ThetaV, Chart::Force, Chart::Energy, Chart::Shape],
+        SceneKind::Materials => &[
+            Chart::ThetaV,
+            Chart::MaterialsOverlay,
+            Chart::Energy,
+            Chart::Shape,
+        ],
+    }
+}
+
+/// Whether the page shows `chart` for `scene`.
+pub fn scene_shows(scene: &Scene, chart: Chart) -> bool {
+    charts(scene.kind()).contains(&chart)
+}
+
 /// Whether the scene shows `chart` (in context: the page's charts).
 pub fn shows(
     scene: RwSignal<Scene>,
     chart: Chart,
 ) -> impl Fn() -> bool + Send + Sync + Copy + 'static {
-    move || scene.with(|s| s.shows(chart))
+    move || scene.with(|s| scene_shows(s, chart))
 }
 
 /// The scene picker: every built-in scene, with its description. Choosing

@@ -4,9 +4,9 @@
 
 use leptos::prelude::*;
 
+use super::scenes::{scene_shows, Chart};
 use crate::analysis::{Limits, Solution, State};
 use crate::model::params::ParamSpec;
-use crate::model::scene::Chart;
 use crate::model::{Effect as PhysEffect, Model, Params, Scene};
 
 /// θ–V sweeps run since the page loaded (shown to tests as `data-sweeps`
@@ -545,7 +545,7 @@ impl Derived {
         let force = Memo::new(move |_| {
             // Only where the chart is shown (a custom scene with tip_load
             // shows the blocked force but not the chart).
-            if !effects.0.with(|s| s.shows(Chart::Force)) {
+            if !effects.0.with(|s| scene_shows(s, Chart::Force)) {
                 return None;
             }
             let b = blocked.get()?;
@@ -579,7 +579,7 @@ impl Derived {
         });
         let overlay = Memo::new(move |_| {
             let scene = effects.0.get();
-            if !scene.shows(Chart::MaterialsOverlay) {
+            if !scene_shows(&scene, Chart::MaterialsOverlay) {
                 return None;
             }
             let opts = accuracy.0.get();
