@@ -5,6 +5,7 @@
 //! dea sweep [QUERY] --from KV --to KV --steps N      branch as CSV
 //!           [--jobs N] [--hysteresis]                … on N threads; up and back down
 //! dea batch [--fields a,b,…] [--jobs N]              one query per stdin line → JSON lines
+//! dea curve theta-v|energy|force|materials [QUERY]   a chart's data as JSON or CSV
 //! dea params                                         keys, units, ranges, defaults
 //! ```
 //!
@@ -19,6 +20,8 @@ mod accuracy;
 mod batch;
 #[path = "dea/cli.rs"]
 mod cli;
+#[path = "dea/curve.rs"]
+mod curve;
 #[path = "dea/dynamics.rs"]
 mod dynamics;
 #[path = "dea/fit.rs"]
@@ -78,6 +81,9 @@ const USAGE: &str = "usage:
                                                   the time response from rest (scene=dynamics)
   dea frequency [QUERY] --from F0 --to F1 --n N [--format json|csv]
                                                   unipolar sine's steady state at N log-spaced frequencies
+  dea curve theta-v|energy|force|materials [QUERY] [--format json|csv]
+                                                  a chart's data: θ–V to the branch's end, the energy terms
+                                                  at V, the force–angle work curve, every material's θ–V
   dea params                                      parameter keys, units, ranges and defaults
 
 QUERY: a share link (https://…/?V=5&h_a0=0.4) or its query string (V=5&bend_len=opp).
@@ -102,6 +108,7 @@ fn main() -> ExitCode {
         Some("table1") => table1::run(&args[1..]),
         Some("dynamics") => dynamics::run(&args[1..]),
         Some("frequency") => dynamics::frequency(&args[1..]),
+        Some("curve") => curve::run(&args[1..]),
         Some("params") => params(),
         Some("-h" | "--help" | "help") => {
             println!("{USAGE}");

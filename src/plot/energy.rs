@@ -349,7 +349,7 @@ pub fn draw_compare<DB: DrawingBackend>(
                 .collect();
             chart.draw_series(std::iter::once(PathElement::new(
                 pts,
-                super::theta_v::GHOST.stroke_width(sc.u(2)),
+                super::ghost::GHOST.stroke_width(sc.u(2)),
             )))?;
         }
     }
@@ -374,12 +374,12 @@ pub fn draw_compare<DB: DrawingBackend>(
             .filter(|(t, v)| v.is_finite() && *t >= x0.min(x1) && *t <= x0.max(x1))
             .map(|(t, v)| (t, v * tk_draw))
             .collect();
-        super::theta_v::draw_pinned(area, chart.secondary_plotting_area(), &[pts], None, sc)?;
+        super::ghost::draw_pinned(area, chart.secondary_plotting_area(), &[pts], None, sc)?;
         if let Some((t, u)) = p.equilibrium {
             chart.draw_secondary_series(std::iter::once(Circle::new(
                 (t, u * tk_draw),
                 sc.u(5),
-                super::theta_v::PINNED.stroke_width(sc.u(2)),
+                super::ghost::PINNED.stroke_width(sc.u(2)),
             )))?;
         }
     }
@@ -516,8 +516,8 @@ mod tests {
         let without = svg(560, 320, |ar| {
             draw_with(ar, &c, None, false, Scale::ONE).unwrap();
         });
-        assert!(crate::plot::theta_v::shows_pinned(&with));
-        assert!(!crate::plot::theta_v::shows_pinned(&without));
+        assert!(crate::plot::ghost::shows_pinned(&with));
+        assert!(!crate::plot::ghost::shows_pinned(&without));
         assert!(!with.contains("NaN"));
     }
 

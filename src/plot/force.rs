@@ -127,7 +127,7 @@ pub fn draw_ab<DB: DrawingBackend>(
     // (plotters does not clip series).
     let clip = |pts: &[(f64, f64)]| clip_polyline(pts, (t0, t1), (f0, f1));
     if let Some(a) = pinned {
-        super::theta_v::draw_pinned(area, chart.plotting_area(), &clip(&a.points), None, sc)?;
+        super::ghost::draw_pinned(area, chart.plotting_area(), &clip(&a.points), None, sc)?;
     }
     for piece in clip(&c.points) {
         chart.draw_series(std::iter::once(PathElement::new(

@@ -129,7 +129,7 @@ pub fn draw_compare<DB: DrawingBackend>(
             .copied()
             .take_while(|&(v, t)| v <= o.v_max_kv && t <= t1 && t >= t0)
             .collect();
-        super::theta_v::draw_pinned(area, chart.plotting_area(), &[piece], None, sc)?;
+        super::ghost::draw_pinned(area, chart.plotting_area(), &[piece], None, sc)?;
     }
     if annotate {
         let rows: Vec<_> = o
@@ -175,11 +175,11 @@ mod tests {
         let with = super::super::test_util::svg(560, 320, |ar| {
             draw_compare(ar, &o, Some(&a), false, Scale::ONE).unwrap()
         });
-        assert!(crate::plot::theta_v::shows_pinned(&with));
+        assert!(crate::plot::ghost::shows_pinned(&with));
         let without = super::super::test_util::svg(560, 320, |ar| {
             draw_with(ar, &o, false, Scale::ONE).unwrap()
         });
-        assert!(!crate::plot::theta_v::shows_pinned(&without));
+        assert!(!crate::plot::ghost::shows_pinned(&without));
     }
 
     #[test]

@@ -32,6 +32,7 @@ pub mod dynamics;
 pub mod energy;
 pub mod force;
 pub mod format;
+pub mod ghost;
 pub mod layout;
 pub mod limits;
 pub mod map;

@@ -304,7 +304,7 @@ pub fn draw_compare<DB: DrawingBackend>(
     if let (Some(a), Some(o)) = (pinned, &outline_a) {
         // Labelled at A's tip (the outline ends back at the base).
         let pieces = [o.clone()];
-        super::theta_v::draw_pinned(area, chart.plotting_area(), &pieces, Some(a.tip()), sc)?;
+        super::ghost::draw_pinned(area, chart.plotting_area(), &pieces, Some(a.tip()), sc)?;
     }
     // The clamp first: a coil that winds back over the base is drawn on top.
     chart.draw_series(std::iter::once(Rectangle::new(clamp, CLAMP.filled())))?;
@@ -534,8 +534,8 @@ mod tests {
         let without = svg(560, 300, |ar| {
             draw_with(ar, &b, false, Scale::ONE).unwrap();
         });
-        assert!(crate::plot::theta_v::shows_pinned(&with));
-        assert!(!crate::plot::theta_v::shows_pinned(&without));
+        assert!(crate::plot::ghost::shows_pinned(&with));
+        assert!(!crate::plot::ghost::shows_pinned(&without));
     }
 
     #[test]

@@ -517,7 +517,7 @@ fn EnergyLegend() -> impl IntoView {
         ghosts.energy.with(Option::is_some).then(|| {
             let css = format!(
                 "background:{};height:2px",
-                plot::css_hex(plot::theta_v::GHOST)
+                plot::css_hex(plot::ghost::GHOST)
             );
             view! {
                 <li data-testid="legend-ghost">

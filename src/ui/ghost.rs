@@ -12,7 +12,7 @@
 
 use leptos::prelude::*;
 
-use super::scenes::{scene_shows, Chart};
+use super::scene_charts::{scene_shows, Chart};
 use super::state::{Accuracy, Derived, Design, Effects, PinnedDesign, SweepPoints, VMax};
 use crate::analysis::curves::{
     energy_curves, force_curve, free_angle_rad, theta_v_curve, EnergyCurves, ForceCurve,

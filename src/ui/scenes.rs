@@ -7,6 +7,7 @@
 
 use leptos::prelude::*;
 
+use super::scene_charts::{scene_shows, Chart};
 use super::state::{Derived, Effects};
 use crate::analysis::stability::Hysteresis;
 use crate::analysis::{LimitedBy, Limits};
@@ -60,42 +61,6 @@ pub fn past_limit(l: &Limits, v_kv: f64) -> Option<String> {
             limit_sentence(l)
         )
     })
-}
-
-/// A chart the page can show.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Chart {
-    /// θ against V along the branch.
-    ThetaV,
-    /// The energy terms against θ at the current V.
-    Energy,
-    /// The actuator drawn to scale.
-    Shape,
-    /// Tip force against θ at the current V: the work curve.
-    Force,
-    /// θ–V curves of every material preset at the current geometry.
-    MaterialsOverlay,
-}
-
-/// The charts the page shows for a kind of scene (a custom scene shows
-/// the three of the SI's, whatever its effects).
-pub fn charts(kind: SceneKind) -> &'static [Chart] {
-    const ALL: &[Chart] = &[Chart::ThetaV, Chart::Energy, Chart::Shape];
-    match kind {
-        SceneKind::Si | SceneKind::Limits | SceneKind::Custom | SceneKind::Dynamics => ALL,
-        SceneKind::Gripper => &[Chart::ThetaV, Chart::Force, Chart::Energy, Chart::Shape],
-        SceneKind::Materials => &[
-            Chart::ThetaV,
-            Chart::MaterialsOverlay,
-            Chart::Energy,
-            Chart::Shape,
-        ],
-    }
-}
-
-/// Whether the page shows `chart` for `scene`.
-pub fn scene_shows(scene: &Scene, chart: Chart) -> bool {
-    charts(scene.kind()).contains(&chart)
 }
 
 /// Whether the scene shows `chart` (in context: the page's charts).

@@ -4,7 +4,7 @@
 
 use leptos::prelude::*;
 
-use super::scenes::{scene_shows, Chart};
+use super::scene_charts::{scene_shows, Chart};
 use crate::analysis::{Limits, Solution, State};
 use crate::model::params::ParamSpec;
 use crate::model::{Effect as PhysEffect, Model, Params, Scene};
