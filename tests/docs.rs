@@ -356,6 +356,18 @@ fn cli_md_names_every_command_flag_and_field() {
         &dea(&["accuracy", dynq, "--dynamics", "--t_end_s", "0.05"], None),
         &mut fields,
     );
+    for (curve, q) in [
+        ("theta-v", "npts=20"),
+        ("energy", "V=5&nth=20"),
+        ("force", "scene=gripper&V=5"),
+        ("materials", "scene=materials&npts=10"),
+    ] {
+        json_keys(&dea(&["curve", curve, q], None), &mut fields);
+        csv_columns(
+            &dea(&["curve", curve, q, "--format", "csv"], None),
+            &mut fields,
+        );
+    }
     let sweep = dea(
         &["sweep", "", "--from", "1", "--to", "8", "--steps", "8"],
         None,
