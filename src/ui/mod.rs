@@ -21,6 +21,7 @@ pub mod map;
 pub mod paint;
 pub mod presets;
 pub mod readouts;
+pub mod scene_charts;
 pub mod scenes;
 pub mod slices;
 pub mod state;
@@ -32,7 +33,6 @@ pub mod tools;
 use leptos::prelude::*;
 
 use crate::model::params::Group;
-use crate::model::scene::Chart;
 use accuracy::AccuracyPanel;
 use charts::{EnergyChart, ForceChart, MaterialsChart, Presentation, ShapeChart, ThetaVChart};
 use controls::{
@@ -43,6 +43,7 @@ use later::{Later, Stage};
 use link::{NoticeArea, Notices, ShareButton, UndoButtons};
 use loads::{LoadReadouts, WeightLesson};
 use readouts::Readouts;
+use scene_charts::Chart;
 use scenes::{LimitReadouts, ScenePicker, StabilityLesson};
 use state::{Derived, LinkSignals, Viewport};
 use teach::TeachingPanel;

@@ -7,10 +7,11 @@
 
 use leptos::prelude::*;
 
+use super::scene_charts::{scene_shows, Chart};
 use super::state::{Derived, Effects};
 use crate::analysis::stability::Hysteresis;
 use crate::analysis::{LimitedBy, Limits};
-use crate::model::scene::{Chart, SceneKind, SCENES};
+use crate::model::scene::{SceneKind, SCENES};
 use crate::model::{Effect as PhysEffect, Scene};
 use crate::plot::format::sig;
 use crate::plot::limits::{limits_px, polyline_px, LimitMarks, BREAKDOWN_SHADE_ALPHA};
@@ -67,7 +68,7 @@ pub fn shows(
     scene: RwSignal<Scene>,
     chart: Chart,
 ) -> impl Fn() -> bool + Send + Sync + Copy + 'static {
-    move || scene.with(|s| s.shows(chart))
+    move || scene.with(|s| scene_shows(s, chart))
 }
 
 /// The scene picker: every built-in scene, with its description. Choosing
