@@ -33,7 +33,7 @@ const LAYERS: &[(&str, &[&str])] = &[
     ("model", &["model/"]),
     ("analysis", &["analysis/"]),
     ("design", &["design/"]),
-    ("output", &["plot/", "share.rs", "export.rs"]),
+    ("output", &["plot/", "share/", "export.rs"]),
     ("app", &["ui/", "bin/", "main.rs", "lib.rs"]),
 ];
 
