@@ -9,6 +9,7 @@
 //! `model.solve(…)`. Imports `crate::model` and `crate::numerics` only.
 
 pub mod accuracy;
+pub mod accuracy_run;
 pub mod blocked_force;
 pub mod breakdown;
 pub mod dynamics;

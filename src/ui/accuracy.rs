@@ -5,17 +5,19 @@
 //! always shown. The measurements live in "Accuracy vs time", a
 //! `<details>`: they run only while it is open, in chunks of at most
 //! [`CHUNK_MS`] that end before the next frame, at background priority
-//! (`super::slices::next_slice`), so input and frames come between
-//! chunks, and they stop at the next chunk once it is closed. Every timed
+//! (a [`PanelJob`] of the page's one runner, [`super::job`]), so input and
+//! frames come between chunks, and they stop at the next chunk once it is
+//! closed. Every timed
 //! batch of solves adds one to `data-measurements` on the `<details>`
 //! (`data-state` is `running`, `done` or `paused`; `data-longest-chunk`
 //! is the longest chunk so far, ms).
 //!
-//! What is measured (errors by [`crate::analysis::accuracy`], times here with
-//! the page clock, `performance.now()`, median of [`ROUNDS`] batches of
-//! repeats, each batch ≥ [`BATCH_MS`] as the clock ticks in 0.1 ms):
+//! What is measured ([`crate::analysis::accuracy_run`]: errors by
+//! [`crate::analysis::accuracy`], times with the page clock,
+//! `performance.now()`, median of [`ROUNDS`] batches of repeats, each
+//! batch ≥ [`BATCH_MS`](crate::analysis::accuracy_run::BATCH_MS) as the clock ticks in 0.1 ms):
 //!
-//! * every method × tolerance of [`TOLS`]: |θ − θ_ref|/θ_ref against the
+//! * every method × tolerance of [`TOLS`](accuracy::TOLS): |θ − θ_ref|/θ_ref against the
 //!   double-double [`Model::reference`] (solved once per design and V),
 //!   against time per solve: the `chart-accuracy` chart; clicking a point
 //!   selects its method and tolerance;
@@ -35,11 +37,14 @@ use leptos::html::{Canvas, Details};
 use leptos::prelude::*;
 
 use super::controls::FieldError;
+use super::job::{Hooks, PanelJob, Slice, Stepper};
 use super::state::{
     now_ms, Accuracy, Debounce, Derived, EnergyPoints, SweepPoints, VMax, Viewport,
 };
-use crate::analysis::accuracy::{self, options, CurveError, Row, TOLS};
-use crate::analysis::reference::Reference;
+use crate::analysis::accuracy;
+use crate::analysis::accuracy_run::{
+    ChartCost, Inputs, Measurements, Timer, NPTS_CANDIDATES, NTH_CANDIDATES, ROUNDS,
+};
 use crate::analysis::Solution;
 use crate::model::Model;
 use crate::numerics::solver::{Method, Options};
@@ -53,357 +58,50 @@ use crate::share::{self, NPTS_RANGE, NTH_RANGE};
 
 /// Work per chunk before yielding to the browser, ms.
 const CHUNK_MS: f64 = 3.0;
-/// Shortest timed batch, ms (the page clock ticks in 0.1 ms).
-const BATCH_MS: f64 = 1.0;
-/// Batches per measured item (the time shown is their median).
-const ROUNDS: usize = 9;
 /// Results are shown at most this often while measuring, ms.
 const PUBLISH_MS: f64 = 150.0;
-/// θ–V sweep resolutions measured (npts).
-pub const NPTS_CANDIDATES: [usize; 9] = [11, 21, 41, 81, 161, 301, 601, 1201, 2401];
-/// Energy chart resolutions measured (nth).
-pub const NTH_CANDIDATES: [usize; 8] = [11, 21, 51, 101, 201, 401, 801, 1601];
+/// The page's charts, computed as they are for drawing: what the panel
+/// times at each resolution.
+struct PageCharts;
 
-/// Repeated timing of one computation: calibrated to batches of at least
-/// [`BATCH_MS`], then one batch per visit.
-#[derive(Clone, Debug, Default)]
-struct Timer {
-    reps: u32,
-    calibrated: bool,
-    /// ms per run, one per batch.
-    samples: Vec<f64>,
-}
-
-impl Timer {
-    /// Times one batch of `run`.
-    fn batch(&mut self, mut run: impl FnMut()) {
-        let reps = self.reps.max(1);
-        let t0 = now_ms();
-        for _ in 0..reps {
-            run();
-        }
-        let dt = now_ms() - t0;
-        if !self.calibrated {
-            // The first long-enough batch is discarded too: it pays for
-            // the browser's tier-up compilation of the hot code.
-            if dt < BATCH_MS && reps < 1 << 20 {
-                let grow = if dt < 0.2 {
-                    8.0
-                } else {
-                    (1.3 * BATCH_MS / dt).ceil()
-                };
-                self.reps = ((f64::from(reps) * grow) as u32).min(1 << 20);
-            } else {
-                self.reps = reps;
-                self.calibrated = true;
-            }
-            return;
-        }
-        if dt < 0.5 * BATCH_MS && reps < 1 << 20 {
-            // Calibrated on a hiccup: the batch is too short for the
-            // clock. Grow it, and keep nothing from this one.
-            self.reps = (reps * 4).min(1 << 20);
-            return;
-        }
-        self.samples.push(dt / f64::from(reps));
+impl ChartCost for PageCharts {
+    fn sweep(&self, m: &Model, v_max: f64, n: usize, opts: &Options) {
+        drop(std::hint::black_box(ThetaCurve::compute(m, v_max, n, opts)));
     }
 
-    /// Median ms per run.
-    fn median(&self) -> Option<f64> {
-        if self.samples.is_empty() {
-            return None;
-        }
-        let mut s = self.samples.clone();
-        s.sort_by(f64::total_cmp);
-        Some(s[s.len() / 2])
-    }
-
-    /// Samples so far (calibration counts as none).
-    fn count(&self) -> usize {
-        self.samples.len()
+    fn energy(&self, m: &Model, v: f64, hi: f64, n: usize, eq: f64) {
+        drop(std::hint::black_box(EnergyCurves::compute(
+            m,
+            v,
+            hi,
+            n,
+            Some(eq),
+        )));
     }
 }
 
-/// What the measurements depend on.
-#[derive(Clone, Debug, PartialEq)]
-struct Inputs {
-    model: Model,
-    v_kv: f64,
-    opts: Options,
-    v_max: f64,
-    /// The energy chart's range and the solved θ, rad (None without an
-    /// equilibrium).
-    energy: Option<(f64, f64)>,
-}
-
-/// The method × tolerance table and the reference (per design and V).
-#[derive(Clone, Debug)]
-struct Grid {
-    key: (Model, f64),
-    /// Newton at 1e-14 (the reference's start), None without an equilibrium.
-    near: Option<Option<f64>>,
-    reference: Option<Option<Reference>>,
-    ref_timer: Timer,
-    rows: Vec<Row>,
-    timers: Vec<Timer>,
-}
-
-/// The current setting (per design, V and options).
-#[derive(Clone, Debug)]
-struct Current {
-    key: (Model, f64, Options),
-    /// Index in the grid's rows, if the setting is one of them.
-    in_grid: Option<usize>,
-    row: Option<Row>,
-    timer: Timer,
-}
-
-/// A resolution's errors and times per candidate.
-#[derive(Clone, Debug)]
-struct Resolution<K, E> {
-    key: K,
-    errs: Vec<Option<E>>,
-    timers: Vec<Timer>,
-}
-
-impl<K, E> Resolution<K, E> {
-    fn new(key: K, n: usize) -> Self {
-        Resolution {
-            key,
-            errs: (0..n).map(|_| None).collect(),
-            timers: vec![Timer::default(); n],
-        }
-    }
-}
-
-type SweepKey = (Model, f64, Options);
-type EnergyKey = (Model, f64, Options, Option<(f64, f64)>);
-
-/// All measurements, and what to do next.
-#[derive(Debug, Default)]
+/// The measurements ([`Measurements`]) on the page's clock, and the last
+/// complete chart.
+#[derive(Default)]
 struct Engine {
-    inputs: Option<Inputs>,
-    grid: Option<Grid>,
-    current: Option<Current>,
-    sweep: Option<Resolution<SweepKey, CurveError>>,
-    energy: Option<Resolution<EnergyKey, f64>>,
-    /// Timed batches run since the page loaded (`data-measurements`).
-    batches: u32,
-    /// Batch sizes of the last table (a new design or V starts from them).
-    prev_reps: Vec<u32>,
+    run: Measurements,
     /// The last complete chart and reference, shown while a new design's
     /// table is measured (so dragging does not empty the chart).
     last_chart: Option<(AccuracyChart, Option<RefView>)>,
 }
 
-/// Which timer to visit next.
-#[derive(Clone, Copy, Debug)]
-enum Item {
-    Row(usize),
-    Reference,
-    Current,
-    Sweep(usize),
-    Energy(usize),
+impl Stepper for Engine {
+    fn step(&mut self) -> bool {
+        let mut clock = now_ms;
+        self.run.step(&mut clock, &PageCharts)
+    }
 }
 
 impl Engine {
-    /// New inputs: keeps every measurement they do not change.
-    fn set_inputs(&mut self, i: Inputs) {
-        let gk = (i.model, i.v_kv);
-        if self.grid.as_ref().is_none_or(|g| g.key != gk) {
-            if let Some(g) = &self.grid {
-                if g.timers.iter().all(|t| t.calibrated) && !g.timers.is_empty() {
-                    self.prev_reps = g
-                        .timers
-                        .iter()
-                        .map(|t| t.reps)
-                        .chain([g.ref_timer.reps])
-                        .collect();
-                }
-            }
-            self.grid = Some(Grid {
-                key: gk,
-                near: None,
-                reference: None,
-                ref_timer: Timer::default(),
-                rows: Vec::new(),
-                timers: Vec::new(),
-            });
-        }
-        let ck = (i.model, i.v_kv, i.opts);
-        if self.current.as_ref().is_none_or(|c| c.key != ck) {
-            self.current = Some(Current {
-                key: ck,
-                in_grid: None,
-                row: None,
-                timer: Timer::default(),
-            });
-        }
-        let sk = (i.model, i.v_max, i.opts);
-        if self.sweep.as_ref().is_none_or(|r| r.key != sk) {
-            self.sweep = Some(Resolution::new(sk, NPTS_CANDIDATES.len()));
-        }
-        let ek = (i.model, i.v_kv, i.opts, i.energy);
-        if self.energy.as_ref().is_none_or(|r| r.key != ek) {
-            self.energy = Some(Resolution::new(ek, NTH_CANDIDATES.len()));
-        }
-        self.inputs = Some(i);
-    }
-
-    /// Does one unit of work (one untimed computation or one timed batch).
-    /// False when everything is measured.
-    fn step(&mut self) -> bool {
-        let Some(i) = self.inputs.clone() else {
-            return false;
-        };
-        let (Some(g), Some(cur), Some(sw), Some(en)) = (
-            self.grid.as_mut(),
-            self.current.as_mut(),
-            self.sweep.as_mut(),
-            self.energy.as_mut(),
-        ) else {
-            return false;
-        };
-        let m = &i.model;
-        let v = i.v_kv;
-        // Untimed first: the reference, then the table, then the setting.
-        let Some(near) = g.near else {
-            g.near = Some(
-                m.solve(v, &options(Method::Newton, 1e-14))
-                    .state()
-                    .map(|s| s.theta_rad),
-            );
-            return true;
-        };
-        let Some(reference) = g.reference else {
-            g.reference = Some(near.and_then(|t| m.reference(v, t)));
-            return true;
-        };
-        if let (Some(r), true) = (reference, g.rows.is_empty()) {
-            g.rows = m.accuracy_rows(v, r.theta_rad, &Method::ALL, &TOLS);
-            g.timers = vec![Timer::default(); g.rows.len()];
-            // Start from the last table's batch sizes (already past the
-            // browser's tier-up: no calibration needed).
-            if self.prev_reps.len() == g.rows.len() + 1 {
-                for (t, &r) in g
-                    .timers
-                    .iter_mut()
-                    .chain([&mut g.ref_timer])
-                    .zip(&self.prev_reps)
-                {
-                    t.reps = r;
-                    t.calibrated = true;
-                }
-            }
-            return true;
-        }
-        if cur.row.is_none() {
-            let o = i.opts;
-            cur.in_grid = g
-                .rows
-                .iter()
-                .position(|r| r.method == o.method && r.tol == o.tol);
-            cur.row = Some(match cur.in_grid {
-                Some(k) => g.rows[k],
-                None => {
-                    let mut r = m.accuracy_rows(
-                        v,
-                        reference.map_or(0.0, |r| r.theta_rad),
-                        &[o.method],
-                        &[o.tol],
-                    )[0];
-                    if reference.is_none() {
-                        r.rel_error = None;
-                    }
-                    r
-                }
-            });
-            return true;
-        }
-        // Then the timer with the fewest samples, in this order.
-        let mut best: Option<(usize, Item)> = None;
-        let mut consider = |n: usize, it: Item| {
-            if n < ROUNDS && best.is_none_or(|(b, _)| n < b) {
-                best = Some((n, it));
-            }
-        };
-        for (k, (t, r)) in g.timers.iter().zip(&g.rows).enumerate() {
-            if r.theta_rad.is_some() {
-                consider(t.count(), Item::Row(k));
-            }
-        }
-        if reference.is_some() {
-            consider(g.ref_timer.count(), Item::Reference);
-        }
-        if cur.in_grid.is_none() && cur.row.is_some_and(|r| r.theta_rad.is_some()) {
-            consider(cur.timer.count(), Item::Current);
-        }
-        for (k, t) in sw.timers.iter().enumerate() {
-            consider(t.count(), Item::Sweep(k));
-        }
-        if i.energy.is_some() {
-            for (k, t) in en.timers.iter().enumerate() {
-                consider(t.count(), Item::Energy(k));
-            }
-        }
-        let Some((_, item)) = best else { return false };
-        match item {
-            Item::Row(k) => {
-                let o = options(g.rows[k].method, g.rows[k].tol);
-                g.timers[k].batch(|| {
-                    std::hint::black_box(m.solve(v, &o));
-                });
-            }
-            Item::Reference => {
-                let t = near.unwrap_or(0.0);
-                g.ref_timer.batch(|| {
-                    std::hint::black_box(m.reference(v, t));
-                });
-            }
-            Item::Current => {
-                let o = i.opts;
-                cur.timer.batch(|| {
-                    std::hint::black_box(m.solve(v, &o));
-                });
-            }
-            Item::Sweep(k) => {
-                let n = NPTS_CANDIDATES[k];
-                if sw.errs[k].is_none() {
-                    sw.errs[k] = Some(m.curve_error(i.v_max, n, &i.opts));
-                    return true;
-                }
-                let o = i.opts;
-                sw.timers[k]
-                    .batch(|| drop(std::hint::black_box(ThetaCurve::compute(m, i.v_max, n, &o))));
-            }
-            Item::Energy(k) => {
-                let n = NTH_CANDIDATES[k];
-                let Some((hi, eq)) = i.energy else {
-                    return true;
-                };
-                if en.errs[k].is_none() {
-                    en.errs[k] = Some(m.energy_min_error(v, hi, n, eq));
-                    return true;
-                }
-                en.timers[k].batch(|| {
-                    drop(std::hint::black_box(EnergyCurves::compute(
-                        m,
-                        v,
-                        hi,
-                        n,
-                        Some(eq),
-                    )))
-                });
-            }
-        }
-        self.batches += 1;
-        true
-    }
-
     /// What the panel shows now.
     fn snapshot(&mut self, px: Px) -> Snapshot {
         let mut out = Snapshot::default();
-        if let Some(g) = &self.grid {
+        if let Some(g) = &self.run.grid {
             out.no_equilibrium = matches!(g.near, Some(None));
             if let Some(Some(r)) = g.reference {
                 out.reference = Some(RefView {
@@ -445,7 +143,7 @@ impl Engine {
                     out.reference = out.reference.or(*r);
                 }
             }
-            if let Some(c) = &self.current {
+            if let Some(c) = &self.run.current {
                 let timer = c.in_grid.and_then(|k| g.timers.get(k)).unwrap_or(&c.timer);
                 if let Some(row) = c.row {
                     out.current = Some(CurrentView {
@@ -466,7 +164,7 @@ impl Engine {
                 }
             }
         }
-        if let Some(s) = &self.sweep {
+        if let Some(s) = &self.run.sweep {
             out.sweep = res_rows(
                 &NPTS_CANDIDATES,
                 &s.errs,
@@ -481,8 +179,8 @@ impl Engine {
                 })
             });
         }
-        if let Some(e) = &self.energy {
-            if self.inputs.as_ref().is_some_and(|i| i.energy.is_some()) {
+        if let Some(e) = &self.run.energy {
+            if self.run.inputs.as_ref().is_some_and(|i| i.energy.is_some()) {
                 out.energy = res_rows(&NTH_CANDIDATES, &e.errs, &e.timers, |e| *e, px.energy);
                 out.auto_nth = e.errs.iter().all(Option::is_some).then(|| {
                     let px = px.energy.unwrap_or(1.0);
@@ -590,11 +288,10 @@ struct Snapshot {
     px: Px,
 }
 
-/// The measuring machinery shared by the effects and the timeouts.
+/// The measuring machinery shared by the effects and the slices.
 #[derive(Clone)]
 struct Runner {
     engine: Rc<RefCell<Engine>>,
-    scheduled: Rc<Cell<bool>>,
     last_publish: Rc<Cell<f64>>,
     longest: Rc<Cell<f64>>,
     details: NodeRef<Details>,
@@ -610,13 +307,19 @@ impl Runner {
         self.details.get_untracked().is_some_and(|d| d.open())
     }
 
-    /// Queues a chunk unless one is queued.
-    fn schedule(&self) {
-        if self.scheduled.replace(true) {
-            return;
-        }
-        let me = self.clone();
-        super::slices::next_slice(move || me.chunk());
+    /// The measurements, run in slices of at most [`CHUNK_MS`] while the
+    /// panel is open.
+    fn job(&self) -> PanelJob<Engine> {
+        let (open, after, state) = (self.clone(), self.clone(), self.state);
+        PanelJob::new(
+            self.engine.clone(),
+            Hooks {
+                cap_ms: CHUNK_MS,
+                open: Box::new(move || open.is_open()),
+                paused: Box::new(move || state.set("paused")),
+                on_slice: Box::new(move |s| after.after_slice(s)),
+            },
+        )
     }
 
     fn publish(&self) {
@@ -628,43 +331,25 @@ impl Runner {
         }
     }
 
-    /// Runs for about [`CHUNK_MS`], then yields (queues the next chunk).
-    fn chunk(&self) {
-        self.scheduled.set(false);
-        if !self.is_open() {
-            self.state.set("paused");
-            return;
-        }
-        // Cut to end before the next frame, or after it (`ui::slices`).
-        let Some(budget) = super::slices::slice_budget(CHUNK_MS) else {
-            self.schedule();
-            return;
-        };
-        let t0 = now_ms();
-        let mut more = true;
-        {
-            let mut e = self.engine.borrow_mut();
-            while more && now_ms() - t0 < budget {
-                more = e.step();
-            }
-        }
-        let dt = now_ms() - t0;
+    /// After a slice: its length, the count of batches, the results now
+    /// and then, the state.
+    fn after_slice(&self, s: Slice) {
+        let dt = s.chunk_ms;
         if dt > self.longest.get() {
             self.longest.set(dt);
             self.longest_ms.set((dt * 10.0).round() / 10.0);
         }
-        let n = self.engine.borrow().batches;
+        let n = self.engine.borrow().run.batches;
         if self.batches.get_untracked() != n {
             self.batches.set(n);
         }
-        if !more || now_ms() - self.last_publish.get() > PUBLISH_MS {
+        if s.done || now_ms() - self.last_publish.get() > PUBLISH_MS {
             self.publish();
         }
-        if more {
+        if !s.done {
             if self.state.get_untracked() != "running" {
                 self.state.set("running");
             }
-            self.schedule();
         } else {
             self.state.set("done");
         }
@@ -882,7 +567,6 @@ pub fn AccuracyPanel() -> impl IntoView {
     };
     let runner = Runner {
         engine: Rc::new(RefCell::new(Engine::default())),
-        scheduled: Rc::new(Cell::new(false)),
         last_publish: Rc::new(Cell::new(0.0)),
         longest: Rc::new(Cell::new(0.0)),
         details,
@@ -892,10 +576,11 @@ pub fn AccuracyPanel() -> impl IntoView {
         longest_ms,
         px: Rc::new(px),
     };
+    let job = runner.job();
     // New inputs: the engine keeps what they leave valid and carries on
     // (only while open; the inputs are cheap to hand over).
     {
-        let runner = runner.clone();
+        let (runner, job) = (runner.clone(), job.clone());
         Effect::new(move |_| {
             let Ok(model) = derived.model.get() else {
                 return;
@@ -915,7 +600,7 @@ pub fn AccuracyPanel() -> impl IntoView {
                 v_max: v_max.get(),
                 energy,
             };
-            runner.engine.borrow_mut().set_inputs(inputs);
+            runner.engine.borrow_mut().run.set_inputs(inputs);
             if open.get_untracked() {
                 // Said at once: the first slice may wait for a frame, and
                 // until it runs the table is the old design's. (A change
@@ -923,7 +608,7 @@ pub fn AccuracyPanel() -> impl IntoView {
                 if state.get_untracked() != "running" {
                     state.set("running");
                 }
-                runner.schedule();
+                job.run();
             }
         });
     }
@@ -944,7 +629,7 @@ pub fn AccuracyPanel() -> impl IntoView {
             open.set(is_open);
             if is_open {
                 runner.publish();
-                runner.schedule();
+                job.run();
             } else {
                 state.set("paused");
             }

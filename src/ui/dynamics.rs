@@ -9,8 +9,8 @@
 use leptos::html::Canvas;
 use leptos::prelude::*;
 
+use super::job::drive;
 use super::paint::keep_painted;
-use super::slices::drive;
 use super::state::{now_ms, Derived, Effects, Timed};
 use crate::analysis::dynamics::{
     frequency_summary, log_space, static_theta, unwrap_phase, DynOptions, Dynamics, FreqRow,

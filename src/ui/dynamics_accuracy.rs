@@ -8,7 +8,7 @@
 
 use leptos::prelude::*;
 
-use super::slices::drive;
+use super::job::drive;
 use super::state::{now_ms, Derived};
 use crate::analysis::dynamics::{AccuracyJob, AccuracyRow};
 use crate::plot::format::sig;

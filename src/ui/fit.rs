@@ -31,8 +31,8 @@ use leptos::html::Canvas;
 use leptos::prelude::*;
 use wasm_bindgen_futures::JsFuture;
 
+use super::job::{drive, Slice};
 use super::paint::keep_painted;
-use super::slices::{drive, Slice};
 use super::state::{now_ms, Accuracy, Design, DesignNoV, Effects, Viewport};
 use crate::design::fit::{parse_csv, Data, Fit, FitOptions, FitProgress, Fitter};
 use crate::model::params::{fmt_num, Group, Params, SPECS};

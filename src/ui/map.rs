@@ -10,11 +10,11 @@
 //! it as it was.
 //!
 //! **Off the critical path: chunks, not a Web Worker.** The map runs
-//! only while its `<details>` is open, in slices of at most
-//! [`super::slices::CHUNK_MS`] that end before the next frame is due
-//! ([`super::slices::next_slice`]), so input and frames come between
-//! slices; a change of the design or V restarts it
-//! at the next slice. Chunks rather than a worker because a worker needs
+//! only while its `<details>` is open, as a [`PanelJob`] of the page's one
+//! runner ([`super::job`]): in slices of at most
+//! [`super::slices::CHUNK_MS`] that end before the next frame is due, so
+//! input and frames come between slices; a change of the design or V
+//! restarts it at the next slice. Chunks rather than a worker because a worker needs
 //! a second wasm entry point and message passing of the whole design and
 //! scene, which Trunk builds only as a separate worker target; the cells
 //! are independent and small (one solve each, tens of µs), so slicing
@@ -32,7 +32,7 @@
 //! process on a loaded machine sets the longest, not the percentile).
 //!
 //! **Optimise θ at the limit** runs an [`Optimizer`] over the map's two
-//! parameters in slices of its own ([`super::slices::drive`], one
+//! parameters in slices of its own ([`super::job::drive`], one
 //! objective evaluation per step), showing the iterations so far; a change
 //! of the design (not V: the objective is at the limit voltage), the
 //! scene, the accuracy or the axes restarts it from the new design.
@@ -47,8 +47,9 @@ use leptos::html::{Canvas, Details};
 use leptos::prelude::*;
 
 use super::export::SaveButton;
+use super::job::{drive, Hooks, PanelJob, Slice, Stepper};
 use super::paint::keep_painted;
-use super::slices::{drive, next_slice, slice_budget, ChunkStats, CHUNK_MS};
+use super::slices::{ChunkStats, CHUNK_MS};
 use super::state::{
     now_ms, Accuracy, Derived, Design, DesignNoV, Effects, MapLink, MapLinkView, Viewport,
 };
@@ -330,10 +331,10 @@ impl OptKey {
     }
 }
 
+/// What the map panel shows of its engine, and its timings.
 #[derive(Clone)]
 struct Runner {
     engine: Rc<RefCell<Engine>>,
-    scheduled: Rc<Cell<bool>>,
     last_publish: Rc<Cell<f64>>,
     longest: Rc<Cell<f64>>,
     longest_step: Rc<Cell<f64>>,
@@ -351,17 +352,29 @@ struct Runner {
     path: RwSignal<Vec<(f64, f64)>>,
 }
 
+impl Stepper for Engine {
+    fn step(&mut self) -> bool {
+        Engine::step(self)
+    }
+}
+
 impl Runner {
     fn is_open(&self) -> bool {
         self.details.get_untracked().is_some_and(|d| d.open())
     }
 
-    fn schedule(&self) {
-        if self.scheduled.replace(true) {
-            return;
-        }
-        let me = self.clone();
-        next_slice(move || me.chunk());
+    /// The engine, run in slices while the panel is open.
+    fn job(&self) -> PanelJob<Engine> {
+        let (open, after, state) = (self.clone(), self.clone(), self.state);
+        PanelJob::new(
+            self.engine.clone(),
+            Hooks {
+                cap_ms: CHUNK_MS,
+                open: Box::new(move || open.is_open()),
+                paused: Box::new(move || state.set("paused")),
+                on_slice: Box::new(move |s| after.after_slice(s)),
+            },
+        )
     }
 
     /// The progress bar (and, when work is pending, the state) from the
@@ -409,51 +422,30 @@ impl Runner {
         }
     }
 
-    fn chunk(&self) {
-        self.scheduled.set(false);
-        if !self.is_open() {
-            self.state.set("paused");
-            return;
+    /// After a slice: its timings, a redraw now and then, the state.
+    fn after_slice(&self, s: Slice) {
+        if s.longest_step_ms > self.longest_step.get() {
+            self.longest_step.set(s.longest_step_ms);
+            self.longest_step_ms
+                .set((s.longest_step_ms * 100.0).round() / 100.0);
         }
-        let Some(budget) = slice_budget(CHUNK_MS) else {
-            self.schedule();
-            return;
-        };
-        let t0 = now_ms();
-        let mut more = true;
-        let mut step = 0.0f64;
-        {
-            let mut e = self.engine.borrow_mut();
-            let mut s0 = t0;
-            while more && s0 - t0 < budget {
-                more = e.step();
-                let s1 = now_ms();
-                step = step.max(s1 - s0);
-                s0 = s1;
-            }
-        }
-        if step > self.longest_step.get() {
-            self.longest_step.set(step);
-            self.longest_step_ms.set((step * 100.0).round() / 100.0);
-        }
-        let dt = now_ms() - t0;
+        let dt = s.chunk_ms;
         self.chunks.borrow_mut().add(dt);
         if dt > self.longest.get() {
             self.longest.set(dt);
             self.longest_ms.set((dt * 10.0).round() / 10.0);
         }
-        if !more || now_ms() - self.last_publish.get() > PUBLISH_MS {
+        if s.done || now_ms() - self.last_publish.get() > PUBLISH_MS {
             // Drawing in a task of its own, so no task holds a slice and a
             // redraw.
             self.last_publish.set(now_ms());
             let me = self.clone();
             set_timeout(move || me.publish(), Duration::ZERO);
         }
-        if more {
+        if !s.done {
             if self.state.get_untracked() != "running" {
                 self.state.set("running");
             }
-            self.schedule();
         } else if self.state.get_untracked() != "done" {
             self.state.set("done");
         }
@@ -501,7 +493,6 @@ pub fn MapPanel() -> impl IntoView {
     let custom = RwSignal::new(at_load.map.is_some());
     let runner = Runner {
         engine: Rc::new(RefCell::new(Engine::default())),
-        scheduled: Rc::new(Cell::new(false)),
         last_publish: Rc::new(Cell::new(0.0)),
         longest: Rc::new(Cell::new(0.0)),
         longest_step: Rc::new(Cell::new(0.0)),
@@ -517,9 +508,10 @@ pub fn MapPanel() -> impl IntoView {
         rate,
         path,
     };
+    let job = runner.job();
     // New inputs restart what they change (cheap: nothing is computed here).
     {
-        let runner = runner.clone();
+        let (runner, job) = (runner.clone(), job.clone());
         Effect::new(move |_| {
             if derived.model.with(|m| m.is_err()) {
                 return;
@@ -541,7 +533,7 @@ pub fn MapPanel() -> impl IntoView {
                 // own. The state says at once that the map is out of date:
                 // the first slice may wait for a frame.
                 runner.show_progress(&runner.engine.borrow());
-                runner.schedule();
+                job.run();
             }
         });
     }
@@ -556,6 +548,7 @@ pub fn MapPanel() -> impl IntoView {
     }
     let on_toggle = {
         let runner = runner.clone();
+        let job = job.clone();
         move |_| {
             let is_open = runner.is_open();
             if is_open && !open.get_untracked() && !custom.get_untracked() {
@@ -577,7 +570,7 @@ pub fn MapPanel() -> impl IntoView {
                 // The canvas had no size while closed: re-measure.
                 viewport.update(|v| *v += 1);
                 runner.publish();
-                runner.schedule();
+                job.run();
             } else {
                 state.set("paused");
             }

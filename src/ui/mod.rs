@@ -14,6 +14,7 @@ pub mod dynamics_accuracy;
 pub mod export;
 pub mod fit;
 pub mod ghost;
+pub mod job;
 pub mod later;
 pub mod link;
 pub mod loads;

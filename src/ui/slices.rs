@@ -1,10 +1,8 @@
-//! Long computations on the main thread in time slices (the
-//! design tools must not freeze the page). A job is a resumable stepper
-//! ([`crate::design::fit::Fitter`], [`crate::design::optimize::Optimizer`])
-//! whose single step is a small, bounded piece of work; [`drive`] runs
-//! steps for at most [`CHUNK_MS`] per task and then yields, so an input
-//! waits for at most one slice plus one step. The map's engine
-//! ([`super::map`]) is paced the same way.
+//! When the page's time slices run: long computations on the main
+//! thread (the design tools must not freeze the page) are run by
+//! [`super::job`] in slices of at most [`CHUNK_MS`], each in a task of its
+//! own ([`next_slice`]), cut to end before the next frame
+//! ([`slice_budget`]).
 //!
 //! **Slices keep out of the frames, and out of the way.** A slice still
 //! running when the next frame is due holds that frame back: a V drag
@@ -18,8 +16,7 @@
 //! an input's task or anything else the page queued runs first; from
 //! `setTimeout` they queued ahead of it.
 
-use std::cell::{Cell, RefCell};
-use std::rc::Rc;
+use std::cell::Cell;
 
 use leptos::prelude::request_animation_frame;
 use wasm_bindgen::prelude::*;
@@ -149,125 +146,5 @@ impl ChunkStats {
             }
         }
         0.0
-    }
-}
-
-/// What one slice did, ms.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Slice {
-    /// The slice's whole duration (its steps and the timing around them).
-    pub chunk_ms: f64,
-    /// Its longest single step.
-    pub longest_step_ms: f64,
-    /// The job's work so far: every slice's duration added up.
-    pub work_ms: f64,
-    /// Slices so far.
-    pub slices: u32,
-    /// The 95th percentile of the job's slices so far.
-    pub chunk_p95_ms: f64,
-    /// Steps so far, and those that took over [`SLOW_STEP_MS`] (a step's
-    /// own work is ~0.1 ms: a slow one was interrupted, by the garbage
-    /// collector or another process).
-    pub steps: u64,
-    pub slow_steps: u32,
-}
-
-/// A step longer than this, ms, is counted as slow ([`Slice::slow_steps`]).
-pub const SLOW_STEP_MS: f64 = 1.0;
-
-type OnSlice<S> = Box<dyn FnMut(&S, Slice)>;
-type Done<S> = Box<dyn FnOnce(S, Slice)>;
-
-struct Drive<S> {
-    job: S,
-    step: fn(&mut S) -> bool,
-    alive: Box<dyn Fn() -> bool>,
-    on_slice: OnSlice<S>,
-    done: Option<Done<S>>,
-    total: Slice,
-    chunks: ChunkStats,
-}
-
-/// Runs `step` on `job` in slices of at most [`CHUNK_MS`], one task each
-/// ([`next_slice`]), until it returns false; then `done(job, totals)` (totals:
-/// the longest chunk and the longest step of the job, its work and slices). Before
-/// each slice `alive()` is asked: false drops the job (a newer input
-/// replaced it). After each slice `on_slice(job, slice)` may show
-/// progress (outside the slice's timing). The first slice runs in a task
-/// of its own too, so the caller's task (a click) ends at once.
-pub fn drive<S: 'static>(
-    job: S,
-    step: fn(&mut S) -> bool,
-    alive: impl Fn() -> bool + 'static,
-    on_slice: impl FnMut(&S, Slice) + 'static,
-    done: impl FnOnce(S, Slice) + 'static,
-) {
-    let d = Rc::new(RefCell::new(Some(Drive {
-        job,
-        step,
-        alive: Box::new(alive),
-        on_slice: Box::new(on_slice),
-        done: Some(Box::new(done)),
-        total: Slice::default(),
-        chunks: ChunkStats::default(),
-    })));
-    schedule(d);
-}
-
-fn schedule<S: 'static>(d: Rc<RefCell<Option<Drive<S>>>>) {
-    next_slice(move || slice(d));
-}
-
-fn slice<S: 'static>(d: Rc<RefCell<Option<Drive<S>>>>) {
-    let Some(mut dr) = d.borrow_mut().take() else {
-        return;
-    };
-    if !(dr.alive)() {
-        return;
-    }
-    let Some(budget) = slice_budget(CHUNK_MS) else {
-        *d.borrow_mut() = Some(dr);
-        schedule(d);
-        return;
-    };
-    let t0 = now_ms();
-    let mut longest = 0.0f64;
-    let mut more = true;
-    while more {
-        let s0 = now_ms();
-        more = (dr.step)(&mut dr.job);
-        let s1 = now_ms();
-        longest = longest.max(s1 - s0);
-        dr.total.steps += 1;
-        if s1 - s0 > SLOW_STEP_MS {
-            dr.total.slow_steps += 1;
-        }
-        if s1 - t0 >= budget {
-            break;
-        }
-    }
-    let chunk = now_ms() - t0;
-    dr.total.chunk_ms = dr.total.chunk_ms.max(chunk);
-    dr.total.longest_step_ms = dr.total.longest_step_ms.max(longest);
-    dr.total.work_ms += chunk;
-    dr.total.slices += 1;
-    dr.chunks.add(chunk);
-    dr.total.chunk_p95_ms = dr.chunks.p95_ms();
-    let this = Slice {
-        chunk_ms: chunk,
-        longest_step_ms: longest,
-        work_ms: dr.total.work_ms,
-        slices: dr.total.slices,
-        chunk_p95_ms: dr.total.chunk_p95_ms,
-        steps: dr.total.steps,
-        slow_steps: dr.total.slow_steps,
-    };
-    (dr.on_slice)(&dr.job, this);
-    if more {
-        *d.borrow_mut() = Some(dr);
-        schedule(d);
-    } else if let Some(done) = dr.done.take() {
-        let total = dr.total;
-        done(dr.job, total);
     }
 }
