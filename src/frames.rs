@@ -1,6 +1,7 @@
 //! Frame pacing for work done in slices on the page's main thread (the
-//! design map, the fit, the optimiser: `ui::slices`). A slice still
-//! running when a frame is due holds the frame back, so a slice is cut to
+//! design map, the fit, the optimiser: `ui::job`, paced by
+//! `ui::slices`). A slice still running when a frame is due holds the
+//! frame back, so a slice is cut to
 //! end [`MARGIN_MS`] before the next frame, from the times the page saw
 //! frames begin. Plain arithmetic on those times, so it is tested
 //! natively; the page feeds it from animation-frame callbacks.
