@@ -9,6 +9,7 @@ pub mod boundary;
 pub mod fit;
 pub mod inverse;
 pub mod map;
+pub mod map_run;
 pub mod optimize;
 pub mod param_sweep;
 pub mod sensitivity;

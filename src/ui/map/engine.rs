@@ -12,11 +12,11 @@ use leptos::prelude::*;
 use super::super::job::{Hooks, PanelJob, Slice, Stepper};
 use super::super::slices::{ChunkStats, CHUNK_MS};
 use super::super::state::now_ms;
-use crate::design::boundary::{BoundaryTracer, Curve, MapBoundaries};
-use crate::design::map::{cell, place, range_around, Axis, Cell as MapCell, MapOut, Place};
+use crate::design::boundary::{Curve, MapBoundaries};
+use crate::design::map::{place, range_around, Axis, MapOut, Place};
+use crate::design::map_run::{AxisRange, MapRun};
 use crate::model::params::{spec, ParamSpec, Params, SPECS};
 use crate::model::Scene;
-use crate::numerics::solver::Options;
 use crate::plot::map::MapChart;
 use crate::share::{is_map_key, MapAxis};
 
@@ -44,7 +44,16 @@ pub(super) fn axis_sel(key: &'static str, p: &Params) -> AxisSel {
 
 /// The map's axis of a selection with `n` values.
 pub(super) fn axis_of(a: &AxisSel, n: usize) -> Axis {
-    Axis::over(spec(a.key).expect("a map key"), (a.from, a.to), n)
+    range(a).axis(n)
+}
+
+/// A selection as the engine takes it.
+pub(super) fn range(a: &AxisSel) -> AxisRange {
+    AxisRange {
+        key: a.key,
+        from: a.from,
+        to: a.to,
+    }
 }
 
 /// −1, 0, +1 per axis: where a point lies against the map, as drawn.
@@ -52,128 +61,29 @@ pub(super) fn sides(p: Place) -> (i32, i32) {
     (p.x.sign(), p.y.sign())
 }
 
-/// What a map is computed from.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(super) struct Inputs {
-    pub(super) base: Params,
-    pub(super) scene: Scene,
-    pub(super) out: MapOut,
-    pub(super) x: AxisSel,
-    pub(super) y: AxisSel,
-    pub(super) n: usize,
-    pub(super) opts: Options,
-}
-
-impl Inputs {
-    pub(super) fn axes(&self) -> (Axis, Axis) {
-        (axis_of(&self.x, self.n), axis_of(&self.y, self.n))
-    }
-
-    /// What the cells depend on: not the design's own x and y (every
-    /// cell sets them), nor V for `limit_kV`.
-    pub(super) fn cells_key(&self) -> Inputs {
-        let mut k = *self;
-        for a in [&self.x, &self.y] {
-            if let Some(sp) = spec(a.key) {
-                sp.put(&mut k.base, a.from);
-            }
-        }
-        if self.out == MapOut::LimitKv {
-            k.base.v_kv = 0.0;
-        }
-        k
-    }
-}
-
-/// The map being computed.
+/// The map on the page's clock ([`MapRun`]), with its chart and CSV.
 #[derive(Default)]
 pub(super) struct Engine {
-    pub(super) inputs: Option<Inputs>,
-    /// The cells so far, row by row (what `dea map` prints).
-    pub(super) cells: Vec<MapCell>,
-    pub(super) tracer: Option<BoundaryTracer>,
-    pub(super) bounds: MapBoundaries,
-    /// Time spent on cells, ms, and cells computed in it.
-    pub(super) cells_ms: f64,
-    pub(super) cells_timed: usize,
+    pub(super) run: MapRun,
 }
 
 impl Engine {
-    pub(super) fn total(&self) -> usize {
-        self.inputs.map_or(0, |i| i.n * i.n)
-    }
-
     /// The finished cells as `dea map` prints them (header and one row a
     /// cell, rows of x within y); None until every cell is done.
     pub(super) fn csv(&self) -> Option<String> {
-        let inp = self.inputs?;
-        if self.cells.len() < self.total() {
+        let inp = self.run.inputs?;
+        if self.run.cells.len() < self.run.total() {
             return None;
         }
         let mut csv = crate::export::map_header(inp.x.key, inp.y.key, inp.out);
-        for c in &self.cells {
+        for c in &self.run.cells {
             crate::export::push_map_row(&mut csv, c);
         }
         Some(csv)
     }
 
-    pub(super) fn set_inputs(&mut self, new: Inputs) {
-        if self.inputs.map(|o| o.cells_key()) != Some(new.cells_key()) {
-            self.cells.clear();
-            self.cells_ms = 0.0;
-            self.cells_timed = 0;
-        }
-        if self.inputs != Some(new) || self.tracer.is_none() {
-            let (ax, ay) = new.axes();
-            self.tracer = Some(BoundaryTracer::new(
-                &new.base, new.scene, &ax, &ay, &new.opts,
-            ));
-            self.bounds = MapBoundaries::default();
-        }
-        self.inputs = Some(new);
-    }
-
-    /// One piece of work; false when all is done. Cells first (a change
-    /// of V alone keeps `limit_kV` cells and restarts only the lines),
-    /// then the boundary lines.
-    pub(super) fn step(&mut self) -> bool {
-        let Some(inp) = self.inputs else {
-            return false;
-        };
-        let k = self.cells.len();
-        if k < self.total() {
-            let (ax, ay) = inp.axes();
-            let (i, j) = (k % inp.n, k / inp.n);
-            let t0 = now_ms();
-            let c = cell(
-                &inp.base,
-                inp.out.scene(inp.scene),
-                inp.out,
-                (ax.spec.key, ax.value(i)),
-                (ay.spec.key, ay.value(j)),
-                &inp.opts,
-            );
-            self.cells_ms += now_ms() - t0;
-            self.cells_timed += 1;
-            self.cells.push(c);
-            return true;
-        }
-        if let Some(t) = &mut self.tracer {
-            if t.step() {
-                return true;
-            }
-            self.bounds = t.out.clone();
-            self.tracer = None;
-        }
-        false
-    }
-
-    pub(super) fn busy(&self) -> bool {
-        self.tracer.is_some() || self.cells.len() < self.total()
-    }
-
     pub(super) fn chart(&self, path: &[(f64, f64)]) -> Option<MapChart> {
-        let inp = self.inputs?;
+        let inp = self.run.inputs?;
         let sp = |k: &str| spec(k).expect("a map key");
         let label = |k: &'static str| {
             let s = sp(k);
@@ -201,10 +111,10 @@ impl Engine {
             out
         };
         // Boundaries of the current trace only when it is finished.
-        let bounds = if self.tracer.is_some() {
+        let bounds = if self.run.tracer.is_some() {
             MapBoundaries::default()
         } else {
-            self.bounds.clone()
+            self.run.bounds.clone()
         };
         let (ax, ay) = inp.axes();
         let current = (
@@ -224,7 +134,7 @@ impl Engine {
             y: (inp.y.from, inp.y.to),
             nx: inp.n,
             ny: inp.n,
-            values: self.cells[..self.cells.len() / inp.n * inp.n]
+            values: self.run.cells[..self.run.cells.len() / inp.n * inp.n]
                 .iter()
                 .map(|c| c.value.filter(|v| v.is_finite()))
                 .collect(),
@@ -261,7 +171,8 @@ pub(super) struct Runner {
 
 impl Stepper for Engine {
     fn step(&mut self) -> bool {
-        Engine::step(self)
+        let mut clock = now_ms;
+        self.run.step(&mut clock)
     }
 }
 
@@ -287,9 +198,9 @@ impl Runner {
     /// The progress bar (and, when work is pending, the state) from the
     /// engine as it stands: cheap, no drawing.
     pub(super) fn show_progress(&self, e: &Engine) {
-        let total = e.total().max(1);
-        let pct = if e.busy() {
-            (100.0 * e.cells.len() as f64 / total as f64)
+        let total = e.run.total().max(1);
+        let pct = if e.run.busy() {
+            (100.0 * e.run.cells.len() as f64 / total as f64)
                 .floor()
                 .min(99.0)
         } else {
@@ -298,7 +209,7 @@ impl Runner {
         if self.progress.get_untracked() != pct {
             self.progress.set(pct);
         }
-        if e.busy() && self.state.get_untracked() != "running" {
+        if e.run.busy() && self.state.get_untracked() != "running" {
             self.state.set("running");
         }
     }
@@ -316,8 +227,8 @@ impl Runner {
             self.chunk_p95.set(p95);
         }
         self.show_progress(&e);
-        if e.cells_ms > 0.0 {
-            let r = (e.cells_timed as f64 / e.cells_ms * 1e3).round();
+        if e.run.cells_ms > 0.0 {
+            let r = (e.run.cells_timed as f64 / e.run.cells_ms * 1e3).round();
             if self.rate.get_untracked() != r {
                 self.rate.set(r);
             }

@@ -59,9 +59,10 @@ use leptos::prelude::*;
 
 use super::slices::ChunkStats;
 use super::state::{Accuracy, Derived, Design, Effects, MapLink, MapLinkView, Viewport};
+use crate::design::map_run::Inputs;
 use crate::plot::map::MapChart;
 use canvas::{MapCanvas, MapOffMap};
-use engine::{axis_sel, Engine, Inputs, Runner};
+use engine::{axis_sel, range, Engine, Runner};
 use fields::{MapControls, MapRanges};
 use optimise::MapOptimiser;
 use sel::{MapSel, OptView};
@@ -143,12 +144,12 @@ pub fn MapPanel() -> impl IntoView {
                 base: design.get(),
                 scene: effects.get(),
                 out: out.get(),
-                x: x.get(),
-                y: y.get(),
+                x: range(&x.get()),
+                y: range(&y.get()),
                 n: n.get(),
                 opts: opts.get(),
             };
-            runner.engine.borrow_mut().set_inputs(inputs);
+            runner.engine.borrow_mut().run.set_inputs(inputs);
             if open.get_untracked() {
                 // Not drawn here (this runs in the input's own task), nor
                 // forced: a drag would redraw the whole map per input. The
