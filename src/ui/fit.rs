@@ -253,35 +253,7 @@ pub fn FitPanel() -> impl IntoView {
             }
         }
     });
-    let on_file = move |ev: leptos::ev::Event| {
-        let input = event_target::<web_sys::HtmlInputElement>(&ev);
-        let Some(file) = input.files().and_then(|f| f.get(0)) else {
-            return;
-        };
-        input.set_value("");
-        let name = file.name();
-        if file.size() > MAX_FILE_BYTES {
-            error.set(Some((
-                "data".into(),
-                format!("{name}: file too large ({} bytes)", file.size()),
-            )));
-            return;
-        }
-        let promise = file.text();
-        leptos::task::spawn_local(async move {
-            match JsFuture::from(promise)
-                .await
-                .ok()
-                .and_then(|v| v.as_string())
-            {
-                Some(t) => {
-                    error.set(None);
-                    text.set(t);
-                }
-                None => error.set(Some(("data".into(), format!("{name} could not be read")))),
-            }
-        });
-    };
+    let on_file = move |ev: leptos::ev::Event| read_file(&ev, text, error);
     let apply = move |_| {
         if let Some(mut p) = result.with_untracked(|r| r.as_ref().map(|r| r.fit.params)) {
             // The fitted design at the current V (a drag during the fit
@@ -291,21 +263,90 @@ pub fn FitPanel() -> impl IntoView {
             applied.set(Some(p));
         }
     };
-    let residuals = Memo::new(move |_| {
-        result.with(|r| {
-            r.as_ref().map(|r| Residuals {
-                v_kv: r.v_kv.clone(),
-                r_deg: r.fit.residuals_deg.clone(),
-                sigma_deg: r.sigma_deg.clone(),
-                rms_deg: r.fit.residual_rms_deg,
-            })
-        })
-    });
-    let node = NodeRef::<Canvas>::new();
-    keep_painted(node, residuals, |a, r, scale| {
-        let _ = plot::residuals::draw_with(a, r, scale);
-        None
-    });
+    view! {
+        <section class="panel fit" data-testid="fit-panel" aria-labelledby="fit-title">
+            <h2 id="fit-title">"Fit to measurements"</h2>
+            <p class="note">
+                "Paste CSV with a header "
+                <code>"V_kV,theta_deg"</code>
+                " (optional "
+                <code>"sigma_deg"</code>
+                "), or a "
+                <code>"dea sweep"</code>
+                " export; the ticked parameters of the current design are fitted by Levenberg–Marquardt, as "
+                <code>"dea fit"</code>
+                " does."
+            </p>
+            <textarea
+                data-testid="fit-data"
+                class="fit-data"
+                rows="6"
+                spellcheck="false"
+                aria-label="Measured points as CSV: V_kV,theta_deg[,sigma_deg]"
+                placeholder="V_kV,theta_deg,sigma_deg\n2,6.9,0.2\n4,27.1,0.2"
+                prop:value=move || text.get()
+                on:input=move |ev| text.set(event_target_value(&ev))
+            ></textarea>
+            <div class="fit-row">
+                <label class="button file">
+                    "Load CSV…"
+                    <input
+                        type="file"
+                        class="visually-hidden"
+                        accept=".csv,text/csv,text/plain"
+                        data-testid="fit-file"
+                        aria-label="Load measured points from a CSV file"
+                        on:change=on_file
+                    />
+                </label>
+            </div>
+            <FitKeys offered chosen />
+            <div class="fit-row">
+                <button
+                    type="button"
+                    data-testid="fit-run"
+                    disabled=move || busy.get()
+                    aria-busy=move || if busy.get() { "true" } else { "false" }
+                    on:click=on_fit
+                >
+                    {move || if busy.get() { "Fitting…" } else { "Fit" }}
+                </button>
+                <button
+                    type="button"
+                    data-testid="fit-apply"
+                    disabled=move || result.with(Option::is_none)
+                    title="Make the fitted design the current design"
+                    on:click=apply
+                >
+                    "Apply"
+                </button>
+                <FitProgressNote state progress restarts longest_chunk longest_step chunk_p95 steps />
+                <span class="note" data-testid="fit-applied" role="status">
+                    {move || still_applied.get().then_some("Applied: the fitted design is now the current design.")}
+                </span>
+            </div>
+            <p
+                class="error"
+                role="alert"
+                data-testid="fit-error"
+                data-key=move || error.with(|e| e.as_ref().map(|e| e.0.clone()))
+                hidden=move || error.with(Option::is_none)
+            >
+                {move || error.with(|e| e.as_ref().map(|e| e.1.clone()))}
+            </p>
+            <FitResults result />
+        </section>
+    }
+}
+
+/// The parameters offered for fitting, as checkboxes.
+#[component]
+fn FitKeys(
+    /// (key, label, unit, group) of each parameter offered.
+    offered: Memo<Vec<(&'static str, &'static str, &'static str, Group)>>,
+    /// The keys ticked.
+    chosen: RwSignal<Vec<&'static str>>,
+) -> impl IntoView {
     let checkboxes = move || {
         offered
             .get()
@@ -339,6 +380,36 @@ pub fn FitPanel() -> impl IntoView {
             })
             .collect_view()
     };
+    view! {
+        <fieldset class="fit-keys">
+            <legend>"Parameters to fit"</legend>
+            {checkboxes}
+        </fieldset>
+    }
+}
+
+/// The fitted values with their standard errors, the fit's summary and
+/// the residual chart.
+#[component]
+fn FitResults(
+    /// The finished fit, if any.
+    result: RwSignal<Option<Done>>,
+) -> impl IntoView {
+    let residuals = Memo::new(move |_| {
+        result.with(|r| {
+            r.as_ref().map(|r| Residuals {
+                v_kv: r.v_kv.clone(),
+                r_deg: r.fit.residuals_deg.clone(),
+                sigma_deg: r.sigma_deg.clone(),
+                rms_deg: r.fit.residual_rms_deg,
+            })
+        })
+    });
+    let node = NodeRef::<Canvas>::new();
+    keep_painted(node, residuals, |a, r, scale| {
+        let _ = plot::residuals::draw_with(a, r, scale);
+        None
+    });
     let table = move || {
         result.with(|r| {
             r.as_ref().map(|r| {
@@ -404,114 +475,93 @@ pub fn FitPanel() -> impl IntoView {
         })
     };
     view! {
-        <section class="panel fit" data-testid="fit-panel" aria-labelledby="fit-title">
-            <h2 id="fit-title">"Fit to measurements"</h2>
-            <p class="note">
-                "Paste CSV with a header "
-                <code>"V_kV,theta_deg"</code>
-                " (optional "
-                <code>"sigma_deg"</code>
-                "), or a "
-                <code>"dea sweep"</code>
-                " export; the ticked parameters of the current design are fitted by Levenberg–Marquardt, as "
-                <code>"dea fit"</code>
-                " does."
-            </p>
-            <textarea
-                data-testid="fit-data"
-                class="fit-data"
-                rows="6"
-                spellcheck="false"
-                aria-label="Measured points as CSV: V_kV,theta_deg[,sigma_deg]"
-                placeholder="V_kV,theta_deg,sigma_deg\n2,6.9,0.2\n4,27.1,0.2"
-                prop:value=move || text.get()
-                on:input=move |ev| text.set(event_target_value(&ev))
-            ></textarea>
-            <div class="fit-row">
-                <label class="button file">
-                    "Load CSV…"
-                    <input
-                        type="file"
-                        class="visually-hidden"
-                        accept=".csv,text/csv,text/plain"
-                        data-testid="fit-file"
-                        aria-label="Load measured points from a CSV file"
-                        on:change=on_file
-                    />
-                </label>
-            </div>
-            <fieldset class="fit-keys">
-                <legend>"Parameters to fit"</legend>
-                {checkboxes}
-            </fieldset>
-            <div class="fit-row">
-                <button
-                    type="button"
-                    data-testid="fit-run"
-                    disabled=move || busy.get()
-                    aria-busy=move || if busy.get() { "true" } else { "false" }
-                    on:click=on_fit
-                >
-                    {move || if busy.get() { "Fitting…" } else { "Fit" }}
-                </button>
-                <button
-                    type="button"
-                    data-testid="fit-apply"
-                    disabled=move || result.with(Option::is_none)
-                    title="Make the fitted design the current design"
-                    on:click=apply
-                >
-                    "Apply"
-                </button>
-                <span
-                    class="note"
-                    data-testid="fit-progress"
-                    role="status"
-                    data-state=move || state.get()
-                    data-longest-chunk=move || format!("{:.1}", longest_chunk.get())
-                    data-longest-step=move || format!("{:.2}", longest_step.get())
-                    data-chunk-p95=move || format!("{:.1}", chunk_p95.get())
-                    data-steps=move || steps.get().0.to_string()
-                    data-slow-steps=move || steps.get().1.to_string()
-                    data-restarts=move || restarts.get().to_string()
-                >
-                    {move || {
-                        progress
-                            .get()
-                            .map(|p| {
-                                format!(
-                                    "iteration {}, {} solves{}",
-                                    p.iterations,
-                                    p.solves,
-                                    if restarts.get() > 0 { " (restarted: the design changed)" } else { "" }
-                                )
-                            })
-                    }}
-                </span>
-                <span class="note" data-testid="fit-applied" role="status">
-                    {move || still_applied.get().then_some("Applied: the fitted design is now the current design.")}
-                </span>
-            </div>
-            <p
-                class="error"
-                role="alert"
-                data-testid="fit-error"
-                data-key=move || error.with(|e| e.as_ref().map(|e| e.0.clone()))
-                hidden=move || error.with(Option::is_none)
-            >
-                {move || error.with(|e| e.as_ref().map(|e| e.1.clone()))}
-            </p>
-            {table}
-            <figure class="chart chart-residuals" hidden=move || result.with(Option::is_none)>
-                <figcaption>"Residuals: θ model − measured against V"</figcaption>
-                <canvas
-                    node_ref=node
-                    data-testid="chart-residuals"
-                    data-points=move || result.with(|r| r.as_ref().map(|r| r.v_kv.len().to_string()))
-                    role="img"
-                    aria-label="Fit residuals in degrees against the measured voltage"
-                ></canvas>
-            </figure>
-        </section>
+        {table}
+        <figure class="chart chart-residuals" hidden=move || result.with(Option::is_none)>
+            <figcaption>"Residuals: θ model − measured against V"</figcaption>
+            <canvas
+                node_ref=node
+                data-testid="chart-residuals"
+                data-points=move || result.with(|r| r.as_ref().map(|r| r.v_kv.len().to_string()))
+                role="img"
+                aria-label="Fit residuals in degrees against the measured voltage"
+            ></canvas>
+        </figure>
     }
+}
+
+/// The running fit's progress, with its slices' timings for the tests.
+#[component]
+fn FitProgressNote(
+    state: RwSignal<&'static str>,
+    progress: RwSignal<Option<FitProgress>>,
+    restarts: RwSignal<u32>,
+    longest_chunk: RwSignal<f64>,
+    longest_step: RwSignal<f64>,
+    chunk_p95: RwSignal<f64>,
+    /// Steps so far, and the slow ones.
+    steps: RwSignal<(u64, u32)>,
+) -> impl IntoView {
+    view! {
+        <span
+            class="note"
+            data-testid="fit-progress"
+            role="status"
+            data-state=move || state.get()
+            data-longest-chunk=move || format!("{:.1}", longest_chunk.get())
+            data-longest-step=move || format!("{:.2}", longest_step.get())
+            data-chunk-p95=move || format!("{:.1}", chunk_p95.get())
+            data-steps=move || steps.get().0.to_string()
+            data-slow-steps=move || steps.get().1.to_string()
+            data-restarts=move || restarts.get().to_string()
+        >
+            {move || {
+                progress
+                    .get()
+                    .map(|p| {
+                        format!(
+                            "iteration {}, {} solves{}",
+                            p.iterations,
+                            p.solves,
+                            if restarts.get() > 0 { " (restarted: the design changed)" } else { "" }
+                        )
+                    })
+            }}
+        </span>
+    }
+}
+
+/// Reads the file a file input picked into `text` (an error names why
+/// not: too large, unreadable).
+fn read_file(
+    ev: &leptos::ev::Event,
+    text: RwSignal<String>,
+    error: RwSignal<Option<(String, String)>>,
+) {
+    let input = event_target::<web_sys::HtmlInputElement>(ev);
+    let Some(file) = input.files().and_then(|f| f.get(0)) else {
+        return;
+    };
+    input.set_value("");
+    let name = file.name();
+    if file.size() > MAX_FILE_BYTES {
+        error.set(Some((
+            "data".into(),
+            format!("{name}: file too large ({} bytes)", file.size()),
+        )));
+        return;
+    }
+    let promise = file.text();
+    leptos::task::spawn_local(async move {
+        match JsFuture::from(promise)
+            .await
+            .ok()
+            .and_then(|v| v.as_string())
+        {
+            Some(t) => {
+                error.set(None);
+                text.set(t);
+            }
+            None => error.set(Some(("data".into(), format!("{name} could not be read")))),
+        }
+    });
 }
