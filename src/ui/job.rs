@@ -17,6 +17,9 @@
 use std::cell::{Cell, RefCell};
 use std::rc::Rc;
 
+use leptos::html::Details;
+use leptos::prelude::*;
+
 use super::slices::{next_slice, slice_budget, ChunkStats, CHUNK_MS};
 use super::state::now_ms;
 
@@ -166,6 +169,11 @@ pub trait Stepper {
     fn step(&mut self) -> bool;
 }
 
+/// Whether the `<details>` panel is open.
+pub fn is_open(details: NodeRef<Details>) -> bool {
+    details.get_untracked().is_some_and(|d| d.open())
+}
+
 /// What a panel job does around its slices.
 pub struct Hooks {
     /// Longest slice, ms ([`drive_capped`]).
@@ -208,6 +216,27 @@ impl<E: Stepper + 'static> PanelJob<E> {
             running: Rc::new(Cell::new(false)),
             hooks: Rc::new(hooks),
         }
+    }
+
+    /// The job of a panel that is a `<details>` element: it runs while
+    /// `details` is open, in slices of at most `cap_ms`, and sets `state`
+    /// to "paused" when a slice finds it closed.
+    pub fn while_open(
+        engine: Rc<RefCell<E>>,
+        details: NodeRef<Details>,
+        state: RwSignal<&'static str>,
+        cap_ms: f64,
+        on_slice: impl Fn(Slice) + 'static,
+    ) -> Self {
+        PanelJob::new(
+            engine,
+            Hooks {
+                cap_ms,
+                open: Box::new(move || is_open(details)),
+                paused: Box::new(move || state.set("paused")),
+                on_slice: Box::new(on_slice),
+            },
+        )
     }
 
     /// Runs the engine in slices until it has nothing to do or the panel

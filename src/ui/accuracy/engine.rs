@@ -9,7 +9,7 @@ use std::rc::Rc;
 use leptos::html::Details;
 use leptos::prelude::*;
 
-use super::super::job::{Hooks, PanelJob, Slice, Stepper};
+use super::super::job::{is_open, PanelJob, Slice, Stepper};
 use super::super::state::now_ms;
 use crate::analysis::accuracy;
 use crate::analysis::accuracy_run::{
@@ -273,21 +273,19 @@ pub(super) struct Runner {
 
 impl Runner {
     pub(super) fn is_open(&self) -> bool {
-        self.details.get_untracked().is_some_and(|d| d.open())
+        is_open(self.details)
     }
 
     /// The measurements, run in slices of at most [`CHUNK_MS`] while the
     /// panel is open.
     pub(super) fn job(&self) -> PanelJob<Engine> {
-        let (open, after, state) = (self.clone(), self.clone(), self.state);
-        PanelJob::new(
+        let after = self.clone();
+        PanelJob::while_open(
             self.engine.clone(),
-            Hooks {
-                cap_ms: CHUNK_MS,
-                open: Box::new(move || open.is_open()),
-                paused: Box::new(move || state.set("paused")),
-                on_slice: Box::new(move |s| after.after_slice(s)),
-            },
+            self.details,
+            self.state,
+            CHUNK_MS,
+            move |s| after.after_slice(s),
         )
     }
 

@@ -9,7 +9,7 @@ use std::time::Duration;
 use leptos::html::Details;
 use leptos::prelude::*;
 
-use super::super::job::{Hooks, PanelJob, Slice, Stepper};
+use super::super::job::{is_open, PanelJob, Slice, Stepper};
 use super::super::slices::{ChunkStats, CHUNK_MS};
 use super::super::state::now_ms;
 use crate::design::boundary::{Curve, MapBoundaries};
@@ -178,20 +178,18 @@ impl Stepper for Engine {
 
 impl Runner {
     pub(super) fn is_open(&self) -> bool {
-        self.details.get_untracked().is_some_and(|d| d.open())
+        is_open(self.details)
     }
 
     /// The engine, run in slices while the panel is open.
     pub(super) fn job(&self) -> PanelJob<Engine> {
-        let (open, after, state) = (self.clone(), self.clone(), self.state);
-        PanelJob::new(
+        let after = self.clone();
+        PanelJob::while_open(
             self.engine.clone(),
-            Hooks {
-                cap_ms: CHUNK_MS,
-                open: Box::new(move || open.is_open()),
-                paused: Box::new(move || state.set("paused")),
-                on_slice: Box::new(move |s| after.after_slice(s)),
-            },
+            self.details,
+            self.state,
+            CHUNK_MS,
+            move |s| after.after_slice(s),
         )
     }
 
