@@ -65,6 +65,7 @@ use crate::analysis::equilibrium::Solution;
 use crate::model::energy::Model;
 use crate::model::params::{clip_echo as clip, fmt_num, spec, ParamSpec, Params};
 use crate::model::scene::Scene;
+use crate::numerics::lm::{self, Damping};
 use crate::numerics::solver;
 
 /// One measured point.
@@ -583,8 +584,7 @@ pub struct Fitter {
     /// JᵀWJ and JᵀW r at x.
     a: DMatrix<f64>,
     g: DVector<f64>,
-    lambda: f64,
-    nu: f64,
+    damping: Damping,
     iterations: u32,
     phase: Phase,
     result: Option<Result<Fit, FitError>>,
@@ -686,8 +686,7 @@ impl Fitter {
             chi2: f64::NAN,
             a: DMatrix::zeros(k, k),
             g: DVector::zeros(k),
-            lambda: 1e-3,
-            nu: 2.0,
+            damping: Damping::new(1e-3),
             iterations: 0,
             phase: Phase::Start(first),
             result: None,
@@ -703,13 +702,10 @@ impl Fitter {
 
     /// JᵀWJ and JᵀW r.
     fn normal(&self, jac: &DMatrix<f64>) -> (DMatrix<f64>, DVector<f64>) {
-        let (n, k) = (self.meas.len(), self.x.len());
-        let (w, th, meas) = (&self.w, &self.theta, &self.meas);
-        let wj = DMatrix::from_fn(n, k, |i, j| w[i] * jac[(i, j)]);
-        let a = jac.transpose() * &wj;
+        let n = self.meas.len();
+        let (th, meas) = (&self.theta, &self.meas);
         let r = DVector::from_iterator(n, (0..n).map(|i| th[i] - meas[i]));
-        let g = wj.transpose() * r;
-        (a, g)
+        lm::normal(jac, &self.w, &r)
     }
 
     /// The Jacobian at x, from column 0.
@@ -726,42 +722,29 @@ impl Fitter {
 
     /// The head of the LM loop: the next trial point, or the end.
     fn next_trial(&mut self) -> Phase {
-        let k = self.x.len();
-        while self.iterations < self.fo.max_iter {
-            if self.chi2 == 0.0 {
-                return self.finish(FitStatus::Ok);
-            }
-            // (A + λ diag A) δ = −g, diag A > 0 (checked at the start).
-            let mut m = self.a.clone();
-            for j in 0..k {
-                m[(j, j)] += self.lambda * self.a[(j, j)];
-            }
-            let Some(ch) = m.cholesky() else {
-                self.lambda *= self.nu;
-                self.nu *= 2.0;
-                if self.lambda > 1e20 {
-                    return self.finish(FitStatus::Ok);
-                }
-                continue;
-            };
-            let delta = ch.solve(&(-&self.g));
-            let xt: Vec<f64> = (0..k).map(|j| self.x[j] + delta[j]).collect();
-            let at = Thetas::new(self.pb.params(&xt).ok(), self.pb.scene, self.meas.len());
-            return Phase::Trial { delta, xt, at };
+        if self.iterations >= self.fo.max_iter {
+            return self.finish(FitStatus::MaxIterations);
         }
-        self.finish(FitStatus::MaxIterations)
+        if self.chi2 == 0.0 {
+            return self.finish(FitStatus::Ok);
+        }
+        // (A + λ diag A) δ = −g, diag A > 0 (checked at the start);
+        // None: no λ up to the cap gives a step.
+        let Some(delta) = self.damping.step(&self.a, &self.g) else {
+            return self.finish(FitStatus::Ok);
+        };
+        let xt: Vec<f64> = (0..self.x.len()).map(|j| self.x[j] + delta[j]).collect();
+        let at = Thetas::new(self.pb.params(&xt).ok(), self.pb.scene, self.meas.len());
+        Phase::Trial { delta, xt, at }
     }
 
     /// The trial's θ (None: no θ there): accept the step or raise λ.
     fn judge(&mut self, delta: DVector<f64>, xt: Vec<f64>, trial: Option<Vec<f64>>) -> Phase {
-        let k = self.x.len();
         let accepted = match trial {
             Some(th) => {
                 let c = self.chi2_of(&th);
                 // Predicted decrease δᵀ(λ D δ − g) > 0.
-                let pred: f64 = (0..k)
-                    .map(|j| delta[j] * (self.lambda * self.a[(j, j)] * delta[j] - self.g[j]))
-                    .sum();
+                let pred = self.damping.predicted(&self.a, &self.g, &delta);
                 let rho = (self.chi2 - c) / pred;
                 if c <= self.chi2 && rho > 0.0 {
                     Some((th, c, rho))
@@ -777,16 +760,14 @@ impl Fitter {
                 self.x = xt;
                 self.theta = th;
                 self.chi2 = c;
-                self.lambda *= (1.0f64 / 3.0).max(1.0 - (2.0 * rho - 1.0).powi(3));
-                self.nu = 2.0;
+                self.damping.accept(rho);
                 let step = delta.iter().cloned().map(f64::abs).fold(0.0, f64::max);
                 self.jacobian(Some(step))
             }
             None => {
-                self.lambda *= self.nu;
-                self.nu *= 2.0;
-                // No step lowers χ² any more: at the noise floor of θ.
-                if self.lambda > 1e20 {
+                // Past the cap no step lowers χ² any more: at the noise
+                // floor of θ.
+                if self.damping.reject() {
                     return self.finish(FitStatus::Ok);
                 }
                 self.next_trial()

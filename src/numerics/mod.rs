@@ -1,8 +1,9 @@
 //! Generic numerics, with no knowledge of the actuator: the bracketed 1-D
-//! solvers ([`solver`]), initial-value integrators ([`ode`]) and a
-//! double-double scalar ([`dd`]). Imports
+//! solvers ([`solver`]), initial-value integrators ([`ode`]), the
+//! Levenberg–Marquardt step ([`lm`]) and a double-double scalar ([`dd`]). Imports
 //! nothing else of the crate.
 
 pub mod dd;
+pub mod lm;
 pub mod ode;
 pub mod solver;
