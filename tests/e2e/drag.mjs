@@ -73,3 +73,9 @@ export const CHUNK_BOUND_MS = 12;
  *  4.4), so the longest slice and long tasks are logged, not asserted;
  *  the 95th percentile of the slices is asserted either way. */
 export const quiet = (load) => load <= 2.5;
+
+/** The bound on a slice's 95th percentile at load average `load`:
+ *  CHUNK_BOUND_MS on a quiet machine; past that, each slice's wall time
+ *  stretches as the run queue outgrows the cores, so the bound stretches
+ *  by load / 2.5 (a map's p95 was 14.5 ms at load 6.3, 10.5 ms at 2). */
+export const sliceBound = (load) => CHUNK_BOUND_MS * Math.max(1, load / 2.5);
