@@ -2,7 +2,7 @@
 //! zoom), painting a chart onto it through [`crate::plot`]'s recorder,
 //! publishing its label layout (`data-labels`) and repainting only when the
 //! data or the surface changes while it is on screen. Used by every chart
-//! panel (taken out of `charts.rs` so the panels do not import each other).
+//! panel (taken out of `charts/` so the panels do not import each other).
 
 use leptos::html::Canvas;
 use leptos::prelude::*;
