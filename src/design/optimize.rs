@@ -44,7 +44,7 @@ use crate::analysis::limits::LimitedBy;
 use crate::model::params::{spec, ParamSpec, Params};
 use crate::model::scene::Scene;
 use crate::model::Effect;
-use crate::numerics::solver;
+use crate::numerics::{boxed, solver};
 
 /// What sets the voltage the objective is taken at.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -324,9 +324,7 @@ struct Problem {
 
 impl Problem {
     fn project(&self, y: &mut [f64]) {
-        for (yi, (lo, hi)) in y.iter_mut().zip(self.ylo.iter().zip(&self.yhi)) {
-            *yi = yi.clamp(*lo, *hi);
-        }
+        boxed::project(y, &self.ylo, &self.yhi);
     }
 
     /// The objective at y (and the design there).
@@ -348,15 +346,7 @@ impl Problem {
     }
 
     fn projected(&self, y: &[f64], g: &[f64]) -> Vec<f64> {
-        (0..y.len())
-            .map(|i| {
-                if (y[i] <= self.ylo[i] && g[i] < 0.0) || (y[i] >= self.yhi[i] && g[i] > 0.0) {
-                    0.0
-                } else {
-                    g[i]
-                }
-            })
-            .collect()
+        boxed::projected_gradient(y, g, &self.ylo, &self.yhi)
     }
 
     fn values(&self, p: &Params) -> Vec<f64> {
@@ -526,16 +516,7 @@ impl Optimizer {
 
     /// The trial point at step t, or None if it does not move.
     fn trial(&self) -> Option<(Vec<f64>, f64)> {
-        let (y, g, t) = (&self.y, &self.g, self.t);
-        let k = y.len();
-        let mut yn: Vec<f64> = (0..k).map(|i| y[i] + t * g[i]).collect();
-        self.pb.project(&mut yn);
-        let moved = (0..k).fold(0.0f64, |a, i| a.max((yn[i] - y[i]).abs()));
-        if moved <= 1e-12 {
-            return None;
-        }
-        let dec: f64 = (0..k).map(|i| g[i] * (yn[i] - y[i])).sum();
-        Some((yn, dec))
+        boxed::projected_step(&self.y, &self.g, self.t, &self.pb.ylo, &self.pb.yhi)
     }
 
     fn finish(&mut self, status: OptStatus) -> Phase {
