@@ -18,19 +18,18 @@
 //!   limit voltage equals V ([`map_boundaries`]): on one side the state
 //!   exists (below pull-in) or holds (below breakdown), on the other not.
 //!
-//! **Formulation: pseudo-arclength continuation** (Keller), chosen over
-//! natural-parameter continuation because the curves turn: V(p) has folds
-//! of its own where the boundary doubles back (a map's boundary line is
-//! often vertical in one parameter and horizontal in the other), and
-//! arclength passes them where stepping in p would stop. In scaled
-//! coordinates z = ((θ, a, b) − offset)/σ (θ by the λ1 = 2 angle, a map
-//! axis by its span, V by the seed's V), each step predicts along the
-//! unit tangent t (the cross product of the two rows of ∂G/∂z, which spans
-//! its null space), z_pred = z + h t, and corrects by Newton on the
-//! bordered 3×3 system [G(z); t·(z − z_pred)] = 0 with nalgebra's LU.
-//! A point at an exact value of one coordinate (a grid value of p, the
-//! edge of a map, the design's V) is the same Newton with the third row
-//! z_k = value instead.
+//! **Formulation: pseudo-arclength continuation**
+//! ([`crate::numerics::continuation`]: the tangent, the bordered Newton
+//! corrector, the step control), chosen over natural-parameter
+//! continuation because the curves turn: V(p) has folds of its own where
+//! the boundary doubles back (a map's boundary line is often vertical in
+//! one parameter and horizontal in the other), and arclength passes them
+//! where stepping in p would stop. This file is the system it traces:
+//! G in scaled coordinates z = ((θ, a, b) − offset)/σ (θ by the λ1 = 2
+//! angle, a map axis by its span, V by the seed's V), None where the
+//! design is invalid or θ out of its range. A point at an exact value of
+//! one coordinate (a grid value of p, the edge of a map, the design's V)
+//! is the corrector with the third row z_k = value.
 //!
 //! **Derivatives.** ∂G/∂θ and ∂G/∂V are exact (num-dual `Dual3` in θ gives
 //! F′…F‴ and P′…P‴; λ1′ from a `Dual64` kinematics). The design enters the
@@ -40,11 +39,10 @@
 //! converged points are as accurate as if it were exact (the Newton
 //! contraction is ~10⁻¹⁰ per step instead of quadratic).
 //!
-//! **Steps.** h starts at 0.02 (scaled), grows ×1.5 after a corrector that
-//! converged in ≤ 3 iterations, up to 0.05, and halves when Newton fails
-//! (15 iterations, a step > 0.5, an invalid design or θ out of range) or
-//! the tangent turns by more than ~37° (t·t′ < 0.8), down to 10⁻⁶.
-//! Convergence: |Δz|∞ ≤ 10⁻¹⁰.
+//! **Steps.** Those of the continuation (h from 0.02 up to 0.05 scaled,
+//! halved on a failed corrector or a tangent turning by more than ~37°,
+//! down to 10⁻⁶; converged at |Δz|∞ ≤ 10⁻¹⁰), in the box of the traced
+//! axes: p for V(p), both map axes for a map's line.
 //!
 //! **Which points are boundaries.** The continuation follows one solution
 //! curve of G = 0 and flags each point: a fold is pull-in where it is a
@@ -69,7 +67,7 @@
 
 use std::collections::VecDeque;
 
-use nalgebra::{Matrix3, RowVector3, Vector3};
+use nalgebra::Vector3;
 use num_dual::{Dual3_64, Dual64};
 
 use super::map::{Axis, MapOut};
@@ -77,6 +75,7 @@ use crate::model::effects::breakdown::ratio;
 use crate::model::kinematics::{theta_at_stretch, Kinematics};
 use crate::model::params::{ParamSpec, Params};
 use crate::model::scene::Scene;
+use crate::numerics::continuation::{correct, Extra, Local, System, Trace, UnitBox};
 use crate::numerics::solver;
 
 /// Which limit a boundary is.
@@ -151,34 +150,11 @@ struct Problem {
     sigma: [f64; 3],
 }
 
-/// G and ∂G/∂x (physical units) at one point, and the stability data.
+/// The stability data of a point: U_θθ and U_θθθ.
 #[derive(Clone, Copy, Debug)]
-struct Eval {
-    g: [f64; 2],
-    jac: [[f64; 3]; 2],
+struct Stability {
     u_tt: f64,
     u_ttt: f64,
-}
-
-/// The largest scaled step and its bounds (see the module doc).
-const H_START: f64 = 0.02;
-const H_MAX: f64 = 0.05;
-const H_MIN: f64 = 1e-6;
-const NEWTON_MAX: u32 = 15;
-const DZ_TOL: f64 = 1e-10;
-/// Most points per direction of one trace.
-const MAX_POINTS: usize = 4000;
-
-/// The third row of the bordered system.
-#[derive(Clone, Copy, Debug)]
-enum Extra {
-    /// t·(z − z_pred) = 0.
-    Arc {
-        t: Vector3<f64>,
-        z_pred: Vector3<f64>,
-    },
-    /// z_k = value (scaled).
-    Fix { k: usize, value: f64 },
 }
 
 impl Problem {
@@ -225,7 +201,8 @@ impl Problem {
         g.iter().all(|v| v.is_finite()).then_some(g)
     }
 
-    fn eval(&self, x: &[f64; 3]) -> Option<Eval> {
+    /// G and ∂G/∂x (physical units) at x, and the stability data.
+    fn eval_x(&self, x: &[f64; 3]) -> Option<Local<Stability>> {
         let (p, s) = self.design(x);
         let theta = x[0];
         let m = p.model(self.scene).ok()?;
@@ -300,11 +277,10 @@ impl Problem {
                 }
             }
         }
-        let e = Eval {
+        let e = Local {
             g: [u_t, g2],
             jac,
-            u_tt,
-            u_ttt,
+            data: Stability { u_tt, u_ttt },
         };
         let finite =
             e.g.iter()
@@ -313,53 +289,15 @@ impl Problem {
         finite.then_some(e)
     }
 
-    /// The rows of ∂G/∂z.
-    fn rows(&self, e: &Eval) -> [RowVector3<f64>; 2] {
-        std::array::from_fn(|i| RowVector3::from_fn(|_, j| e.jac[i][j] * self.sigma[j]))
+    /// The keys of the two free coordinates ("V" for the voltage).
+    fn keys(&self) -> [&'static str; 2] {
+        self.free.map(|f| match f {
+            Free::V => "V",
+            Free::P(sp) => sp.key,
+        })
     }
 
-    /// The unit tangent at a point (the null vector of ∂G/∂z).
-    fn tangent(&self, e: &Eval) -> Option<Vector3<f64>> {
-        let [r1, r2] = self.rows(e);
-        let t = r1.transpose().cross(&r2.transpose());
-        let n = t.norm();
-        (n > 0.0 && n.is_finite()).then(|| t / n)
-    }
-
-    /// Newton on [G; extra] from z0: (z, its evaluation, iterations).
-    fn correct(&self, z0: Vector3<f64>, extra: Extra) -> Result<(Vector3<f64>, Eval, u32), u32> {
-        let mut z = z0;
-        for it in 1..=NEWTON_MAX {
-            let Some(e) = self.eval(&self.x_of(&z)) else {
-                return Err(it);
-            };
-            let [r1, r2] = self.rows(&e);
-            let (r3, c) = match extra {
-                Extra::Arc { t, z_pred } => (t.transpose(), t.dot(&(z - z_pred))),
-                Extra::Fix { k, value } => {
-                    let mut r = RowVector3::zeros();
-                    r[k] = 1.0;
-                    (r, z[k] - value)
-                }
-            };
-            let a = Matrix3::from_rows(&[r1, r2, r3]);
-            let Some(dz) = a.lu().solve(&Vector3::new(e.g[0], e.g[1], c)) else {
-                return Err(it);
-            };
-            let step = dz.amax();
-            if !step.is_finite() || step > 0.5 {
-                return Err(it);
-            }
-            z -= dz;
-            if step <= DZ_TOL {
-                let e = self.eval(&self.x_of(&z)).ok_or(it)?;
-                return Ok((z, e, it));
-            }
-        }
-        Err(NEWTON_MAX)
-    }
-
-    fn point(&self, z: &Vector3<f64>, e: &Eval) -> Point {
+    fn point(&self, z: &Vector3<f64>, e: &Local<Stability>) -> Point {
         let x = self.x_of(z);
         let (_, s) = self.design(&x);
         Point {
@@ -367,182 +305,36 @@ impl Problem {
             v_kv: s.max(0.0).sqrt() * 1e-3,
             at: [x[1], x[2]],
             on_branch: match self.kind {
-                Kind::PullIn => e.u_ttt < 0.0,
-                Kind::Breakdown => e.u_tt > 0.0,
+                Kind::PullIn => e.data.u_ttt < 0.0,
+                Kind::Breakdown => e.data.u_tt > 0.0,
             },
         }
     }
 }
 
-/// The box a trace must stay in: scaled coordinates `ks` in [0, 1].
-#[derive(Clone, Copy, Debug)]
-struct UnitBox(&'static [usize]);
+/// In scaled coordinates z = (x − offset)/σ, with ∂G/∂z = ∂G/∂x · σ.
+impl System for Problem {
+    type Data = Stability;
 
-impl UnitBox {
-    /// The edge crossed by z, as the constraint that puts a point on it.
-    fn edge(&self, z: &Vector3<f64>) -> Option<Extra> {
-        self.0.iter().find_map(|&k| {
-            if z[k] < 0.0 {
-                Some(Extra::Fix { k, value: 0.0 })
-            } else if z[k] > 1.0 {
-                Some(Extra::Fix { k, value: 1.0 })
-            } else {
-                None
-            }
+    fn eval(&self, z: &Vector3<f64>) -> Option<Local<Stability>> {
+        let e = self.eval_x(&self.x_of(z))?;
+        Some(Local {
+            jac: std::array::from_fn(|i| std::array::from_fn(|j| e.jac[i][j] * self.sigma[j])),
+            ..e
         })
     }
 }
 
-/// A curve being traced, one continuation step at a time
-/// ([`Trace::advance`]): forward from the seed along t0, then backward.
-#[derive(Clone, Debug)]
-struct Trace {
-    pr: Problem,
-    inside: UnitBox,
-    keys: [&'static str; 2],
-    z0: Vector3<f64>,
-    e0: Eval,
-    t0: Option<Vector3<f64>>,
-    fwd: Vec<(Vector3<f64>, Eval)>,
-    back: Vec<(Vector3<f64>, Eval)>,
-    /// 0: forward, 1: backward, 2: finished.
-    dir: u8,
-    z: Vector3<f64>,
-    t: Vector3<f64>,
-    h: f64,
-    closed: bool,
-    iterations: u32,
-    steps: u32,
-}
-
-impl Trace {
-    fn new(
-        pr: Problem,
-        z0: Vector3<f64>,
-        e0: Eval,
-        inside: UnitBox,
-        keys: [&'static str; 2],
-        seed_iterations: u32,
-    ) -> Trace {
-        let t0 = pr.tangent(&e0);
-        Trace {
-            pr,
-            inside,
-            keys,
-            z0,
-            e0,
-            t0,
-            fwd: Vec::new(),
-            back: Vec::new(),
-            dir: if t0.is_some() { 0 } else { 2 },
-            z: z0,
-            t: t0.unwrap_or_else(Vector3::zeros),
-            h: H_START,
-            closed: false,
-            iterations: seed_iterations,
-            steps: 0,
-        }
-    }
-
-    /// Ends the current direction.
-    fn turn(&mut self) {
-        if self.dir == 0 && !self.closed {
-            self.dir = 1;
-            self.z = self.z0;
-            self.t = -self.t0.expect("a direction was followed");
-            self.h = H_START;
-        } else {
-            self.dir = 2;
-        }
-    }
-
-    /// One predictor–corrector attempt (accepted or not); false when the
-    /// curve is finished. Each direction ends where the curve leaves the
-    /// box (its last point then on the edge), closes, or stalls.
-    fn advance(&mut self) -> bool {
-        if self.dir == 2 {
-            return false;
-        }
-        let len = if self.dir == 0 {
-            self.fwd.len()
-        } else {
-            self.back.len()
-        };
-        if self.h < H_MIN || len >= MAX_POINTS {
-            self.turn();
-            return self.dir != 2;
-        }
-        let (z, t, h) = (self.z, self.t, self.h);
-        let z_pred = z + t * h;
-        let (zn, en, it) = match self.pr.correct(z_pred, Extra::Arc { t, z_pred }) {
-            Ok(v) => v,
-            Err(it) => {
-                self.iterations += it;
-                self.h *= 0.5;
-                return true;
-            }
-        };
-        self.iterations += it;
-        let Some(mut tn) = self.pr.tangent(&en) else {
-            self.h *= 0.5;
-            return true;
-        };
-        if tn.dot(&t) < 0.0 {
-            tn = -tn;
-        }
-        if tn.dot(&t) < 0.8 || (zn - z).norm() > 2.0 * h {
-            self.h *= 0.5;
-            return true;
-        }
-        let out = if self.dir == 0 {
-            &mut self.fwd
-        } else {
-            &mut self.back
-        };
-        if let Some(edge) = self.inside.edge(&zn) {
-            // Out of the box: end on its edge, from the last point inside.
-            if let Ok((ze, ee, it)) = self.pr.correct(z, edge) {
-                self.iterations += it;
-                out.push((ze, ee));
-            }
-            self.turn();
-            return self.dir != 2;
-        }
-        self.steps += 1;
-        // Closed: back near the start, heading the same way.
-        let t0 = self.t0.expect("a direction was followed");
-        if self.dir == 0 && out.len() > 4 && (zn - self.z0).norm() < h && tn.dot(&t0) > 0.5 {
-            out.push((self.z0, self.e0));
-            self.closed = true;
-            self.dir = 2;
-            return false;
-        }
-        out.push((zn, en));
-        (self.z, self.t) = (zn, tn);
-        if it <= 3 {
-            self.h = (1.5 * h).min(H_MAX);
-        }
-        true
-    }
-
-    fn curve(&self) -> Curve {
-        let pr = &self.pr;
-        let mut points: Vec<Point> = self
-            .back
-            .iter()
-            .rev()
-            .map(|(z, e)| pr.point(z, e))
-            .collect();
-        points.push(pr.point(&self.z0, &self.e0));
-        points.extend(self.fwd.iter().map(|(z, e)| pr.point(z, e)));
-        Curve {
-            kind: pr.kind,
-            keys: self.keys,
-            points,
-            closed: self.closed,
-            iterations: self.iterations,
-            steps: self.steps,
-        }
+/// The curve of a finished trace.
+fn curve(tr: &Trace<Problem>) -> Curve {
+    let pr = tr.system();
+    Curve {
+        kind: pr.kind,
+        keys: pr.keys(),
+        points: tr.points().map(|(z, e)| pr.point(z, e)).collect(),
+        closed: tr.closed(),
+        iterations: tr.iterations(),
+        steps: tr.steps(),
     }
 }
 
@@ -619,7 +411,7 @@ pub fn trace_v(
 ) -> Result<Curve, BoundaryError> {
     let mut t = SeedV::new(base, scene, kind, axis, opts).run()?;
     while t.advance() {}
-    Ok(t.curve())
+    Ok(curve(&t))
 }
 
 /// The seed search of [`trace_v`], one candidate value of p per
@@ -657,7 +449,7 @@ impl SeedV {
 
     /// Tries the next candidate: Some(Ok) a seeded trace, Some(Err) no
     /// candidate left, None not yet.
-    fn step(&mut self) -> Option<Result<Trace, BoundaryError>> {
+    fn step(&mut self) -> Option<Result<Trace<Problem>, BoundaryError>> {
         let (kind, axis) = (self.kind, &self.axis);
         let Some(&p0) = self.candidates.get(self.next) else {
             return Some(Err(BoundaryError {
@@ -676,19 +468,12 @@ impl SeedV {
         let (v, th) = limit_of(&p, limit_scene(self.scene), kind, &self.opts)?;
         let pr = v_problem(&self.base, self.scene, kind, axis, v);
         let z = pr.z_of([th, v, p0]);
-        let (z0, e0, it) = pr.correct(z, Extra::Fix { k: 2, value: z[2] }).ok()?;
-        Some(Ok(Trace::new(
-            pr,
-            z0,
-            e0,
-            UnitBox(&[2]),
-            ["V", axis.spec.key],
-            it,
-        )))
+        let (z0, e0, it) = correct(&pr, z, Extra::Fix { k: 2, value: z[2] }).ok()?;
+        Some(Ok(Trace::new(pr, z0, e0, UnitBox(&[2]), it)))
     }
 
     /// All candidates until one seeds.
-    fn run(mut self) -> Result<Trace, BoundaryError> {
+    fn run(mut self) -> Result<Trace<Problem>, BoundaryError> {
         loop {
             if let Some(r) = self.step() {
                 return r;
@@ -715,15 +500,15 @@ pub fn v_at(
     let pr = v_problem(base, scene, curve.kind, axis, curve.points[0].v_kv);
     let z = pr.z_of([near.theta_rad, near.v_kv, near.at[1]]);
     let target = (p_value - axis.from) / pr.sigma[2];
-    let (z, _, it) = pr
-        .correct(
-            z,
-            Extra::Fix {
-                k: 2,
-                value: target,
-            },
-        )
-        .ok()?;
+    let (z, _, it) = correct(
+        &pr,
+        z,
+        Extra::Fix {
+            k: 2,
+            value: target,
+        },
+    )
+    .ok()?;
     let x = pr.x_of(&z);
     Some((x[1], x[0], it))
 }
@@ -771,7 +556,7 @@ pub struct BoundaryTracer {
     opts: solver::Options,
     tasks: VecDeque<Task>,
     /// The curve being followed and the task it belongs to.
-    current: Option<(Trace, Task)>,
+    current: Option<(Trace<Problem>, Task)>,
     /// A seed line's seed search, one candidate per step.
     seeding: Option<(SeedV, Task)>,
     pub out: MapBoundaries,
@@ -861,7 +646,7 @@ impl BoundaryTracer {
             if tr.advance() {
                 return true;
             }
-            let c = tr.curve();
+            let c = curve(tr);
             let task = *task;
             self.current = None;
             self.finish(task, c);
@@ -897,7 +682,8 @@ impl BoundaryTracer {
             Task::Iso { kind, seed, pin } => {
                 let pr = self.iso_problem(kind);
                 let z = pr.z_of(seed);
-                let r = pr.correct(
+                let r = correct(
+                    &pr,
                     z,
                     Extra::Fix {
                         k: pin,
@@ -917,8 +703,7 @@ impl BoundaryTracer {
                     return true;
                 }
                 self.out.seeds += 1;
-                let keys = [self.ax.spec.key, self.ay.spec.key];
-                let t = Trace::new(pr, z0, e0, UnitBox(&[1, 2]), keys, it);
+                let t = Trace::new(pr, z0, e0, UnitBox(&[1, 2]), it);
                 self.current = Some((t, task));
             }
         }
