@@ -368,6 +368,9 @@ fn cli_md_names_every_command_flag_and_field() {
             &mut fields,
         );
     }
+    let ab = "ab=1&a.V=4&V=6&scene=limits";
+    json_keys(&dea(&["compare", ab], None), &mut fields);
+    csv_columns(&dea(&["compare", ab, "--format", "csv"], None), &mut fields);
     let sweep = dea(
         &["sweep", "", "--from", "1", "--to", "8", "--steps", "8"],
         None,

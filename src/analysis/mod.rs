@@ -4,7 +4,8 @@
 //! ([`breakdown`]), what limits a design ([`limits`]), the blocked force
 //! ([`blocked_force`]), the time and frequency response ([`dynamics`]),
 //! the data of the page's curves ([`curves`]: θ–V, energy, force–angle,
-//! the materials overlay), the double-double reference solution
+//! the materials overlay), the A/B comparison of two designs
+//! ([`compare`]), the double-double reference solution
 //! ([`reference`]) and the accuracy measurement of the solver against it
 //! ([`accuracy`]). Most are `impl Model` blocks, so call sites read
 //! `model.solve(…)`. Imports `crate::model` and `crate::numerics` only.
@@ -13,6 +14,7 @@ pub mod accuracy;
 pub mod accuracy_run;
 pub mod blocked_force;
 pub mod breakdown;
+pub mod compare;
 pub mod curves;
 pub mod dynamics;
 pub mod equilibrium;

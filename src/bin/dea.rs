@@ -6,6 +6,7 @@
 //!           [--jobs N] [--hysteresis]                … on N threads; up and back down
 //! dea batch [--fields a,b,…] [--jobs N]              one query per stdin line → JSON lines
 //! dea curve theta-v|energy|force|materials [QUERY]   a chart's data as JSON or CSV
+//! dea compare 'ab=1&a.KEY=…&QUERY'                   the A/B table as JSON or CSV
 //! dea params                                         keys, units, ranges, defaults
 //! ```
 //!
@@ -20,6 +21,8 @@ mod accuracy;
 mod batch;
 #[path = "dea/cli.rs"]
 mod cli;
+#[path = "dea/compare.rs"]
+mod compare;
 #[path = "dea/curve.rs"]
 mod curve;
 #[path = "dea/dynamics.rs"]
@@ -84,6 +87,9 @@ const USAGE: &str = "usage:
   dea curve theta-v|energy|force|materials [QUERY] [--format json|csv]
                                                   a chart's data: θ–V to the branch's end, the energy terms
                                                   at V, the force–angle work curve, every material's θ–V
+  dea compare 'ab=1&a.KEY=…&QUERY' [--format json|csv]
+                                                  the A/B table: the inputs in which the pinned design A
+                                                  and B differ, θ and the limits of each, Δ = B − A
   dea params                                      parameter keys, units, ranges and defaults
 
 QUERY: a share link (https://…/?V=5&h_a0=0.4) or its query string (V=5&bend_len=opp).
@@ -109,6 +115,7 @@ fn main() -> ExitCode {
         Some("dynamics") => dynamics::run(&args[1..]),
         Some("frequency") => dynamics::frequency(&args[1..]),
         Some("curve") => curve::run(&args[1..]),
+        Some("compare") => compare::run(&args[1..]),
         Some("params") => params(),
         Some("-h" | "--help" | "help") => {
             println!("{USAGE}");

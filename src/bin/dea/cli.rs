@@ -52,6 +52,18 @@ pub(crate) fn emit_invalid(v: Value) -> ExitCode {
     ExitCode::from(2)
 }
 
+/// Prints a subcommand's output (exit code 0) or its `invalid` object
+/// (exit code 2).
+pub(crate) fn print_or_invalid(out: Result<String, Value>) -> ExitCode {
+    match out {
+        Ok(out) => {
+            print!("{out}");
+            ExitCode::SUCCESS
+        }
+        Err(v) => emit_invalid(v),
+    }
+}
+
 /// Which output fields a caller wants: `dea solve` all of them, `dea batch
 /// --fields` a few, so groups nobody asked for are not computed.
 pub(crate) enum Wanted {
@@ -314,6 +326,17 @@ impl<'a> Flags<'a> {
         self.get(flag)
             .map(|v| parse(v).map_err(|why| invalid(flag, &format!("{flag} = {v}: {why}"))))
             .transpose()
+    }
+
+    /// `--format json|csv`: true for CSV; JSON when the flag is absent.
+    pub(crate) fn csv_format(&self) -> Result<bool, Value> {
+        Ok(self
+            .value("--format", |v| match v {
+                "json" => Ok(false),
+                "csv" => Ok(true),
+                _ => Err("must be `json` or `csv`".to_string()),
+            })?
+            .unwrap_or(false))
     }
 
     /// A whole number in `range` (a count: steps, jobs, iterations).
