@@ -92,7 +92,7 @@ impl Timer {
             return None;
         }
         let mut s = self.samples.clone();
-        s.sort_by(f64::total_cmp);
+        crate::numerics::order::sort_by(&mut s, f64::total_cmp);
         Some(s[s.len() / 2])
     }
 

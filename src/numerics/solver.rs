@@ -167,6 +167,19 @@ pub struct Report {
 /// guess, clamped into the bracket.
 pub fn find_root(
     mut f: impl FnMut(f64) -> Probe,
+    lo: f64,
+    hi: f64,
+    x0: f64,
+    opts: &Options,
+) -> Report {
+    // One body for every caller's f: the solvers below are compiled once
+    // (for the page's size), and f is called through its vtable, which is
+    // nothing beside an energy evaluation.
+    find_root_dyn(&mut f, lo, hi, x0, opts)
+}
+
+fn find_root_dyn(
+    f: &mut dyn FnMut(f64) -> Probe,
     mut lo: f64,
     mut hi: f64,
     x0: f64,
@@ -249,7 +262,7 @@ fn collapsed(lo: f64, hi: f64) -> bool {
 /// every method), in the structure of Numerical Recipes' `zbrent`, with the
 /// caller's residual test. b is the best estimate, c the contrapoint (f(b)
 /// and f(c) of opposite signs), a the previous b.
-fn brent(mut f: impl FnMut(f64) -> Probe, lo: f64, hi: f64, opts: &Options) -> Report {
+fn brent(f: &mut dyn FnMut(f64) -> Probe, lo: f64, hi: f64, opts: &Options) -> Report {
     // Brent needs values at the ends, not only their signs.
     let (mut a, mut b) = (lo, hi);
     let mut pa = f(a);
@@ -348,7 +361,7 @@ fn brent(mut f: impl FnMut(f64) -> Probe, lo: f64, hi: f64, opts: &Options) -> R
 /// step outside it, or one that does not halve the bracket every two
 /// steps, is replaced by bisection).
 fn secant(
-    mut f: impl FnMut(f64) -> Probe,
+    f: &mut dyn FnMut(f64) -> Probe,
     mut lo: f64,
     mut hi: f64,
     x0: f64,
@@ -415,7 +428,7 @@ fn secant(
 
 /// Golden-section search for the minimum of u on [lo, hi], by values only;
 /// stops when the bracket is below tol·|x| (or adjacent floats).
-fn golden(mut f: impl FnMut(f64) -> Probe, mut lo: f64, mut hi: f64, opts: &Options) -> Report {
+fn golden(f: &mut dyn FnMut(f64) -> Probe, mut lo: f64, mut hi: f64, opts: &Options) -> Report {
     const R: f64 = 0.618_033_988_749_894_9; // (√5 − 1)/2
     let mut x1 = hi - R * (hi - lo);
     let mut x2 = lo + R * (hi - lo);

@@ -195,7 +195,7 @@ pub fn draw<DB: DrawingBackend>(
             .enumerate()
             .filter(|(_, p)| p.method == m)
             .collect();
-        pts.sort_by(|a, b| b.1.tol.total_cmp(&a.1.tol));
+        crate::numerics::order::sort_by(&mut pts, |a, b| b.1.tol.total_cmp(&a.1.tol));
         let col = colour(m);
         chart.draw_series(std::iter::once(PathElement::new(
             pts.iter()

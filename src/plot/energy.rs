@@ -198,7 +198,7 @@ impl EnergyCurves {
             .chain(self.total_detail.iter().copied())
             .filter(|p| p.1.is_finite())
             .collect();
-        pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+        crate::numerics::order::sort_by(&mut pts, |a, b| a.0.total_cmp(&b.0));
         pts
     }
 }

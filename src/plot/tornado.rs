@@ -42,7 +42,9 @@ impl Tornado {
             })
             .collect();
         // A stable sort: ties stay in schema order.
-        bars.sort_by(|a, b| b.relative.abs().total_cmp(&a.relative.abs()));
+        crate::numerics::order::sort_by(&mut bars, |a, b| {
+            b.relative.abs().total_cmp(&a.relative.abs())
+        });
         Tornado { bars }
     }
 

@@ -92,7 +92,9 @@ pub fn decode(input: &str) -> Decoded {
     }
     // In the table's reading order, else in link order (A's `a.scene`
     // and `a.material` likewise, before A's other keys).
-    pairs.sort_by_key(|(k, _)| read_order(k.strip_prefix(PIN_PREFIX).unwrap_or(k)));
+    crate::numerics::order::sort_by_key(&mut pairs, |(k, _)| {
+        read_order(k.strip_prefix(PIN_PREFIX).unwrap_or(k))
+    });
     let mut seen: Vec<&str> = Vec::new();
     let mut no_key = 0;
     for (key, value) in &pairs {

@@ -55,7 +55,7 @@ pub fn from_json_over(text: &str, base: &LinkState) -> Result<Decoded, String> {
         _ => read_order(k),
     };
     let mut entries: Vec<_> = obj.iter().take(MAX_PAIRS).collect();
-    entries.sort_by_key(|(k, _)| order(k));
+    crate::numerics::order::sort_by_key(&mut entries, |(k, _)| order(k));
     for (k, v) in entries {
         let text = match v {
             serde_json::Value::String(s) => s.clone(),

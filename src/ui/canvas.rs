@@ -512,7 +512,7 @@ fn encode(pic: &Picture) -> Encoded {
                 j += 1;
             }
             let mut run: Vec<&Op> = ops[i..j].iter().collect();
-            run.sort_by(|a, b| {
+            crate::numerics::order::sort_by(&mut run, |a, b| {
                 let (fa, fb) = (font_key(a), font_key(b));
                 fa.0.total_cmp(&fb.0)
                     .then(fa.1.cmp(&fb.1))

@@ -3,6 +3,8 @@
 
 use leptos::prelude::*;
 
+use crate::ui::erased::{effect, memo};
+
 use super::ghost::Ghost;
 use super::presets::PRESETS;
 use super::state::{Design, DesignNoV, Effects, FieldValues, LinkSignals, VMax};
@@ -130,7 +132,7 @@ pub fn ParamField(
     let pending = StoredValue::new(None::<String>);
     // A change from elsewhere (slider, preset) rewrites the text, unless
     // the text already reads as that value (the user is typing it).
-    Effect::new(move |_| {
+    effect(move |_| {
         let v = value.get();
         if text.with_untracked(|t| spec.parse(t).ok()) != Some(v) {
             text.set(fmt_num(v));
@@ -213,7 +215,7 @@ pub fn ParamField(
     // snap a write back to where it is.
     let slider = NodeRef::<leptos::html::Input>::new();
     let half_step = 0.5 * if log { LOG_STEP } else { spec.step };
-    Effect::new(move |_| {
+    effect(move |_| {
         let v = value.get();
         let pos = if log { log_position(spec, v) } else { v };
         let Some(el) = slider.get() else { return };
@@ -236,7 +238,7 @@ pub fn ParamField(
     let err_id = format!("err-{}", spec.key);
     let invalid = move || error.with(Option::is_some);
     view! {
-        <div class="field" class:invalid=invalid>
+        <div class="field" class:invalid=move || invalid()>
             <div class="field-head">
                 <label for=id.clone()>
                     <span class="key">{spec.key}</span>
@@ -253,7 +255,7 @@ pub fn ParamField(
                     data-testid=format!("slider-{}", spec.key)
                     data-scale=if log { "log" } else { "linear" }
                     aria-label=label.clone()
-                    aria-valuetext=value_text
+                    aria-valuetext=move || value_text()
                     min=s_min
                     max=s_max
                     step=s_step
@@ -344,7 +346,7 @@ pub fn ParamGroup(
     let has_extra = children.is_some() || lead.is_some();
     let empty = move || !has_extra && !specs.iter().any(|&(s, used)| enabled(s, used));
     view! {
-        <fieldset class=format!("group group-{}", format!("{group:?}").to_lowercase()) hidden=empty>
+        <fieldset class=format!("group group-{}", format!("{group:?}").to_lowercase()) hidden=move || empty()>
             <legend>{title}</legend>
             {lead.map(|c| c())}
             {fields}
@@ -372,7 +374,7 @@ pub fn ChoiceFields() -> impl IntoView {
 fn ChoiceField(spec: &'static ChoiceSpec) -> impl IntoView {
     let Design(design) = expect_context::<Design>();
     let DesignNoV(no_v) = expect_context::<DesignNoV>();
-    let current = Memo::new(move |_| no_v.with(|p| spec.value(p)));
+    let current = memo(move |_| no_v.with(|p| spec.value(p)));
     let on_change = move |ev: leptos::ev::Event| {
         let t = event_target_value(&ev);
         if design.with_untracked(|p| p.choice(spec.key)) != Some(t.as_str()) {
@@ -416,8 +418,8 @@ fn ChoiceField(spec: &'static ChoiceSpec) -> impl IntoView {
 pub fn MaterialPicker() -> impl IntoView {
     let Design(design) = expect_context::<Design>();
     let DesignNoV(no_v) = expect_context::<DesignNoV>();
-    let chosen = Memo::new(move |_| no_v.with(|p| p.material as usize));
-    let modified = Memo::new(move |_| no_v.with(|p| p.material().modified(p)));
+    let chosen = memo(move |_| no_v.with(|p| p.material as usize));
+    let modified = memo(move |_| no_v.with(|p| p.material().modified(p)));
     let on_change = move |ev: leptos::ev::Event| {
         let Ok(i) = event_target_value(&ev).parse::<usize>() else {
             return;
@@ -454,7 +456,7 @@ pub fn MaterialPicker() -> impl IntoView {
                         };
                         view! {
                             <option value=i.to_string() selected=move || chosen.get() == i>
-                                {label}
+                                {move || label()}
                             </option>
                         }
                     })
@@ -487,7 +489,7 @@ pub fn BendLenField() -> impl IntoView {
     // A memo: the select and its options are written only when bend_len
     // changes, not on every change of the design.
     let DesignNoV(no_v) = expect_context::<DesignNoV>();
-    let current = Memo::new(move |_| no_v.with(|p| p.bend_len.key()));
+    let current = memo(move |_| no_v.with(|p| p.bend_len.key()));
     let current = move || current.get();
     let on_change = move |ev: leptos::ev::Event| {
         if let Ok(b) = BendLength::parse(&event_target_value(&ev)) {
@@ -504,7 +506,7 @@ pub fn BendLenField() -> impl IntoView {
                 id="param-bend_len"
                 data-testid="param-bend_len"
                 aria-label="bend_len"
-                prop:value=current
+                prop:value=move || current()
                 on:change=on_change
             >
                 <option value="deformed" selected=move || current() == "deformed">
@@ -524,7 +526,7 @@ pub fn VMaxField() -> impl IntoView {
     let VMax(v_max) = expect_context::<VMax>();
     let text = RwSignal::new(fmt_num(v_max.get_untracked()));
     let error = RwSignal::new(None::<String>);
-    Effect::new(move |_| {
+    effect(move |_| {
         let v = v_max.get();
         if text.with_untracked(|t| t.trim().parse::<f64>().ok()) != Some(v) {
             text.set(fmt_num(v));
@@ -544,7 +546,7 @@ pub fn VMaxField() -> impl IntoView {
     };
     let invalid = move || error.with(Option::is_some);
     view! {
-        <div class="field" class:invalid=invalid>
+        <div class="field" class:invalid=move || invalid()>
             <div class="field-head">
                 <label for="param-V_max">
                     <span class="key">"V_max"</span>

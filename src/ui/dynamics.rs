@@ -9,6 +9,8 @@
 use leptos::html::Canvas;
 use leptos::prelude::*;
 
+use crate::ui::erased::{effect, memo};
+
 use super::job::drive;
 use super::paint::keep_painted;
 use super::state::{now_ms, Derived, Effects, Timed};
@@ -160,7 +162,7 @@ fn frequency_in_slices(
     let generation = StoredValue::new(0u64);
     let freq = RwSignal::new(None::<FreqState>);
     let freq_ms = RwSignal::new(None::<f64>);
-    Effect::new(move |_| {
+    effect(move |_| {
         if !shown.get() {
             return;
         }
@@ -227,7 +229,7 @@ fn frequency_in_slices(
 fn response_in_slices(d: Derived, shown: Memo<bool>) -> RwSignal<Option<Timed<Dyn>>> {
     let timed = RwSignal::new(None::<Timed<Dyn>>);
     let generation = StoredValue::new(0u64);
-    Effect::new(move |_| {
+    effect(move |_| {
         if !shown.get() {
             timed.set(None);
             return;
@@ -273,9 +275,9 @@ fn response_in_slices(d: Derived, shown: Memo<bool>) -> RwSignal<Option<Timed<Dy
 pub fn DynamicsPanel() -> impl IntoView {
     let d = expect_context::<Derived>();
     let Effects(effects) = expect_context::<Effects>();
-    let shown = Memo::new(move |_| effects.with(|s| s.has(PhysEffect::Inertia)));
+    let shown = memo(move |_| effects.with(|s| s.has(PhysEffect::Inertia)));
     let timed = response_in_slices(d, shown);
-    let data = Memo::new(move |_| timed.with(|t| t.as_ref().map(|t| t.value.clone())));
+    let data = memo(move |_| timed.with(|t| t.as_ref().map(|t| t.value.clone())));
     let (freq, freq_ms) = frequency_in_slices(d, shown);
     view! {
         <Show when=move || shown.get()>
@@ -385,8 +387,8 @@ fn DynamicsReadouts(data: Memo<Option<Dyn>>, freq: RwSignal<Option<FreqState>>) 
             {readout("speed-max", "speed_max (θ_pp·f)", speed_max)}
             {readout("added-mass", "added mass / own mass", added)}
         </dl>
-        <p class="note" data-testid="rise-note">{rise_note}</p>
-        <p class="note warn" data-testid="dynamics-events">{events}</p>
+        <p class="note" data-testid="rise-note">{move || rise_note()}</p>
+        <p class="note warn" data-testid="dynamics-events">{move || events()}</p>
     }
 }
 
@@ -426,14 +428,14 @@ fn ResponseFigure(data: Memo<Option<Dyn>>, timed: RwSignal<Option<Timed<Dyn>>>) 
         request_animation_frame(move || tick(start, cursor, slow, playing, t_end));
     };
     // A new response resets the cursor.
-    Effect::new(move |_| {
+    effect(move |_| {
         data.track();
         playing.set(false);
         cursor.set(None);
     });
 
     let response_node = NodeRef::<Canvas>::new();
-    let chart = Memo::new(move |_| {
+    let chart = memo(move |_| {
         let c = cursor.get();
         data.with(|x| {
             x.as_ref().map(|x| ResponseChart {
@@ -449,7 +451,7 @@ fn ResponseFigure(data: Memo<Option<Dyn>>, timed: RwSignal<Option<Timed<Dyn>>>) 
         None
     });
     let side_node = NodeRef::<Canvas>::new();
-    let side = Memo::new(move |_| {
+    let side = memo(move |_| {
         let c = cursor.get();
         data.with(|x| {
             let x = x.as_ref()?;
@@ -509,7 +511,7 @@ fn FrequencyFigures(
     freq_ms: RwSignal<Option<f64>>,
 ) -> impl IntoView {
     let freq_node = NodeRef::<Canvas>::new();
-    let freq_chart = Memo::new(move |_| {
+    let freq_chart = memo(move |_| {
         let fnat = data.with(|x| x.as_ref().map(|x| x.f_natural_hz));
         freq.with(|f| {
             f.as_ref().map(|(rows, _, range)| FrequencyChart {
@@ -528,7 +530,7 @@ fn FrequencyFigures(
     });
 
     let table_node = NodeRef::<Canvas>::new();
-    let table = Memo::new(move |_| {
+    let table = memo(move |_| {
         freq.with(|f| {
             let (rows, summary, _) = f.as_ref()?;
             summary.as_ref()?;
@@ -596,7 +598,7 @@ fn DynamicsLesson(data: Memo<Option<Dyn>>) -> impl IntoView {
         })
     };
     view! {
-        <p class="lesson" data-testid="dynamics-lesson">{lesson}</p>
+        <p class="lesson" data-testid="dynamics-lesson">{move || lesson()}</p>
         <p class="note" data-testid="dynamics-limits">
             "One mode: the film keeps the SI's constant-curvature arc in motion, so f_natural is the Rayleigh estimate of that shape (27 % above a uniform cantilever's first bending mode). Higher modes, tangential friction and the flow's memory (vortex shedding) are not modelled. f_natural uses the long-term stiffness; speed is θ_pp·f, as Table 1 of the SI estimates it from the driving frequency."
         </p>

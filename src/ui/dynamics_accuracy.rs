@@ -8,6 +8,8 @@
 
 use leptos::prelude::*;
 
+use crate::ui::erased::effect;
+
 use super::job::drive;
 use super::state::{now_ms, Derived};
 use crate::analysis::dynamics::{AccuracyJob, AccuracyRow};
@@ -55,7 +57,7 @@ pub fn DynamicsAccuracy() -> impl IntoView {
     let error = RwSignal::new(None::<String>);
     let generation = StoredValue::new(0u64);
     // A new design or V makes a shown table stale: clear it.
-    Effect::new(move |_| {
+    effect(move |_| {
         d.model.track();
         d.v_kv.track();
         generation.update_value(|g| *g += 1);

@@ -29,6 +29,8 @@
 
 use leptos::html::Canvas;
 use leptos::prelude::*;
+
+use crate::ui::erased::{effect, memo};
 use wasm_bindgen_futures::JsFuture;
 
 use super::job::{drive, Slice};
@@ -97,7 +99,7 @@ pub fn FitPanel() -> impl IntoView {
     let applied = RwSignal::new(None::<Params>);
     // What ignores V reads the design without it (one memo for all).
     let DesignNoV(no_v) = expect_context::<DesignNoV>();
-    let still_applied = Memo::new(move |_| {
+    let still_applied = memo(move |_| {
         applied.with(|a| {
             (*a).is_some_and(|mut a| {
                 a.v_kv = 0.0;
@@ -107,7 +109,7 @@ pub fn FitPanel() -> impl IntoView {
     });
     // The keys offered: every numeric design key the current model uses,
     // except V (the load of each point) and the geometry's.
-    let offered = Memo::new(move |_| {
+    let offered = memo(move |_| {
         no_v.with(|p| {
             SPECS
                 .iter()
@@ -244,7 +246,7 @@ pub fn FitPanel() -> impl IntoView {
     };
     // A new design (not V alone), scene or accuracy while a fit runs:
     // restart it from there.
-    Effect::new(move |_| {
+    effect(move |_| {
         let key = fit_key(&no_v.get(), scene.get(), acc.get());
         if let Some(j) = job.get_value() {
             if j.key != key {
@@ -363,7 +365,7 @@ fn FitKeys(
                         <input
                             type="checkbox"
                             data-testid=format!("fit-key-{key}")
-                            prop:checked=on
+                            prop:checked=move || on()
                             on:change=move |ev| {
                                 let yes = event_target_checked(&ev);
                                 chosen.update(|c| {
@@ -383,7 +385,7 @@ fn FitKeys(
     view! {
         <fieldset class="fit-keys">
             <legend>"Parameters to fit"</legend>
-            {checkboxes}
+            {move || checkboxes()}
         </fieldset>
     }
 }
@@ -395,7 +397,7 @@ fn FitResults(
     /// The finished fit, if any.
     result: RwSignal<Option<Done>>,
 ) -> impl IntoView {
-    let residuals = Memo::new(move |_| {
+    let residuals = memo(move |_| {
         result.with(|r| {
             r.as_ref().map(|r| Residuals {
                 v_kv: r.v_kv.clone(),
@@ -475,7 +477,7 @@ fn FitResults(
         })
     };
     view! {
-        {table}
+        {move || table()}
         <figure class="chart chart-residuals" hidden=move || result.with(Option::is_none)>
             <figcaption>"Residuals: θ model − measured against V"</figcaption>
             <canvas

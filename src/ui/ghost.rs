@@ -12,6 +12,8 @@
 
 use leptos::prelude::*;
 
+use crate::ui::erased::{effect, memo};
+
 use super::scene_charts::{scene_shows, Chart};
 use super::state::{Accuracy, Derived, Design, Effects, PinnedDesign, SweepPoints, VMax};
 use crate::analysis::curves::{
@@ -64,7 +66,7 @@ pub fn provide(derived: Derived) -> Ghost {
     let ghost = Ghost(RwSignal::new(None));
     provide_context(ghost);
     let Effects(scene) = expect_context::<Effects>();
-    Effect::new(move |_| {
+    effect(move |_| {
         let s = scene.get();
         if let Some(g) = ghost.0.get_untracked() {
             if !strict_subset(&s, &g) {
@@ -73,11 +75,11 @@ pub fn provide(derived: Derived) -> Ghost {
         }
     });
     let Design(design) = expect_context::<Design>();
-    let ghost_model = Memo::new(move |_| {
+    let ghost_model = memo(move |_| {
         let g = ghost.0.get()?;
         design.with(|p| p.model(g).ok())
     });
-    let v = Memo::new(move |_| design.with(|p| p.v_kv));
+    let v = memo(move |_| design.with(|p| p.v_kv));
     let (theta_v, energy) = second_curves(derived, ghost_model, v, None);
     provide_context(GhostCurves { theta_v, energy });
     provide_pinned(derived);
@@ -97,11 +99,11 @@ fn second_curves(
     let Accuracy(acc) = expect_context::<Accuracy>();
     let VMax(v_max) = expect_context::<VMax>();
     let SweepPoints(npts) = expect_context::<SweepPoints>();
-    let theta_v = Memo::new(move |_| {
+    let theta_v = memo(move |_| {
         let m = model.get()?;
         Some(theta_v_curve(&m, v_max.get(), npts.get(), &acc.get()))
     });
-    let energy = Memo::new(move |_| {
+    let energy = memo(move |_| {
         let m = model.get()?;
         let v = v_kv.get();
         let at = theta.and_then(|t| t.get());
@@ -132,13 +134,12 @@ pub struct PinnedCurves {
 fn provide_pinned(derived: Derived) {
     let PinnedDesign(pinned) = expect_context::<PinnedDesign>();
     let Accuracy(acc) = expect_context::<Accuracy>();
-    let model =
-        Memo::new(move |_| pinned.with(|p| p.as_ref()?.params.model(p.as_ref()?.scene).ok()));
-    let v_kv = Memo::new(move |_| pinned.with(|p| p.as_ref().map_or(0.0, |p| p.params.v_kv)));
-    let solution = Memo::new(move |_| Some(model.get()?.solve(v_kv.get(), &acc.get())));
-    let theta = Memo::new(move |_| solution.with(|s| s.as_ref()?.state().map(|st| st.theta_rad)));
+    let model = memo(move |_| pinned.with(|p| p.as_ref()?.params.model(p.as_ref()?.scene).ok()));
+    let v_kv = memo(move |_| pinned.with(|p| p.as_ref().map_or(0.0, |p| p.params.v_kv)));
+    let solution = memo(move |_| Some(model.get()?.solve(v_kv.get(), &acc.get())));
+    let theta = memo(move |_| solution.with(|s| s.as_ref()?.state().map(|st| st.theta_rad)));
     let (theta_v, energy) = second_curves(derived, model, v_kv, Some(theta));
-    let shape = Memo::new(move |_| {
+    let shape = memo(move |_| {
         let g = model.get()?.design.geometry;
         solution.with(|s| {
             let (t, l) = s.as_ref()?.drawn_at(&g);
@@ -146,7 +147,7 @@ fn provide_pinned(derived: Derived) {
         })
     });
     let Effects(live_scene) = expect_context::<Effects>();
-    let force = Memo::new(move |_| {
+    let force = memo(move |_| {
         if !live_scene.with(|s| scene_shows(s, Chart::Force)) {
             return None;
         }

@@ -12,6 +12,8 @@ use std::time::Duration;
 
 use leptos::prelude::*;
 
+use crate::ui::erased::memo;
+
 thread_local! {
     /// How many `Later` blocks the page has (their build order).
     static COUNT: Cell<u32> = const { Cell::new(0) };
@@ -75,6 +77,6 @@ pub fn Later(children: ChildrenFn) -> impl IntoView {
         c.set(k + 1);
         k
     });
-    let shown = Memo::new(move |_| stage.get() > mine);
+    let shown = memo(move |_| stage.get() > mine);
     view! { <Show when=move || shown.get()>{children()}</Show> }
 }

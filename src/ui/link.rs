@@ -13,6 +13,8 @@
 use std::time::Duration;
 
 use leptos::prelude::*;
+
+use crate::ui::erased::effect;
 use wasm_bindgen::JsValue;
 use wasm_bindgen_futures::JsFuture;
 
@@ -190,7 +192,7 @@ pub fn sync_url(link: LinkSignals) -> UndoHistory {
     let settled = StoredValue::new(true);
     let debounce = Debounce::new(URL_DEBOUNCE_MS);
     let settle = Debounce::new(SETTLE_MS);
-    Effect::new(move |first: Option<()>| {
+    effect(move |first: Option<()>| {
         let state = link.get();
         if first.is_none() {
             // The opening link, rewritten to the state actually shown, in
@@ -314,7 +316,7 @@ pub fn NoticeArea() -> impl IntoView {
     let Notices(notices) = expect_context::<Notices>();
     let hidden = move || notices.with(Option::is_none);
     view! {
-        <section class="notices" data-testid="link-notices" role="status" hidden=hidden>
+        <section class="notices" data-testid="link-notices" role="status" hidden=move || hidden()>
             {move || {
                 notices
                     .get()
@@ -426,7 +428,7 @@ pub fn ShareButton() -> impl IntoView {
                                 class="share-link"
                                 data-testid="share-link"
                                 aria-label="Link to this design"
-                                prop:value=url
+                                prop:value=move || url()
                                 on:focus=move |ev| {
                                     let el = event_target::<web_sys::HtmlInputElement>(&ev);
                                     el.select();

@@ -32,7 +32,7 @@ pub fn LoadReadouts() -> impl IntoView {
                         data-testid="blocked-force"
                         data-value=move || d.blocked.get().map(|f| format!("{f}"))
                     >
-                        {text}
+                        {move || text()}
                     </dd>
                 </div>
             </dl>
@@ -89,7 +89,7 @@ pub fn WeightLesson() -> impl IntoView {
                     <dd data-testid="theta-air" data-value=move || exact(air())>{move || show(air())}</dd>
                 </div>
             </dl>
-            <p data-testid="teach-weight-diff">{diff}</p>
+            <p data-testid="teach-weight-diff">{move || diff()}</p>
         </section>
     }
 }

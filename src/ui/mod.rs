@@ -4,6 +4,13 @@
 //! read the memos. Nothing here computes physics: numbers come from
 //! [`crate::model`], drawings from [`crate::plot`].
 
+// In `view!`, a reactive value written as a closure (`{move || f()}`,
+// `attr=move || f()`) is boxed by the macro (Leptos's
+// `erase_components`), so its rendering code is compiled once per output
+// type; a closure passed by name (`{f}`) is not, and compiles its own.
+// The page writes the closure out, which clippy calls redundant.
+#![allow(clippy::redundant_closure)]
+
 pub mod accuracy;
 pub mod canvas;
 pub mod charts;
@@ -11,6 +18,7 @@ pub mod compare;
 pub mod controls;
 pub mod dynamics;
 pub mod dynamics_accuracy;
+pub mod erased;
 pub mod export;
 pub mod fit;
 pub mod ghost;
@@ -32,6 +40,8 @@ pub mod theta_view;
 pub mod tools;
 
 use leptos::prelude::*;
+
+use crate::ui::erased::effect;
 
 use crate::model::params::Group;
 use accuracy::AccuracyPanel;
@@ -83,7 +93,7 @@ pub fn App() -> impl IntoView {
     provide_context(present);
     // Presentation mode is a flag on <body> (larger type, fewer panels,
     // in CSS); the charts re-measure, as their width changes.
-    Effect::new(move |_| {
+    effect(move |_| {
         let on = present.0.get();
         if let Some(body) = web_sys::window()
             .and_then(|w| w.document())

@@ -6,6 +6,8 @@
 
 use leptos::html::Canvas;
 use leptos::prelude::*;
+
+use crate::ui::erased::effect;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use web_sys::HtmlCanvasElement;
@@ -82,7 +84,7 @@ pub(crate) fn canvas_surface(node: NodeRef<Canvas>) -> ReadSignal<Surface> {
         dpr: Scale::ONE,
         zoom: 1.0,
     });
-    Effect::new(move |_| {
+    effect(move |_| {
         viewport.track();
         let present = present.get();
         if let Some(c) = node.get() {
@@ -235,7 +237,7 @@ where
     use wasm_bindgen::JsCast;
     use web_sys::{js_sys, IntersectionObserver, IntersectionObserverEntry};
     let (visible, set_visible) = signal(false);
-    Effect::new(move |_| {
+    effect(move |_| {
         let Some(el) = node.get() else { return };
         let el: &web_sys::Element = el.unchecked_ref();
         let cb = Closure::<dyn FnMut(js_sys::Array)>::new(move |entries: js_sys::Array| {
@@ -271,7 +273,7 @@ pub(crate) fn keep_painted<T: Send + Sync + 'static>(
 ) {
     let surface = canvas_surface(node);
     let visible = on_screen(node);
-    Effect::new(move |_| {
+    effect(move |_| {
         if !visible.get() {
             return;
         }

@@ -121,7 +121,7 @@ pub fn Readouts() -> impl IntoView {
             view! {
                 <div class="readout">
                     <dt>{r.label}</dt>
-                    <dd data-testid=r.testid data-value=exact>{value}</dd>
+                    <dd data-testid=r.testid data-value=exact>{move || value()}</dd>
                 </div>
             }
         })
@@ -148,9 +148,9 @@ pub fn Readouts() -> impl IntoView {
         let exact = move || u().flatten().map(|u| format!("{u}"));
         let off = move || of.is_some_and(|e| scene.with(|s| !s.has(e)));
         view! {
-            <div class="readout" hidden=off>
+            <div class="readout" hidden=move || off()>
                 <dt>{label}</dt>
-                <dd data-testid=testid data-value=exact>{value}</dd>
+                <dd data-testid=testid data-value=move || exact()>{move || value()}</dd>
             </div>
         }
     };
@@ -171,7 +171,7 @@ pub fn Readouts() -> impl IntoView {
     view! {
         <section class="readouts" aria-label="Equilibrium">
             <p class="status" class:warn=move || !ok() || past().is_some() data-testid="status" data-past-limit=move || past().is_some().then_some("1") role="status">
-                {status}
+                {move || status()}
             </p>
             <dl class="readout-grid">{rows} {energies}</dl>
         </section>

@@ -7,6 +7,8 @@
 
 use leptos::prelude::*;
 
+use crate::ui::erased::memo;
+
 use super::scene_charts::{scene_shows, Chart};
 use super::state::{Derived, Effects};
 use crate::analysis::stability::Hysteresis;
@@ -102,7 +104,7 @@ pub fn ScenePicker() -> impl IntoView {
                     id="scene"
                     data-testid="scene"
                     aria-describedby="scene-about"
-                    prop:value=current
+                    prop:value=move || current()
                     on:change=on_change
                 >
                     {SCENES
@@ -242,8 +244,8 @@ pub fn LimitReadouts() -> impl IntoView {
             data-testid="limits"
             hidden=move || !any.get()
         >
-            <p class="status" data-testid="limit-summary" data-limited-by=limited_by>
-                {sentence}
+            <p class="status" data-testid="limit-summary" data-limited-by=move || limited_by()>
+                {move || sentence()}
             </p>
             <dl class="readout-grid">
                 <LimitRow
@@ -278,6 +280,46 @@ const _: () = assert!(
     "the overlay's CSS colours are the exports' colours"
 );
 
+/// An SVG `points` attribute ("x,y x,y …") from device-pixel points,
+/// for the polygons and polylines of the θ–V chart's overlays.
+pub fn svg_points(p: &[(i32, i32)]) -> String {
+    p.iter()
+        .map(|(x, y)| format!("{x},{y}"))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// The shell of an SVG layer over the θ–V chart: in the canvas's device
+/// pixels (`viewBox` from its size), with the window it is drawn for in
+/// `data-x-range` and `data-y-range` (the browser tests read them), and
+/// the layer's content as its children; `aria-hidden` (a drawing).
+#[component]
+pub fn ThetaVOverlay(
+    /// The layer's `data-testid`.
+    testid: &'static str,
+    /// The canvas's backing-store size, device px.
+    size: Signal<(u32, u32)>,
+    /// The chart's window (None: nothing drawn yet).
+    window: Memo<Option<Window>>,
+    children: Children,
+) -> impl IntoView {
+    view! {
+        <svg
+            class="overlay"
+            data-testid=testid
+            data-x-range=move || window.get().map(|w| w.axis_window().x_text())
+            data-y-range=move || window.get().map(|w| w.axis_window().y_text())
+            aria-hidden="true"
+            viewBox=move || {
+                let (w, h) = size.get();
+                format!("0 0 {} {}", w.max(1), h.max(1))
+            }
+        >
+            {children()}
+        </svg>
+    }
+}
+
 /// The limits over the θ–V chart: a line at V_breakdown with the region
 /// beyond it shaded, and the jumps of the hysteresis loop as arrows (an
 /// arrow whose end is off the θ axis stops at the edge, labelled with the
@@ -296,17 +338,17 @@ pub fn LimitsOverlay(
     axes: Memo<Axes>,
 ) -> impl IntoView {
     let d = expect_context::<Derived>();
-    let marks = Memo::new(move |_| d.limits.with(|l| l.as_ref().map(LimitMarks::of)));
+    let marks = memo(move |_| d.limits.with(|l| l.as_ref().map(LimitMarks::of)));
     // The snapped branch (once per design and V_max, never per V), as
     // the exports draw it.
     let upper = expect_context::<super::theta_view::ThetaVView>().upper;
-    let upper_px = Memo::new(move |_| {
+    let upper_px = memo(move |_| {
         let pts = upper.get()?;
         let w = window.get()?;
         polyline_px(&pts, axes.get(), &w, size.get(), scale.get())
     });
     let clip = move || upper_px.get().map(|(_, r)| r);
-    let px = Memo::new(move |_| {
+    let px = memo(move |_| {
         let m = marks.get()?;
         let w = window.get()?;
         limits_px(&m, axes.get(), &w, size.get(), scale.get())
@@ -323,7 +365,7 @@ pub fn LimitsOverlay(
     // The label's lines, placed inside the plot as the exports place
     // them (`LimitsPx::breakdown_lines`): with an arrow when the window
     // lies wholly past breakdown.
-    let b_lines = Memo::new(move |_| {
+    let b_lines = memo(move |_| {
         let p = px.get()?;
         let m = marks.get()?;
         Some(p.breakdown_lines(&m, axes.get(), sc()))
@@ -342,7 +384,7 @@ pub fn LimitsOverlay(
                         .to_string()
                 }
                 y=move || l().map_or(-1000, |l| l.y).to_string()
-                font-size=font
+                font-size=move || font()
                 font-family="sans-serif"
                 dominant-baseline="hanging"
                 text-anchor=move || if left() { "end" } else { "start" }
@@ -388,11 +430,7 @@ pub fn LimitsOverlay(
                     fill=JUMP_CSS
                     points=move || {
                         j().map(|j| {
-                                j.head(sc().i(9))
-                                    .iter()
-                                    .map(|(x, y)| format!("{x},{y}"))
-                                    .collect::<Vec<_>>()
-                                    .join(" ")
+                                svg_points(&j.head(sc().i(9)))
                             })
                             .unwrap_or_default()
                     }
@@ -400,7 +438,7 @@ pub fn LimitsOverlay(
                 <text
                     x=move || label().map_or(-1000, |(_, l)| l.x).to_string()
                     y=move || label().map_or(-1000, |(_, l)| l.y).to_string()
-                    font-size=font
+                    font-size=move || font()
                     font-family="sans-serif"
                     dominant-baseline="hanging"
                     fill=JUMP_CSS
@@ -412,18 +450,8 @@ pub fn LimitsOverlay(
         }
     };
     view! {
-        <svg
-            class="overlay"
-            data-testid="chart-theta-v-limits"
-            data-x-range=move || window.get().map(|w| w.axis_window().x_text())
-            data-y-range=move || window.get().map(|w| w.axis_window().y_text())
-            aria-hidden="true"
-            viewBox=move || {
-                let (w, h) = size.get();
-                format!("0 0 {} {}", w.max(1), h.max(1))
-            }
-        >
-            <g data-testid="breakdown-mark" data-v=b_v display=move || if b().is_none() { "none" } else { "inline" }>
+        <ThetaVOverlay testid="chart-theta-v-limits" size=size window=window>
+            <g data-testid="breakdown-mark" data-v=move || b_v() display=move || if b().is_none() { "none" } else { "inline" }>
                 <rect
                     data-testid="breakdown-shade"
                     x=move || b().map_or(-100, |b| b.x).to_string()
@@ -469,7 +497,7 @@ pub fn LimitsOverlay(
                         upper_px
                             .get()
                             .map(|(p, _)| {
-                                p.iter().map(|(x, y)| format!("{x},{y}")).collect::<Vec<_>>().join(" ")
+                                svg_points(&p)
                             })
                             .unwrap_or_default()
                     }
@@ -477,7 +505,7 @@ pub fn LimitsOverlay(
             </svg>
             {arrow(true, "jump-snap")}
             {arrow(false, "jump-return")}
-        </svg>
+        </ThetaVOverlay>
     }
 }
 

@@ -4,6 +4,8 @@
 
 use leptos::prelude::*;
 
+use crate::ui::erased::{effect, memo};
+
 use super::scene_charts::{scene_shows, Chart};
 use crate::analysis::{Limits, Solution};
 use crate::model::params::ParamSpec;
@@ -160,7 +162,7 @@ impl LinkSignals {
         provide_context(self.pinned);
         provide_context(FieldValues::new(self.design));
         let design = self.design.0;
-        provide_context(DesignNoV(Memo::new(move |_| {
+        provide_context(DesignNoV(memo(move |_| {
             design.with(|p| Params { v_kv: 0.0, ..*p })
         })));
     }
@@ -249,7 +251,7 @@ impl FieldValues {
                 .collect::<Vec<_>>()
         });
         let me = FieldValues(StoredValue::new(sigs));
-        Effect::new(move |_| {
+        effect(move |_| {
             design.0.with(|p| {
                 me.0.with_value(|v| {
                     for (s, (value, used)) in SPECS.iter().zip(v) {
@@ -440,24 +442,24 @@ impl Derived {
             loglog,
             ..
         } = link;
-        let axes = Memo::new(move |_| Axes::from_loglog(loglog.0.get()));
+        let axes = memo(move |_| Axes::from_loglog(loglog.0.get()));
         // The model holds no voltage, so it is equal (and nothing derived
         // from it reruns) while only V changes.
         let DesignNoV(design_no_v) = expect_context::<DesignNoV>();
-        let model = Memo::new(move |_| {
+        let model = memo(move |_| {
             design_no_v
                 .with(|p| p.model(effects.0.get()))
                 .map_err(|e| e.to_string())
         });
-        let v_kv = Memo::new(move |_| design.0.with(|p| p.v_kv));
-        let solution = Memo::new(move |_| {
+        let v_kv = memo(move |_| design.0.with(|p| p.v_kv));
+        let solution = memo(move |_| {
             let opts = accuracy.0.get();
             let v = v_kv.get();
             model.with(|m| m.as_ref().map(|m| m.solve(v, &opts)).map_err(Clone::clone))
         });
         // What limits the design: computed once per design, and only when
         // the scene has breakdown or stability.
-        let limits = Memo::new(move |_| {
+        let limits = memo(move |_| {
             let opts = accuracy.0.get();
             model.with(|m| {
                 let m = m.as_ref().ok()?;
@@ -465,7 +467,7 @@ impl Derived {
                     .then(|| m.limits(&opts))
             })
         });
-        let curve = Memo::new(move |_| {
+        let curve = memo(move |_| {
             let opts = accuracy.0.get();
             let v_max = v_max.0.get();
             let steps = npts.0.get();
@@ -485,7 +487,7 @@ impl Derived {
         // design starts afresh: the picture of a design does not depend
         // on the designs shown before it.
         let held_for = StoredValue::new(None::<Model>);
-        let energy = Memo::new(move |prev: Option<&Option<Timed<EnergyChart>>>| {
+        let energy = memo(move |prev: Option<&Option<Timed<EnergyChart>>>| {
             let samples = nth.0.get();
             let m = model.get().ok()?;
             let same = held_for.get_value() == Some(m);
@@ -511,7 +513,7 @@ impl Derived {
                 })
             })
         });
-        let shape = Memo::new(move |_| {
+        let shape = memo(move |_| {
             let m = model.get().ok()?;
             let g = m.design.geometry;
             solution.with(|sol| {
@@ -519,13 +521,13 @@ impl Derived {
                 Some(Shape::new(&g, t, l))
             })
         });
-        let blocked = Memo::new(move |_| {
+        let blocked = memo(move |_| {
             let v = v_kv.get();
             model
                 .with(|m| m.as_ref().ok()?.blocked_force(v))
                 .filter(|f| f.is_finite())
         });
-        let force = Memo::new(move |_| {
+        let force = memo(move |_| {
             // Only where the chart is shown (a custom scene with tip_load
             // shows the blocked force but not the chart).
             if !effects.0.with(|s| scene_shows(s, Chart::Force)) {
@@ -545,7 +547,7 @@ impl Derived {
                 Some(force_curve(m, v, b, theta_free, now, f_tip))
             })
         });
-        let media = Memo::new(move |_| {
+        let media = memo(move |_| {
             let scene = effects.0.get();
             if !scene.has(PhysEffect::Weight) {
                 return None;
@@ -554,7 +556,7 @@ impl Derived {
             let v = v_kv.get();
             Some(design.0.with(|p| theta_in_media(p, scene, v, &opts)))
         });
-        let overlay = Memo::new(move |_| {
+        let overlay = memo(move |_| {
             let scene = effects.0.get();
             if !scene_shows(&scene, Chart::MaterialsOverlay) {
                 return None;

@@ -4,6 +4,8 @@
 
 use leptos::prelude::*;
 
+use crate::ui::erased::memo;
+
 use super::paint::on_screen;
 use super::readouts::energy_symbol;
 use super::state::Derived;
@@ -210,7 +212,7 @@ pub fn TeachingPanel() -> impl IntoView {
     let visible = on_screen(section);
     // Substituted lines, or why there are none. Off screen nothing is
     // tracked or formatted; the lines catch up when the panel scrolls in.
-    let lines = Memo::new(move |prev: Option<&Result<Vec<String>, String>>| {
+    let lines = memo(move |prev: Option<&Result<Vec<String>, String>>| {
         if !visible.get() {
             return prev
                 .cloned()
@@ -241,8 +243,8 @@ pub fn TeachingPanel() -> impl IntoView {
             view! {
                 <div class="eq">
                     <h3>{*eq}</h3>
-                    <p class="formula" data-testid=format!("formula-{}", &eq[4..])>{shown}</p>
-                    <p class="subst" data-testid=format!("eq-{}", &eq[4..])>{text}</p>
+                    <p class="formula" data-testid=format!("formula-{}", &eq[4..])>{move || shown()}</p>
+                    <p class="subst" data-testid=format!("eq-{}", &eq[4..])>{move || text()}</p>
                 </div>
             }
         })
@@ -277,7 +279,7 @@ pub fn TeachingPanel() -> impl IntoView {
                     "(in the real device, until the layers touch or the elastomer breaks down). The θ–V chart "
                     "ends there, and the energy chart shows the total losing its dip."
                 </p>
-                <p data-testid="teach-snap-design">{snap_line}</p>
+                <p data-testid="teach-snap-design">{move || snap_line()}</p>
             </div>
             <p class="status warn" hidden=move || message().is_none()>
                 {move || message().unwrap_or_default()}

@@ -16,6 +16,8 @@ use std::sync::atomic::{AtomicU32, Ordering};
 use leptos::html::Canvas;
 use leptos::prelude::*;
 
+use crate::ui::erased::{effect, memo};
+
 use super::paint::keep_painted;
 use super::state::{now_ms, Accuracy, Derived, Design, DesignNoV, Effects, ThetaPView, Timed};
 use crate::design::param_sweep::theta_over;
@@ -45,7 +47,7 @@ pub fn ThetaPChart() -> impl IntoView {
     // The key follows the link signal; hidden, it is the last one shown.
     // A memo: showing the same key again does not rerun the sweep.
     let last = StoredValue::new(view.get_untracked().unwrap_or("h_a0"));
-    let key = Memo::new(move |_| match view.get() {
+    let key = memo(move |_| match view.get() {
         Some(k) => {
             last.set_value(k);
             k
@@ -57,7 +59,7 @@ pub fn ThetaPChart() -> impl IntoView {
     let node = NodeRef::<Canvas>::new();
     // Numeric parameters the scene and its choices use, V excepted.
     let DesignNoV(no_v) = expect_context::<DesignNoV>();
-    let keys = Memo::new(move |_| {
+    let keys = memo(move |_| {
         let scene = effects.get();
         no_v.with(|p| {
             SPECS
@@ -70,7 +72,7 @@ pub fn ThetaPChart() -> impl IntoView {
     });
     // A parameter the scene no longer uses falls back to h_a0 (geometry,
     // always listed). Set once: each set reruns this effect.
-    Effect::new(move |_| {
+    effect(move |_| {
         if shown.get()
             && !keys.with(|k| k.contains(&key.get()))
             && view.get_untracked() != Some("h_a0")
@@ -78,7 +80,7 @@ pub fn ThetaPChart() -> impl IntoView {
             view.set(Some("h_a0"));
         }
     });
-    let timed = Memo::new(move |_| {
+    let timed = memo(move |_| {
         // Hidden: nothing is read but `shown`, so V and the design do
         // not rerun this.
         if !shown.get() {
@@ -108,7 +110,7 @@ pub fn ThetaPChart() -> impl IntoView {
             })
         })
     });
-    let data = Memo::new(move |_| timed.with(|t| t.as_ref().map(|t| t.value.clone())));
+    let data = memo(move |_| timed.with(|t| t.as_ref().map(|t| t.value.clone())));
     keep_painted(node, data, |a, c, scale| {
         let _ = plot::theta_p::draw_with(a, c, scale);
         None
@@ -194,7 +196,7 @@ pub fn ThetaPChart() -> impl IntoView {
                             }
                         }
                     >
-                        {options}
+                        {move || options()}
                     </select>
                 </label>
                 <canvas
@@ -223,13 +225,13 @@ pub fn ThetaPChart() -> impl IntoView {
                             c.current_theta_deg.map_or("none".to_string(), |t| t.to_string())
                         )
                     })
-                    data-computes=computes
+                    data-computes=move || computes()
                     data-ms=move || timed.with(|t| t.as_ref().map(|t| format!("{:.2}", t.ms)))
                     role="img"
                     aria-label="Bending angle at the current voltage against the chosen design parameter over its slider range; ranges without an equilibrium shaded and named; the current design marked"
                 ></canvas>
                 <ul class="theta-p-gaps" data-testid="theta-p-gaps" aria-label="Ranges without θ">
-                    {gaps}
+                    {move || gaps()}
                 </ul>
                 <p class="note">
                     "Each point is the design with this one value changed, solved cold at the current V (as "

@@ -5,6 +5,8 @@
 //! shows it (the canvas and its overlays) for the SVG and PNG exports.
 
 use leptos::prelude::*;
+
+use crate::ui::erased::memo;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -61,7 +63,7 @@ impl ThetaVView {
                 theta: (t0, t1),
             })
         });
-        let whole = Memo::new(move |_| {
+        let whole = memo(move |_| {
             let axes = d.axes.get();
             d.curve.with(|c| {
                 let c = c.as_ref()?;
@@ -74,7 +76,7 @@ impl ThetaVView {
         // set), the axis is chosen from the limit's θ, not the whole
         // branch; without one, from half a turn (the working range; not
         // V's state, so a V drag redraws no curve).
-        let auto = Memo::new(move |_| {
+        let auto = memo(move |_| {
             let axes = d.axes.get();
             let tmax = theta_max.get();
             let limit_deg = if tmax.is_none() {
@@ -103,12 +105,12 @@ impl ThetaVView {
                 })
             })
         });
-        let bounds = Memo::new(move |_| {
+        let bounds = memo(move |_| {
             let a = auto.get()?;
             let w = whole.get()?;
             Some(w.union(&a))
         });
-        let window = Memo::new(move |_| {
+        let window = memo(move |_| {
             let axes = d.axes.get();
             let auto = auto.get()?;
             // A window the axes cannot show (log–log needs positive
@@ -126,14 +128,14 @@ impl ThetaVView {
                     .unwrap_or(auto),
             )
         });
-        let marker = Memo::new(move |_| {
+        let marker = memo(move |_| {
             d.solution.with(|s| match s {
                 Ok(Solution::Ok(st)) => Some((st.v_kv, Some(st.theta_deg))),
                 Ok(Solution::NoEquilibrium { .. }) => Some((design.with(|p| p.v_kv), None)),
                 Err(_) => None,
             })
         });
-        let upper = Memo::new(move |_| {
+        let upper = memo(move |_| {
             let (v_rel, t_rel, v_pull, t_pull) = d.limits.with(|l| {
                 let h = l.as_ref()?.hysteresis.as_ref()?;
                 let (v, t) = *h.release.as_ref().ok()?;
@@ -152,7 +154,7 @@ impl ThetaVView {
                     .map(|(v, t)| (v, t.to_degrees()))
                     .collect();
                 pts.push((v_rel, t_rel.to_degrees()));
-                pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+                crate::numerics::order::sort_by(&mut pts, |a, b| a.0.total_cmp(&b.0));
                 Some(pts)
             })
         });

@@ -35,14 +35,8 @@ pub fn run(args: &[String]) -> ExitCode {
     if args.iter().any(|a| a == "--dynamics") {
         return dynamics(args);
     }
-    let parsed = Flags::parse(args, &["--format"], &[]).and_then(|f| {
-        let csv = f.value("--format", |v| match v {
-            "json" => Ok(false),
-            "csv" => Ok(true),
-            _ => Err("must be `json` or `csv`".to_string()),
-        })?;
-        Ok((f.query, csv.unwrap_or(false)))
-    });
+    let parsed =
+        Flags::parse(args, &["--format"], &[]).and_then(|f| Ok((f.query, f.csv_format()?)));
     let (query, csv) = match parsed {
         Ok(p) => p,
         Err(v) => return emit_invalid(v),
@@ -149,15 +143,11 @@ pub fn run(args: &[String]) -> ExitCode {
 /// `dea accuracy QUERY --dynamics [--t_end_s T] [--format json|csv]`.
 fn dynamics(args: &[String]) -> ExitCode {
     let parsed = Flags::parse(args, &["--format", "--t_end_s"], &["--dynamics"]).and_then(|f| {
-        let csv = f.value("--format", |v| match v {
-            "json" => Ok(false),
-            "csv" => Ok(true),
-            _ => Err("must be `json` or `csv`".to_string()),
-        })?;
+        let csv = f.csv_format()?;
         let t_end = f.value("--t_end_s", |v| {
             dea::share::parse_f64_in(v, (1e-6, 1e4), "s")
         })?;
-        Ok((f.query, csv.unwrap_or(false), t_end))
+        Ok((f.query, csv, t_end))
     });
     let (query, csv, t_end) = match parsed {
         Ok(p) => p,

@@ -27,19 +27,13 @@ use dea::share::LinkState;
 use serde::Serialize;
 use serde_json::Value;
 
-use super::cli::{emit_invalid, invalid, read_query, Flags};
+use super::cli::{invalid, print_or_invalid, read_query, Flags};
 
 /// The curves `dea curve` prints, by name.
 pub const CURVES: &[&str] = &["theta-v", "energy", "force", "materials"];
 
 pub fn run(args: &[String]) -> ExitCode {
-    match go(args) {
-        Ok(out) => {
-            print!("{out}");
-            ExitCode::SUCCESS
-        }
-        Err(v) => emit_invalid(v),
-    }
+    print_or_invalid(go(args))
 }
 
 fn go(args: &[String]) -> Result<String, Value> {
@@ -54,13 +48,7 @@ fn go(args: &[String]) -> Result<String, Value> {
         ));
     }
     let f = Flags::parse(&args[1..], &["--format"], &[])?;
-    let csv = f
-        .value("--format", |v| match v {
-            "json" => Ok(false),
-            "csv" => Ok(true),
-            _ => Err("must be `json` or `csv`".to_string()),
-        })?
-        .unwrap_or(false);
+    let csv = f.csv_format()?;
     let state = read_query(f.query)?;
     curve(which, &state, csv)
 }

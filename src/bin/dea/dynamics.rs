@@ -16,16 +16,6 @@ use serde_json::{json, Value};
 
 use super::cli::{emit_invalid, invalid, read_query, Flags};
 
-/// Output format.
-fn format_flag(f: &Flags) -> Result<bool, Value> {
-    Ok(f.value("--format", |v| match v {
-        "json" => Ok(false),
-        "csv" => Ok(true),
-        _ => Err("must be `json` or `csv`".to_string()),
-    })?
-    .unwrap_or(false))
-}
-
 /// A positive finite number.
 fn positive(v: &str) -> Result<f64, String> {
     dea::share::parse_f64_in(v, (f64::MIN_POSITIVE, f64::MAX), "")
@@ -81,7 +71,7 @@ pub fn run(args: &[String]) -> ExitCode {
         "--format",
     ];
     let parsed = Flags::parse(args, &flags, &[]).and_then(|f| {
-        let csv = format_flag(&f)?;
+        let csv = f.csv_format()?;
         let opts = dyn_options(&f)?;
         let state = state_with(&f, &["drive", "f_Hz", "t_end_s"])?;
         Ok((state, opts, csv))
@@ -154,7 +144,7 @@ pub fn frequency(args: &[String]) -> ExitCode {
         "--from", "--to", "--n", "--method", "--tol", "--dt", "--format",
     ];
     let parsed = Flags::parse(args, &flags, &[]).and_then(|f| {
-        let csv = format_flag(&f)?;
+        let csv = f.csv_format()?;
         let mut opts = dyn_options(&f)?;
         if f.get("--tol").is_none() {
             opts.tol = 1e-8;

@@ -24,7 +24,7 @@ pub use window::{
     WORKING_THETA_DEG,
 };
 
-use plotters::coord::ranged1d::Ranged;
+use plotters::coord::ranged1d::{Ranged, ValueFormatter};
 use plotters::coord::Shift;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
@@ -82,145 +82,172 @@ pub fn draw_base<DB: DrawingBackend>(
 ) -> Result<Layout, DrawingAreaErrorKind<DB::ErrorType>> {
     area.fill(&WHITE)?;
     let w = *window;
-    let label_style = (FONT, sc.font(FONT_PX)).into_font().color(&INK);
-    let desc_style = (FONT, sc.font(14.0)).into_font().color(&INK);
     let (y_w, widest) = y_area(&w, axes);
     let mut layout = Layout {
         y_area: sc.i(y_w.max(46)),
         y_tick_widest: widest,
         ..Layout::default()
     };
+    let on = On {
+        curve,
+        axes,
+        w: &w,
+        extras,
+        sc,
+    };
     match axes {
-        Axes::Linear => {
-            let mut chart = frame(area, &w, sc)?;
-            let (nx, ny) = tick_counts(&w, plot_rect(&chart), sc);
-            chart
-                .configure_mesh()
-                .light_line_style(TRANSPARENT)
-                .bold_line_style(GRID)
-                .x_label_formatter(&|v| tick(*v))
-                .y_label_formatter(&|v| tick(*v))
-                .axis_style(INK)
-                .x_labels(nx)
-                .y_labels(ny)
-                .label_style(label_style)
-                .axis_desc_style(desc_style)
-                .x_desc("V (kV)")
-                .y_desc("θ (deg)")
-                .draw()?;
-            let plot = plot_rect(&chart);
-            layout.plot = Some(plot);
-            draw_branch(
-                area,
-                &mut chart,
-                curve,
-                axes,
-                &w,
-                extras,
-                plot,
-                sc,
-                &mut layout,
-            )?;
-        }
-        Axes::LogLog => {
-            let mut chart = log_frame(area, &w, sc)?;
-            chart
-                .configure_mesh()
-                .light_line_style(TRANSPARENT)
-                .bold_line_style(GRID)
-                .x_label_formatter(&|v| tick(*v))
-                .y_label_formatter(&|v| tick(*v))
-                .axis_style(INK)
-                .x_labels(7)
-                .y_labels(8)
-                .label_style(label_style)
-                .axis_desc_style(desc_style)
-                .x_desc("V (kV, log)")
-                .y_desc("θ (deg, log)")
-                .draw()?;
-            let plot = plot_rect(&chart);
-            layout.plot = Some(plot);
-            let font_px = sc.font(FONT_PX);
-            let font = (FONT, font_px).into_font().color(&INK);
-            let caption_at = (plot.x0 + sc.i(8), plot.y0 + sc.i(6));
-            let view = LogView::of(curve);
-            match view.quadratic_reference() {
-                Some(line) => {
-                    let mapped: Vec<(f64, f64)> =
-                        line.iter().map(|&(v, t)| (v.log10(), t.log10())).collect();
-                    for piece in clip_polyline(&mapped, log_range(w.v), log_range(w.theta)) {
-                        let piece: Vec<(f64, f64)> = piece
-                            .into_iter()
-                            .map(|(a, b)| (10f64.powf(a), 10f64.powf(b)))
-                            .collect();
-                        chart.draw_series(std::iter::once(DashedPathElement::new(
-                            piece,
-                            sc.u(6),
-                            sc.u(4),
-                            VERMILLION.stroke_width(sc.u(2)),
-                        )))?;
-                    }
-                    let caption = Label {
-                        text: QUADRATIC_CAPTION.to_string(),
-                        x: caption_at.0,
-                        y: caption_at.1,
-                        font_px,
-                    };
-                    // "slope 2" just above the line's middle, clear of the caption.
-                    let mid = (
-                        (line[0].0 * line[1].0).sqrt(),
-                        (line[0].1 * line[1].1).sqrt(),
-                    );
-                    if w.has_v(mid.0) && w.has_theta(mid.1) {
-                        let (mx, my) = chart.backend_coord(&mid);
-                        let size = (text_width("slope 2", font_px), text_height(font_px));
-                        let at = place(
-                            &[
-                                (mx - size.0 - sc.i(8), my - size.1 - sc.i(4)),
-                                (mx + sc.i(8), my + sc.i(4)),
-                            ],
-                            size,
-                            inset(plot, sc.i(2)),
-                            &[caption.rect()],
-                        );
-                        layout.labels.push(Label {
-                            text: "slope 2".into(),
-                            x: at.0,
-                            y: at.1,
-                            font_px,
-                        });
-                    }
-                    layout.labels.push(caption);
-                }
-                None => layout.labels.push(Label {
-                    text: match curve.end {
-                        Some((v_end, _)) if v_end < w.v.0 => {
-                            format!("the branch ends at {} kV, left of this axis", sig(v_end, 4))
-                        }
-                        _ => "θ = 0 at every V: nothing to show on log axes".into(),
-                    },
-                    x: caption_at.0,
-                    y: caption_at.1,
-                    font_px,
-                }),
-            }
-            for l in &layout.labels {
-                area.draw(&Text::new(l.text.clone(), (l.x, l.y), font.clone()))?;
-            }
-            draw_branch(
-                area,
-                &mut chart,
-                curve,
-                axes,
-                &w,
-                extras,
-                plot,
-                sc,
-                &mut layout,
-            )?;
-        }
+        Axes::Linear => axes_then_branch(area, frame(area, &w, sc)?, on, &mut layout)?,
+        Axes::LogLog => axes_then_branch(area, log_frame(area, &w, sc)?, on, &mut layout)?,
     }
     Ok(layout)
+}
+
+/// What the layers over the frame draw: the curve on its axes and
+/// window, with the extras, at a scale.
+#[derive(Clone, Copy)]
+struct On<'a> {
+    curve: &'a ThetaVCurve,
+    axes: Axes,
+    w: &'a Window,
+    extras: Extras<'a>,
+    sc: Scale,
+}
+
+/// On either axes' frame: the mesh (linear axes: as many ticks as fit;
+/// log–log: 7 and 8), on log–log axes the slope-2 reference line and its
+/// caption ([`log_reference`]), then the branch ([`draw_branch`]).
+fn axes_then_branch<DB, X, Y>(
+    area: &DrawingArea<DB, Shift>,
+    mut chart: ChartContext<'_, DB, Cartesian2d<X, Y>>,
+    on: On<'_>,
+    layout: &mut Layout,
+) -> DrawResult<DB>
+where
+    DB: DrawingBackend,
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+    Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
+    let On {
+        curve,
+        axes,
+        w,
+        extras,
+        sc,
+    } = on;
+    let ((nx, ny), (x_desc, y_desc)) = match axes {
+        Axes::Linear => (tick_counts(w, plot_rect(&chart), sc), ("V (kV)", "θ (deg)")),
+        Axes::LogLog => ((7, 8), ("V (kV, log)", "θ (deg, log)")),
+    };
+    let label_style = (FONT, sc.font(FONT_PX)).into_font().color(&INK);
+    let desc_style = (FONT, sc.font(14.0)).into_font().color(&INK);
+    chart
+        .configure_mesh()
+        .light_line_style(TRANSPARENT)
+        .bold_line_style(GRID)
+        .x_label_formatter(&|v| tick(*v))
+        .y_label_formatter(&|v| tick(*v))
+        .axis_style(INK)
+        .x_labels(nx)
+        .y_labels(ny)
+        .label_style(label_style)
+        .axis_desc_style(desc_style)
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .draw()?;
+    let plot = plot_rect(&chart);
+    layout.plot = Some(plot);
+    if axes == Axes::LogLog {
+        log_reference(area, &mut chart, curve, w, plot, sc, layout)?;
+    }
+    draw_branch(area, &mut chart, curve, axes, w, extras, plot, sc, layout)
+}
+
+/// On log–log axes: the slope-2 reference line with "slope 2" beside it
+/// and its caption, or a note where the branch has nothing to show on
+/// log axes; the labels into `layout`, and drawn.
+#[allow(clippy::too_many_arguments)]
+fn log_reference<DB, X, Y>(
+    area: &DrawingArea<DB, Shift>,
+    chart: &mut ChartContext<'_, DB, Cartesian2d<X, Y>>,
+    curve: &ThetaVCurve,
+    w: &Window,
+    plot: Rect,
+    sc: Scale,
+    layout: &mut Layout,
+) -> DrawResult<DB>
+where
+    DB: DrawingBackend,
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    let font_px = sc.font(FONT_PX);
+    let font = (FONT, font_px).into_font().color(&INK);
+    let caption_at = (plot.x0 + sc.i(8), plot.y0 + sc.i(6));
+    let view = LogView::of(curve);
+    match view.quadratic_reference() {
+        Some(line) => {
+            let mapped: Vec<(f64, f64)> =
+                line.iter().map(|&(v, t)| (v.log10(), t.log10())).collect();
+            for piece in clip_polyline(&mapped, log_range(w.v), log_range(w.theta)) {
+                let piece: Vec<(f64, f64)> = piece
+                    .into_iter()
+                    .map(|(a, b)| (10f64.powf(a), 10f64.powf(b)))
+                    .collect();
+                chart.draw_series(std::iter::once(DashedPathElement::new(
+                    piece,
+                    sc.u(6),
+                    sc.u(4),
+                    VERMILLION.stroke_width(sc.u(2)),
+                )))?;
+            }
+            let caption = Label {
+                text: QUADRATIC_CAPTION.to_string(),
+                x: caption_at.0,
+                y: caption_at.1,
+                font_px,
+            };
+            // "slope 2" just above the line's middle, clear of the caption.
+            let mid = (
+                (line[0].0 * line[1].0).sqrt(),
+                (line[0].1 * line[1].1).sqrt(),
+            );
+            if w.has_v(mid.0) && w.has_theta(mid.1) {
+                let (mx, my) = chart.backend_coord(&mid);
+                let size = (text_width("slope 2", font_px), text_height(font_px));
+                let at = place(
+                    &[
+                        (mx - size.0 - sc.i(8), my - size.1 - sc.i(4)),
+                        (mx + sc.i(8), my + sc.i(4)),
+                    ],
+                    size,
+                    inset(plot, sc.i(2)),
+                    &[caption.rect()],
+                );
+                layout.labels.push(Label {
+                    text: "slope 2".into(),
+                    x: at.0,
+                    y: at.1,
+                    font_px,
+                });
+            }
+            layout.labels.push(caption);
+        }
+        None => layout.labels.push(Label {
+            text: match curve.end {
+                Some((v_end, _)) if v_end < w.v.0 => {
+                    format!("the branch ends at {} kV, left of this axis", sig(v_end, 4))
+                }
+                _ => "θ = 0 at every V: nothing to show on log axes".into(),
+            },
+            x: caption_at.0,
+            y: caption_at.1,
+            font_px,
+        }),
+    }
+    for l in &layout.labels {
+        area.draw(&Text::new(l.text.clone(), (l.x, l.y), font.clone()))?;
+    }
+    Ok(())
 }
 
 /// log10 of both ends.
@@ -808,8 +835,10 @@ mod tests {
         let s = svg(640, 360, |a| {
             draw(a, &c, Axes::LogLog, &lw, 5.0, Some(41.3)).unwrap()
         });
-        assert!(s.contains(QUADRATIC_CAPTION), "{s}");
-        assert!(s.contains("slope 2"));
+        // Each label once (drawn by the log layer only, not again with
+        // the branch).
+        assert_eq!(s.matches(QUADRATIC_CAPTION).count(), 1, "{s}");
+        assert_eq!(s.matches("slope 2").count(), 1, "{s}");
         assert!(s.contains("θ (deg, log)"));
         assert!(s.contains("V (kV, log)"));
         assert!(s.contains("pull-in 20.05 kV"));

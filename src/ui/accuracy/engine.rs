@@ -9,7 +9,7 @@ use std::rc::Rc;
 use leptos::html::Details;
 use leptos::prelude::*;
 
-use super::super::job::{is_open, PanelJob, Slice, Stepper};
+use super::super::job::{PanelJob, Slice, Stepper};
 use super::super::state::now_ms;
 use crate::analysis::accuracy;
 use crate::analysis::accuracy_run::{
@@ -272,10 +272,6 @@ pub(super) struct Runner {
 }
 
 impl Runner {
-    pub(super) fn is_open(&self) -> bool {
-        is_open(self.details)
-    }
-
     /// The measurements, run in slices of at most [`CHUNK_MS`] while the
     /// panel is open.
     pub(super) fn job(&self) -> PanelJob<Engine> {

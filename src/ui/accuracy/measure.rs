@@ -8,6 +8,9 @@ use std::rc::Rc;
 use leptos::html::{Canvas, Details};
 use leptos::prelude::*;
 
+use crate::ui::erased::{effect, memo};
+
+use super::super::job::is_open;
 use super::super::state::{Accuracy, Derived, EnergyPoints, SweepPoints, VMax, Viewport};
 use super::engine::{err_text, ms_text, plot_css, Engine, Px, Runner, Snapshot};
 use crate::analysis::accuracy_run::{Inputs, ROUNDS};
@@ -79,7 +82,7 @@ pub(super) fn AccuracyVsTime(
     // (only while open; the inputs are cheap to hand over).
     {
         let (runner, job) = (runner.clone(), job.clone());
-        Effect::new(move |_| {
+        effect(move |_| {
             let Ok(model) = derived.model.get() else {
                 return;
             };
@@ -112,7 +115,7 @@ pub(super) fn AccuracyVsTime(
     }
     {
         let runner = runner.clone();
-        Effect::new(move |_| {
+        effect(move |_| {
             viewport.track();
             derived.curve.track();
             if open.get_untracked() {
@@ -123,7 +126,7 @@ pub(super) fn AccuracyVsTime(
     let on_toggle = {
         let runner = runner.clone();
         move |_| {
-            let is_open = runner.is_open();
+            let is_open = is_open(runner.details);
             open.set(is_open);
             if is_open {
                 runner.publish();
@@ -136,7 +139,7 @@ pub(super) fn AccuracyVsTime(
     // "auto": the fewest points that keep the drawn error below a pixel.
     let auto_npts = RwSignal::new(false);
     let auto_nth = RwSignal::new(false);
-    Effect::new(move |_| {
+    effect(move |_| {
         let (a, b) = snapshot.with(|s| (s.auto_npts, s.auto_nth));
         if let (true, Some(n)) = (auto_npts.get(), a) {
             if npts.get_untracked() != n {
@@ -185,7 +188,7 @@ pub(super) fn AccuracyVsTime(
                 on:toggle=on_toggle
             >
                 <summary>"Accuracy vs time"</summary>
-                <p class="note" data-testid="accuracy-reference">{reference_text}</p>
+                <p class="note" data-testid="accuracy-reference">{move || reference_text()}</p>
                 <AccuracyCanvas snapshot open />
                 <p class="note">
                     "Each series runs from tol 1e-2 (left, top) to 1e-14. Errors are against the "
@@ -218,8 +221,8 @@ fn AccuracyCanvas(
     // The chart, drawn when the snapshot changes while open.
     let hits = StoredValue::new(Hits::new());
     let dpr = StoredValue::new(1.0f64);
-    let chart = Memo::new(move |_| snapshot.with(|s| s.chart.clone()));
-    Effect::new(move |_| {
+    let chart = memo(move |_| snapshot.with(|s| s.chart.clone()));
+    effect(move |_| {
         viewport.track();
         if !open.get() {
             return;
@@ -289,8 +292,8 @@ fn AccuracyCanvas(
             node_ref=canvas
             class="chart-accuracy"
             data-testid="chart-accuracy"
-            data-points=points
-            data-current=current_attr
+            data-points=move || points()
+            data-current=move || current_attr()
             role="img"
             aria-label="Relative error in θ against measured time per solve, one series per method over tolerances 1e-2 to 1e-14, log axes; click a point to use that method and tolerance"
             on:click=on_click

@@ -38,6 +38,8 @@ mod measure;
 
 use leptos::prelude::*;
 
+use crate::ui::erased::effect;
+
 use super::controls::FieldError;
 use super::state::{Accuracy, Debounce, Derived, EnergyPoints, SweepPoints};
 use crate::analysis::Solution;
@@ -70,7 +72,7 @@ fn ResolutionField(
     let error = RwSignal::new(None::<String>);
     // A change from elsewhere (a link, Reset) rewrites the text, unless
     // the text already reads as that value.
-    Effect::new(move |_| {
+    effect(move |_| {
         let n = count.get();
         if text.with_untracked(|t| share::parse_count(t, range).ok()) != Some(n) {
             text.set(n.to_string());
@@ -106,7 +108,7 @@ fn ResolutionField(
     let err_id = format!("err-{key}");
     let invalid = move || error.with(Option::is_some);
     view! {
-        <div class="field" class:invalid=invalid>
+        <div class="field" class:invalid=move || invalid()>
             <div class="field-head">
                 <label for=id.clone()><span class="key">{key}</span></label>
                 <span class="desc">{desc}</span>
@@ -194,7 +196,7 @@ fn SolverControls(
     // step cost ~1 ms per input (measured with tests/e2e/latency.mjs).
     let energy_ms = RwSignal::new(None::<f64>);
     let energy_pending = Debounce::new(150);
-    Effect::new(move |_| {
+    effect(move |_| {
         let t = derived.energy.with(|e| e.as_ref().map(|e| e.ms));
         energy_pending.call(move || {
             if energy_ms.get_untracked() != t {
@@ -319,9 +321,9 @@ fn SolverControls(
                 <dt>"evaluations"</dt>
                 <dd data-testid="evaluations">{move || counts().1}</dd>
                 <dt>"time per solve"</dt>
-                <dd data-testid="solve-time">{solve_time}</dd>
+                <dd data-testid="solve-time">{move || solve_time()}</dd>
                 <dt>"|θ − θref| / θref"</dt>
-                <dd data-testid="theta-error">{theta_error}</dd>
+                <dd data-testid="theta-error">{move || theta_error()}</dd>
             </dl>
     }
 }

@@ -7,6 +7,8 @@ mod theta_v;
 
 use leptos::html::Canvas;
 use leptos::prelude::*;
+
+use crate::ui::erased::memo;
 use plotters::prelude::*;
 
 use super::ghost::{GhostCurves, PinnedCurves};
@@ -36,7 +38,7 @@ pub fn EnergyChart() -> impl IntoView {
     let has_ghost = move || ghosts.energy.with(Option::is_some);
     let has_pinned = move || pinned.energy.with(Option::is_some).then_some("1");
     view! {
-        <figure class="chart chart-energy" data-ghost=move || has_ghost().then_some("1") data-pinned=has_pinned>
+        <figure class="chart chart-energy" data-ghost=move || has_ghost().then_some("1") data-pinned=move || has_pinned()>
             <figcaption>"Energy terms against θ at the current V, relative to the flat state"</figcaption>
             <canvas
                 node_ref=node
@@ -94,7 +96,7 @@ pub fn ShapeChart() -> impl IntoView {
                     })
                     .collect_view()}
             </ul>
-            <p class="note" data-testid="shape-note">{caption}</p>
+            <p class="note" data-testid="shape-note">{move || caption()}</p>
         </figure>
     }
 }
@@ -106,7 +108,7 @@ fn EnergyLegend() -> impl IntoView {
     let Effects(scene) = expect_context::<Effects>();
     let d = expect_context::<Derived>();
     let ghosts = expect_context::<GhostCurves>();
-    let own = Memo::new(move |_| {
+    let own = memo(move |_| {
         d.energy
             .with(|e| e.as_ref().is_some_and(|e| e.value.total_on_own_axis()))
     });
@@ -150,7 +152,7 @@ fn EnergyLegend() -> impl IntoView {
             })
             .collect_view()
     };
-    view! { <ul class="legend" aria-label="Series">{items}{ghost_item}</ul> }
+    view! { <ul class="legend" aria-label="Series">{move || items()}{move || ghost_item()}</ul> }
 }
 
 /// The gripper's force–angle chart at the current V: the work curve from
@@ -162,7 +164,7 @@ pub fn ForceChart() -> impl IntoView {
     let d = expect_context::<Derived>();
     let node = NodeRef::<Canvas>::new();
     let pinned = expect_context::<PinnedCurves>();
-    let both = Memo::new(move |_| Some((d.force.get()?, pinned.force.get())));
+    let both = memo(move |_| Some((d.force.get()?, pinned.force.get())));
     keep_painted(node, both, |a, (c, pa), scale| {
         plot::force::draw_ab(a, c, pa.as_ref(), scale).ok()
     });
@@ -214,16 +216,16 @@ pub fn ForceChart() -> impl IntoView {
             <canvas
                 node_ref=node
                 data-testid="chart-force"
-                data-points=points
-                data-current=current
+                data-points=move || points()
+                data-current=move || current()
                 data-pole=move || pole().map(|p| p.to_string())
-                data-theta-span=span
+                data-theta-span=move || span()
                 role="img"
                 aria-label="Tip force that holds each bending angle at the current voltage, from the blocked force at zero angle to zero force at the free angle; the current load marked"
             ></canvas>
             <p class="note">
                 "Blue: the force that holds each θ at this V. Ring: the current load F_tip and its θ. "
-                <span data-testid="force-ab-note">{ab_note}</span>
+                <span data-testid="force-ab-note">{move || ab_note()}</span>
             </p>
             <p class="note" data-testid="force-pole-note" hidden=move || pole().is_none()>
                 {move || {
@@ -256,7 +258,7 @@ pub fn ForceChart() -> impl IntoView {
 pub fn MaterialsChart() -> impl IntoView {
     let d = expect_context::<Derived>();
     let node = NodeRef::<Canvas>::new();
-    let data = Memo::new(move |_| d.overlay.with(|o| o.as_ref().map(|o| o.value.clone())));
+    let data = memo(move |_| d.overlay.with(|o| o.as_ref().map(|o| o.value.clone())));
     let pinned = expect_context::<PinnedCurves>();
     keep_painted(node, data, move |a, o, scale| {
         pinned.theta_v.with(|p| {
@@ -299,13 +301,13 @@ pub fn MaterialsChart() -> impl IntoView {
             <canvas
                 node_ref=node
                 data-testid="chart-materials"
-                data-curves=curves
-                data-computes=computes
+                data-curves=move || curves()
+                data-computes=move || computes()
                 data-ms=move || d.overlay.with(|o| o.as_ref().map(|o| format!("{:.1}", o.ms)))
                 role="img"
                 aria-label="Bending angle against voltage for each material preset, each curve ending at its own limit"
             ></canvas>
-            <ul class="legend" aria-label="Material presets" data-testid="materials-legend">{items}</ul>
+            <ul class="legend" aria-label="Material presets" data-testid="materials-legend">{move || items()}</ul>
             <p class="note">"A dot ends a curve at its limit (breakdown or pull-in)."</p>
         </figure>
     }

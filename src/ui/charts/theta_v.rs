@@ -6,6 +6,8 @@
 use leptos::html::Canvas;
 use leptos::prelude::*;
 
+use crate::ui::erased::{effect, memo};
+
 use crate::model::params::fmt_num;
 use crate::plot;
 use crate::plot::format::clip;
@@ -15,7 +17,7 @@ use crate::share;
 use crate::ui::controls::FieldError;
 use crate::ui::ghost::{GhostCurves, PinnedCurves};
 use crate::ui::paint::{canvas_surface, paint, publish, Surface};
-use crate::ui::scenes::{LimitsNote, LimitsOverlay};
+use crate::ui::scenes::{svg_points, LimitsNote, LimitsOverlay};
 use crate::ui::state::{Derived, ThetaLogLog, ThetaMax, Viewport, SWEEPS};
 use crate::ui::theta_view::ThetaVView;
 use crate::ui::tools::ThetaVToolsOverlay;
@@ -40,7 +42,7 @@ pub fn ThetaVChart() -> impl IntoView {
     let field = ThetaField::new(view);
     // Another axis type makes an old window meaningless (not the first
     // run: a link's window is for the link's axes).
-    Effect::new(move |prev: Option<Axes>| {
+    effect(move |prev: Option<Axes>| {
         let axes = d.axes.get();
         if prev.is_some_and(|p| p != axes) {
             view.set_zoom(None);
@@ -59,7 +61,7 @@ pub fn ThetaVChart() -> impl IntoView {
             class="chart chart-theta-v"
             id="chart-theta-v"
             data-ghost=move || has_ghost().then_some("1")
-            data-pinned=has_pinned
+            data-pinned=move || has_pinned()
             data-view=move || if field.at_auto() { "auto" } else { "user" }
             data-collapsed=move || collapsed.get().then_some("1")
         >
@@ -108,7 +110,7 @@ impl ThetaField {
         let error = RwSignal::new(None::<String>);
         // A change from elsewhere (a link, Back, an import) rewrites the
         // field, unless it already reads as that value (the user is typing).
-        Effect::new(move |_| {
+        effect(move |_| {
             let t = theta_max.get();
             if text.with_untracked(|x| share::parse_theta_max(x).ok()) != Some(t) {
                 text.set(shown(t));
@@ -172,7 +174,7 @@ fn paint_base(
     let pinned = expect_context::<PinnedCurves>();
     let window = view.window;
     let plot_css = StoredValue::new(None::<Rect>);
-    Effect::new(move |_| {
+    effect(move |_| {
         let surface = surface.get();
         let axes = d.axes.get();
         let Some(w) = window.get() else { return };
@@ -242,7 +244,7 @@ fn ThetaVHead(
                     type="checkbox"
                     data-testid="theta-v-loglog"
                     aria-describedby="theta-v-loglog-note"
-                    prop:checked=log_on
+                    prop:checked=move || log_on()
                     on:change=move |ev| loglog.set(event_target_checked(&ev))
                 />
                 "log–log axes"
@@ -408,7 +410,7 @@ fn ThetaVMarker(
     let view = expect_context::<ThetaVView>();
     let window = view.window;
     let marker = view.marker;
-    let px = Memo::new(move |_| {
+    let px = memo(move |_| {
         let s = surface.get();
         let axes = d.axes.get();
         let w = window.get()?;
@@ -459,11 +461,7 @@ fn ThetaVMarker(
                 points=move || {
                     off()
                         .map(|o| {
-                            o.arrow(sc().i(10))
-                                .iter()
-                                .map(|(x, y)| format!("{x},{y}"))
-                                .collect::<Vec<_>>()
-                                .join(" ")
+                            svg_points(&o.arrow(sc().i(10)))
                         })
                         .unwrap_or_default()
                 }
@@ -496,7 +494,7 @@ fn ThetaVNotes() -> impl IntoView {
     let whole = view.whole;
     let log_on = move || d.axes.get() == Axes::LogLog;
     // Not once the user zoomed or set the θ range: they chose the view.
-    let note = Memo::new(move |_| {
+    let note = memo(move |_| {
         if zoomed.with(Option::is_some) || theta_max.with(Option::is_some) {
             return None;
         }

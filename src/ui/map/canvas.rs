@@ -5,6 +5,8 @@
 use leptos::html::Canvas;
 use leptos::prelude::*;
 
+use crate::ui::erased::memo;
+
 use super::super::paint::keep_painted;
 use super::super::state::{Design, DesignNoV};
 use super::engine::{axis_of, axis_sel};
@@ -28,7 +30,7 @@ pub(super) fn MapCanvas(
     let canvas = NodeRef::<Canvas>::new();
     // The chart, painted through the shared helper.
     let hits = StoredValue::new(MapHits::default());
-    let data = Memo::new(move |_| if open.get() { chart.get() } else { None });
+    let data = memo(move |_| if open.get() { chart.get() } else { None });
     keep_painted(canvas, data, move |area, m, sc| {
         if let Ok(h) = crate::plot::map::draw(area, m, sc) {
             hits.set_value(h);
@@ -141,7 +143,7 @@ pub(super) fn MapOffMap(
     } = sel;
     // Where the design and the optimum are against the map, in words when
     // off it (the chart draws an arrow at the edge).
-    let off_map = Memo::new(move |_| {
+    let off_map = memo(move |_| {
         let (xs, ys, nn) = (x.get(), y.get(), n.get());
         let (ax, ay) = (axis_of(&xs, nn), axis_of(&ys, nn));
         let here = no_v.with(|p| {

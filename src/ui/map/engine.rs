@@ -9,7 +9,7 @@ use std::time::Duration;
 use leptos::html::Details;
 use leptos::prelude::*;
 
-use super::super::job::{is_open, PanelJob, Slice, Stepper};
+use super::super::job::{PanelJob, Slice, Stepper};
 use super::super::slices::{ChunkStats, CHUNK_MS};
 use super::super::state::now_ms;
 use crate::design::boundary::{Curve, MapBoundaries};
@@ -177,10 +177,6 @@ impl Stepper for Engine {
 }
 
 impl Runner {
-    pub(super) fn is_open(&self) -> bool {
-        is_open(self.details)
-    }
-
     /// The engine, run in slices while the panel is open.
     pub(super) fn job(&self) -> PanelJob<Engine> {
         let after = self.clone();

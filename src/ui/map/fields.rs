@@ -3,6 +3,8 @@
 
 use leptos::prelude::*;
 
+use crate::ui::erased::{effect, memo};
+
 use super::super::export::SaveButton;
 use super::super::state::{Design, DesignNoV, Effects};
 use super::engine::{axis_sel, map_keys, AxisSel};
@@ -34,7 +36,7 @@ pub(super) fn MapControls(
     // list changes, not on every change of the design (dragging V rebuilt
     // both selects' 18 options per input).
     let DesignNoV(no_v) = expect_context::<DesignNoV>();
-    let keys = Memo::new(move |_| {
+    let keys = memo(move |_| {
         map_keys(&no_v.get(), effects.get())
             .into_iter()
             .map(|s| s.key)
@@ -51,7 +53,7 @@ pub(super) fn MapControls(
         };
         // The scene's keys, plus this axis's own if the scene does not use
         // it (a link may name one): the select shows what is mapped.
-        let offered = Memo::new(move |_| {
+        let offered = memo(move |_| {
             let mut k = keys.get();
             let own = which.with(|a| a.key);
             if !k.contains(&own) {
@@ -216,7 +218,7 @@ pub(super) fn MapRanges(
         }
     };
     // A new key resets its range, and with it any complaint about it.
-    Effect::new(move |_| {
+    effect(move |_| {
         x.track();
         y.track();
         range_error.set(None);

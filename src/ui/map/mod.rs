@@ -57,6 +57,9 @@ use std::rc::Rc;
 use leptos::html::Details;
 use leptos::prelude::*;
 
+use crate::ui::erased::effect;
+
+use super::job::is_open;
 use super::slices::ChunkStats;
 use super::state::{Accuracy, Derived, Design, Effects, MapLink, MapLinkView, Viewport};
 use crate::design::map_run::Inputs;
@@ -136,7 +139,7 @@ pub fn MapPanel() -> impl IntoView {
     // New inputs restart what they change (cheap: nothing is computed here).
     {
         let (runner, job) = (runner.clone(), job.clone());
-        Effect::new(move |_| {
+        effect(move |_| {
             if derived.model.with(|m| m.is_err()) {
                 return;
             }
@@ -163,7 +166,7 @@ pub fn MapPanel() -> impl IntoView {
     }
     {
         let runner = runner.clone();
-        Effect::new(move |_| {
+        effect(move |_| {
             path.track();
             if open.get_untracked() {
                 runner.publish();
@@ -174,7 +177,7 @@ pub fn MapPanel() -> impl IntoView {
         let runner = runner.clone();
         let job = job.clone();
         move |_| {
-            let is_open = runner.is_open();
+            let is_open = is_open(runner.details);
             if is_open && !open.get_untracked() && !custom.get_untracked() {
                 // Opened by the user over ranges no one chose: around the
                 // design as it is now (typed since the page loaded), not
@@ -201,7 +204,7 @@ pub fn MapPanel() -> impl IntoView {
         }
     };
     // The panel into the link: its axes while open, its output and grid.
-    Effect::new(move |_| {
+    effect(move |_| {
         let v = MapLinkView {
             map: open.get().then(|| [x.get(), y.get()]),
             out: out.get(),
@@ -214,7 +217,7 @@ pub fn MapPanel() -> impl IntoView {
     // The link into the panel, when a link, an import or undo changes it.
     // `open` is set here too, before the toggle event, so the effect above
     // does not write the old state back meanwhile.
-    Effect::new(move |_| {
+    effect(move |_| {
         let l = link_map.get();
         untrack(|| {
             if let Some([a, b]) = l.map {

@@ -5,6 +5,8 @@
 
 use leptos::prelude::*;
 
+use crate::ui::erased::effect;
+
 use super::super::job::drive;
 use super::super::state::{now_ms, Accuracy, Design, DesignNoV, Effects};
 use super::engine::AxisSel;
@@ -177,7 +179,7 @@ pub(super) fn MapOptimiser(
     // A new design (not V alone), scene, accuracy or axis while the
     // optimiser runs: restart it from there (or stop, if the axes cannot
     // be optimised).
-    Effect::new(move |_| {
+    effect(move |_| {
         let key = OptKey::of(&design.get(), effects.get(), opts.get(), [x.get(), y.get()]);
         if let Some(k) = opt_key.get_value() {
             if k != key {
@@ -262,9 +264,9 @@ pub(super) fn MapOptimiser(
             <span
                 class="note"
                 data-testid="map-optimum"
-                data-value=optimum_value
-                data-limit-kv=optimum_limit
-                data-at=optimum_at
+                data-value=move || optimum_value()
+                data-limit-kv=move || optimum_limit()
+                data-at=move || optimum_at()
                 data-state=move || opt_state.get()
                 data-longest-chunk=move || format!("{:.1}", opt_chunk.get())
                 data-longest-step=move || format!("{:.2}", opt_step.get())
@@ -273,7 +275,7 @@ pub(super) fn MapOptimiser(
                 data-slow-steps=move || opt_steps.get().1.to_string()
                 data-restarts=move || opt_restarts.get().to_string()
             >
-                {optimum_text}
+                {move || optimum_text()}
             </span>
             <Show when=move || matches!(optimum.get(), Some(Ok(_)))>
                 <button type="button" data-testid="map-apply" on:click=apply>

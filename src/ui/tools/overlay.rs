@@ -2,12 +2,15 @@
 
 use leptos::prelude::*;
 
+use crate::ui::erased::memo;
+
 use super::state::Tools;
 use crate::design::inverse::Inverse;
 use crate::plot::layout::Rect;
 use crate::plot::limits::polyline_px;
 use crate::plot::theta_v::{Axes, Window};
 use crate::plot::Scale;
+use crate::ui::scenes::{svg_points, ThetaVOverlay};
 
 /// A target's mark on the θ–V chart: its guide lines (px), the plot area it
 /// is clipped to, and the voltage it stands for (kV).
@@ -30,7 +33,7 @@ pub fn ThetaVToolsOverlay(
     let tools = expect_context::<Tools>();
     // The band as one closed outline: θ + σ going up in V, θ − σ back
     // (on log axes the lower edge stops at the axis floor).
-    let band_px = Memo::new(move |_| {
+    let band_px = memo(move |_| {
         let w = window.get()?;
         let ax = axes.get();
         tools.band.with(|b| {
@@ -43,7 +46,7 @@ pub fn ThetaVToolsOverlay(
     });
     // A target: the dashed lines from both axes to (V, θ) and the point.
     let mark_px = move |r: Memo<Option<Inverse>>| {
-        Memo::new(move |_| {
+        memo(move |_| {
             let w = window.get()?;
             let r = r.get()?;
             if r.refusal.is_some() {
@@ -63,7 +66,7 @@ pub fn ThetaVToolsOverlay(
     let theta_mark = mark_px(tools.theta_inverse);
     let tip_mark = mark_px(tools.tip_inverse);
     let sc = move || scale.get();
-    let clip_rect = Memo::new(move |_| {
+    let clip_rect = memo(move |_| {
         band_px
             .with(|b| b.as_ref().map(|(_, r)| *r))
             .or_else(|| theta_mark.with(|m| m.as_ref().map(|m| m.1)))
@@ -74,12 +77,7 @@ pub fn ThetaVToolsOverlay(
         let pts = move || {
             m.with(|m| {
                 m.as_ref()
-                    .map(|(p, _, _)| {
-                        p.iter()
-                            .map(|(x, y)| format!("{x},{y}"))
-                            .collect::<Vec<_>>()
-                            .join(" ")
-                    })
+                    .map(|(p, _, _)| svg_points(p))
                     .unwrap_or_default()
             })
         };
@@ -116,13 +114,13 @@ pub fn ThetaVToolsOverlay(
                 display=move || if m.with(Option::is_none) { "none" } else { "inline" }
             >
                 <polyline
-                    points=pts
+                    points=move || pts()
                     fill="none"
                     stroke=TARGET_CSS
                     stroke-width=move || sc().u(2).to_string()
                     stroke-dasharray=move || format!("{} {}", sc().u(4), sc().u(3))
                 ></polyline>
-                <polygon points=diamond fill=TARGET_CSS></polygon>
+                <polygon points=move || diamond() fill=TARGET_CSS></polygon>
                 <text
                     x=move || corner().map_or(-1000, |c| c.0 + sc().i(9)).to_string()
                     y=move || corner().map_or(-1000, |c| c.1 + sc().i(6)).to_string()
@@ -131,23 +129,13 @@ pub fn ThetaVToolsOverlay(
                     dominant-baseline="hanging"
                     fill=TARGET_CSS
                 >
-                    {label}
+                    {move || label()}
                 </text>
             </g>
         }
     };
     view! {
-        <svg
-            class="overlay"
-            data-testid="chart-theta-v-tools"
-            data-x-range=move || window.get().map(|w| w.axis_window().x_text())
-            data-y-range=move || window.get().map(|w| w.axis_window().y_text())
-            aria-hidden="true"
-            viewBox=move || {
-                let (w, h) = size.get();
-                format!("0 0 {} {}", w.max(1), h.max(1))
-            }
-        >
+        <ThetaVOverlay testid="chart-theta-v-tools" size=size window=window>
             <svg
                 x=clip_of(|r| r.x0)
                 y=clip_of(|r| r.y0)
@@ -173,7 +161,7 @@ pub fn ThetaVToolsOverlay(
                         band_px
                             .with(|b| {
                                 b.as_ref().map(|(p, _)| {
-                                    p.iter().map(|(x, y)| format!("{x},{y}")).collect::<Vec<_>>().join(" ")
+                                    svg_points(p)
                                 })
                             })
                             .unwrap_or_default()
@@ -182,7 +170,7 @@ pub fn ThetaVToolsOverlay(
                 {mark(theta_mark, "theta-v-target", "target θ:")}
                 {mark(tip_mark, "theta-v-target-tip", "target tip:")}
             </svg>
-        </svg>
+        </ThetaVOverlay>
     }
 }
 

@@ -6,6 +6,8 @@
 use leptos::html::{Canvas, Details};
 use leptos::prelude::*;
 
+use crate::ui::erased::memo;
+
 use super::state::{bump, count, Tools, BANDS, TABLE1S, TORNADOS};
 use super::targets::TargetField;
 use crate::design::optimize::{objective, scene_for};
@@ -128,15 +130,15 @@ fn BandTool() -> impl IntoView {
                     tools.band.track();
                     count(&BANDS)
                 }
-                data-ms=band_ms
+                data-ms=move || band_ms()
             >
                 "First-order propagation σ_θ² = J Σ Jᵀ (J = dθ/dp from the implicit function theorem, "
                 "parameters independent), with the default relative standard uncertainties: "
-                {statement}
+                {move || statement()}
                 ". Valid while θ is near-linear over ±σ; it widens towards the fold, where dθ/dp grows without bound. "
                 "Computed once per design, not when only V moves."
             </p>
-            <p class="note" data-testid="band-end" data-v=band_end_v hidden=move || band_end().is_none()>
+            <p class="note" data-testid="band-end" data-v=move || band_end_v() hidden=move || band_end().is_none()>
                 {move || band_end().unwrap_or_default()}
             </p>
         </div>
@@ -152,7 +154,7 @@ fn SensitivityTool() -> impl IntoView {
     // Sensitivities: at the current state, only while the section is open.
     let sens_details = NodeRef::<Details>::new();
     let sens_open = RwSignal::new(false);
-    let sens = Memo::new(move |_| {
+    let sens = memo(move |_| {
         if !sens_open.get() {
             return None;
         }
@@ -174,7 +176,7 @@ fn SensitivityTool() -> impl IntoView {
     });
     // Open without an equilibrium: no bars (the chart says so), never the
     // last state's bars left standing.
-    let tornado = Memo::new(move |_| {
+    let tornado = memo(move |_| {
         if !sens_open.get() {
             return None;
         }
@@ -247,7 +249,7 @@ fn SensitivityTool() -> impl IntoView {
                     <canvas
                         node_ref=tornado_node
                         data-testid="chart-tornado"
-                        data-bars=tornado_json
+                        data-bars=move || tornado_json()
                         data-computes=move || {
                             sens.track();
                             count(&TORNADOS)
@@ -260,7 +262,7 @@ fn SensitivityTool() -> impl IntoView {
                 <p class="note" data-testid="theta-sigma" data-value=move || {
                     sens.with(|s| s.as_ref().map(|s| format!("{}", s.value.1)))
                 }>
-                    {sigma_text}
+                    {move || sigma_text()}
                     " with the uncertainties above. A bar is ∂ln θ/∂ln p: +1 means θ rises 1 % per 1 % of p "
                     "(blue raises θ, vermillion lowers it). As "<code>"dea sensitivity"</code>" prints. "
                     <crate::ui::export::SaveButton
@@ -284,7 +286,7 @@ fn Table1Tool() -> impl IntoView {
     let t1_details = NodeRef::<Details>::new();
     let t1_open = RwSignal::new(false);
     let DesignNoV(design_no_v) = expect_context::<DesignNoV>();
-    let table1 = Memo::new(move |_| {
+    let table1 = memo(move |_| {
         if !t1_open.get() {
             return None;
         }
@@ -298,7 +300,7 @@ fn Table1Tool() -> impl IntoView {
             ms: now_ms() - t0,
         })
     });
-    let table1_chart = Memo::new(move |_| table1.with(|t| t.as_ref().map(|t| t.value.clone())));
+    let table1_chart = memo(move |_| table1.with(|t| t.as_ref().map(|t| t.value.clone())));
     let t1_node = NodeRef::<Canvas>::new();
     keep_painted(t1_node, table1_chart, |a, t, scale| {
         let _ = plot::table1::draw(a, t, scale);
@@ -325,7 +327,7 @@ fn Table1Tool() -> impl IntoView {
                     <canvas
                         node_ref=t1_node
                         data-testid="chart-table1"
-                        data-this=this_deg
+                        data-this=move || this_deg()
                         data-computes=move || {
                             table1.track();
                             count(&TABLE1S)
@@ -359,7 +361,7 @@ fn uncertainty_statement(p: &Params, m: &Model) -> String {
             None => groups.push((u, vec![sp.key])),
         }
     }
-    groups.sort_by(|a, b| b.0.total_cmp(&a.0));
+    crate::numerics::order::sort_by(&mut groups, |a, b| b.0.total_cmp(&a.0));
     groups
         .iter()
         .map(|(u, keys)| format!("±{} %: {}", plot::tick(u * 100.0), keys.join(", ")))

@@ -3,6 +3,8 @@
 
 use leptos::prelude::*;
 
+use crate::ui::erased::memo;
+
 use crate::design::inverse::{Inverse, Target};
 use crate::ui::state::{now_ms, Accuracy, Derived, DesignNoV, Timed, VMax};
 
@@ -57,11 +59,11 @@ pub fn provide(d: Derived) {
         d.model
             .with(|m| m.as_ref().ok().map(|m| m.inverse(t, &opts)))
     };
-    let theta_inverse = Memo::new(move |_| inverse(theta_target.get().map(Target::ThetaDeg)));
-    let tip_inverse = Memo::new(move |_| inverse(tip_target.get().map(Target::TipMm)));
+    let theta_inverse = memo(move |_| inverse(theta_target.get().map(Target::ThetaDeg)));
+    let tip_inverse = memo(move |_| inverse(tip_target.get().map(Target::TipMm)));
     // The design without V: the band depends on this, never on V.
     let DesignNoV(design_no_v) = expect_context::<DesignNoV>();
-    let band = Memo::new(move |_| {
+    let band = memo(move |_| {
         if !band_on.get() {
             return None;
         }

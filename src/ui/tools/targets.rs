@@ -126,7 +126,7 @@ pub(super) fn TargetField(
                 data-reason=move || answer.get().and_then(|r| r.refusal).map(reason_key)
                 aria-live="polite"
             >
-                {shown}
+                {move || shown()}
             </output>
         </div>
         <FieldError key=id.to_string() error=error />
