@@ -1,6 +1,7 @@
 //! The `dea` binary, end to end.
 
-use std::process::{Command, Output};
+use std::io::Read;
+use std::process::{Command, Output, Stdio};
 
 use dea::model::{Params, Scene};
 use dea::share::decode;
@@ -521,4 +522,46 @@ fn sweep_rows_past_breakdown_have_status_breakdown() {
     }
     assert_eq!(rows[0][status], "ok");
     assert_eq!(rows[20][status], "breakdown");
+}
+
+/// `dea … | head -c 100`: the reader takes 100 bytes and goes. The run
+/// must end without a panic on stderr (killed by SIGPIPE, as Unix tools
+/// are), for a command that prints with `println!` (solve's JSON is one
+/// line, so a long sweep and a long `curve` are the cases that write on).
+#[test]
+fn a_reader_that_goes_early_ends_the_run_quietly() {
+    for args in [
+        &["sweep", "", "--from", "0", "--to", "8", "--steps", "200000"][..],
+        &["curve", "materials", "", "--format", "csv"][..],
+        &["params"][..],
+    ] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_dea"))
+            .args(args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("run dea");
+        let mut head = [0u8; 100];
+        child
+            .stdout
+            .take()
+            .expect("stdout")
+            .read_exact(&mut head)
+            .expect("100 bytes of output");
+        // stdout is dropped here: the pipe's reader is gone.
+        let out = child.wait_with_output().expect("dea ends");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        #[cfg(unix)]
+        {
+            use std::os::unix::process::ExitStatusExt;
+            // Either it had written everything before the reader went
+            // (exit 0), or SIGPIPE ended it.
+            assert!(
+                out.status.code() == Some(0) || out.status.signal() == Some(libc::SIGPIPE),
+                "{args:?}: {:?}",
+                out.status
+            );
+        }
+    }
 }

@@ -96,10 +96,24 @@ QUERY: a share link (https://…/?V=5&h_a0=0.4) or its query string (V=5&bend_le
 Exit code 0 for ok and no_equilibrium, 2 for invalid input (batch: for invalid arguments;
 an invalid line gives its own `invalid` object with its `line` number and the run goes on).";
 
+/// `dea sweep … | head`: when the reader of stdout goes, end the process
+/// as Unix tools do (killed by SIGPIPE, nothing on stderr), not with a
+/// panic in `println!`. Rust's runtime sets SIGPIPE to ignored before
+/// `main`; this puts back the default action.
+fn stop_quietly_when_the_reader_does() {
+    #[cfg(unix)]
+    // SAFETY: `signal` with SIG_DFL installs no handler; it is called once,
+    // before any thread is started.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
+
 /// Largest sweep the CLI runs: 10 million points is ~10 s and ~1 GB of CSV.
 const MAX_STEPS: usize = 10_000_000;
 
 fn main() -> ExitCode {
+    stop_quietly_when_the_reader_does();
     let args: Vec<String> = std::env::args().skip(1).collect();
     match args.first().map(String::as_str) {
         Some("solve") => solve(&args[1..]),
