@@ -98,7 +98,12 @@ fn set_ready(v: &str) {
 /// cannot be fetched, it says so in the panel's place, with a button
 /// that tries again; the rest of the page works on.
 #[component]
-pub fn Later(panel: Build) -> impl IntoView {
+pub fn Later(
+    /// The panel's builder (its split function).
+    panel: Build,
+    /// What the panel is, for the notice if it cannot be loaded.
+    name: &'static str,
+) -> impl IntoView {
     let Stage(stage) = expect_context::<Stage>();
     let mine = COUNT.with(|c| {
         let k = c.get();
@@ -121,7 +126,8 @@ pub fn Later(panel: Build) -> impl IntoView {
                 Ok(view) => view,
                 Err(_) => view! {
                     <p class="panel-load-error" data-testid="panel-load-error" role="alert">
-                        "This panel could not be loaded (its part of the page did not arrive). "
+                        {name}
+                        " could not be loaded (its part of the page did not arrive). "
                         <button on:click=move |_| attempt.update(|a| *a += 1)>"Try again"</button>
                     </p>
                 }

@@ -157,8 +157,8 @@ pub fn App() -> impl IntoView {
                 <ParamGroup group=Group::Limits title="Limits" />
                 <ParamGroup group=Group::Dynamics title="Dynamics" />
                 <EffectsPanel />
-                <Later panel=|| Box::pin(accuracy_panel()) />
-                <Later panel=|| Box::pin(export_panel()) />
+                <Later panel=|| Box::pin(accuracy_panel()) name="Solver accuracy" />
+                <Later panel=|| Box::pin(export_panel()) name="Export" />
             </aside>
             <section class="results" id="results" tabindex="-1" aria-label="Results">
                 // One screen in presentation mode: the readouts and the
@@ -176,14 +176,14 @@ pub fn App() -> impl IntoView {
                     <Show when=scenes::shows(state.effects.0, Chart::Shape)><ShapeChart /></Show>
                 </div>
                 </div>
-                <Later panel=|| Box::pin(dynamics_panel()) />
-                <Later panel=|| Box::pin(tools_panel()) />
-                <Later panel=|| Box::pin(compare_panel()) />
-                <Later panel=|| Box::pin(fit_panel()) />
-                <Later panel=|| Box::pin(map_panel()) />
-                <Later panel=|| Box::pin(teaching_panel()) />
-                <Later panel=|| Box::pin(weight_lesson()) />
-                <Later panel=|| Box::pin(stability_lesson()) />
+                <Later panel=|| Box::pin(dynamics_panel()) name="The dynamics panel" />
+                <Later panel=|| Box::pin(tools_panel()) name="The design tools" />
+                <Later panel=|| Box::pin(compare_panel()) name="The A/B comparison" />
+                <Later panel=|| Box::pin(fit_panel()) name="The fit" />
+                <Later panel=|| Box::pin(map_panel()) name="The design map" />
+                <Later panel=|| Box::pin(teaching_panel()) name="The teaching panel" />
+                <Later panel=|| Box::pin(weight_lesson()) name="The weight lesson" />
+                <Later panel=|| Box::pin(stability_lesson()) name="The stability lesson" />
             </section>
         </main>
     }

@@ -54,6 +54,7 @@ test('a panel whose chunk does not arrive says so, the designer works on, and "T
   await page.waitForFunction(() => document.body.dataset.ready === '1');
   const notice = page.getByTestId('panel-load-error');
   assert.equal(await notice.count(), 1, 'one panel says it could not be loaded');
+  assert.match(await notice.textContent(), /^The design map could not be loaded/, 'the notice names the panel');
   assert.equal(await page.getByTestId('map-details').count(), 0, 'the map is not there');
   // The rest of the page is whole and live: the other panels, and θ
   // follows V.
