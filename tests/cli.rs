@@ -524,10 +524,10 @@ fn sweep_rows_past_breakdown_have_status_breakdown() {
     assert_eq!(rows[20][status], "breakdown");
 }
 
-/// `dea … | head -c 100`: the reader takes 100 bytes and goes. The run
-/// must end without a panic on stderr (killed by SIGPIPE, as Unix tools
-/// are), for a command that prints with `println!` (solve's JSON is one
-/// line, so a long sweep and a long `curve` are the cases that write on).
+/// `dea … | head -c 100`: the reader takes 100 bytes and goes. As
+/// docs/cli.md says of a closed pipe, the run ends with exit 0 and no
+/// panic on stderr, for the streaming commands (a long sweep) and for the
+/// ones that print their answer line by line (a `curve`, `params`).
 #[test]
 fn a_reader_that_goes_early_ends_the_run_quietly() {
     for args in [
@@ -552,16 +552,6 @@ fn a_reader_that_goes_early_ends_the_run_quietly() {
         let out = child.wait_with_output().expect("dea ends");
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(!err.contains("panicked"), "{args:?}: {err}");
-        #[cfg(unix)]
-        {
-            use std::os::unix::process::ExitStatusExt;
-            // Either it had written everything before the reader went
-            // (exit 0), or SIGPIPE ended it.
-            assert!(
-                out.status.code() == Some(0) || out.status.signal() == Some(libc::SIGPIPE),
-                "{args:?}: {:?}",
-                out.status
-            );
-        }
+        assert_eq!(out.status.code(), Some(0), "{args:?}: {err}");
     }
 }

@@ -14,6 +14,21 @@
 //! read by the same parser as the browser. Missing keys take the defaults.
 //! Exit codes: 0 ok / no equilibrium, 2 invalid input.
 
+/// `println!` for the CLI's answers, which panics when the reader of
+/// stdout has gone (`dea curve … | head`): here a closed pipe is not an
+/// error (the run ends with its exit code, as the streaming commands'
+/// `cli::finish_output` does) and any other write error ends the run with
+/// exit 1 (docs/cli.md, "Exit codes"). Defined before the modules, so
+/// that they can use it.
+macro_rules! outln {
+    () => {
+        $crate::cli::write_line(format_args!(""))
+    };
+    ($($arg:tt)*) => {
+        $crate::cli::write_line(format_args!($($arg)*))
+    };
+}
+
 // In src/bin/dea/ so that cargo does not take it for a binary of its own.
 #[path = "dea/accuracy.rs"]
 mod accuracy;
@@ -96,24 +111,10 @@ QUERY: a share link (https://…/?V=5&h_a0=0.4) or its query string (V=5&bend_le
 Exit code 0 for ok and no_equilibrium, 2 for invalid input (batch: for invalid arguments;
 an invalid line gives its own `invalid` object with its `line` number and the run goes on).";
 
-/// `dea sweep … | head`: when the reader of stdout goes, end the process
-/// as Unix tools do (killed by SIGPIPE, nothing on stderr), not with a
-/// panic in `println!`. Rust's runtime sets SIGPIPE to ignored before
-/// `main`; this puts back the default action.
-fn stop_quietly_when_the_reader_does() {
-    #[cfg(unix)]
-    // SAFETY: `signal` with SIG_DFL installs no handler; it is called once,
-    // before any thread is started.
-    unsafe {
-        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
-    }
-}
-
 /// Largest sweep the CLI runs: 10 million points is ~10 s and ~1 GB of CSV.
 const MAX_STEPS: usize = 10_000_000;
 
 fn main() -> ExitCode {
-    stop_quietly_when_the_reader_does();
     let args: Vec<String> = std::env::args().skip(1).collect();
     match args.first().map(String::as_str) {
         Some("solve") => solve(&args[1..]),
@@ -132,7 +133,7 @@ fn main() -> ExitCode {
         Some("compare") => compare::run(&args[1..]),
         Some("params") => params(),
         Some("-h" | "--help" | "help") => {
-            println!("{USAGE}");
+            outln!("{USAGE}");
             ExitCode::SUCCESS
         }
         _ => {
@@ -152,7 +153,7 @@ fn solve(args: &[String]) -> ExitCode {
     };
     match solve_value(&state, &Wanted::All) {
         Ok(out) => {
-            println!("{out}");
+            outln!("{out}");
             ExitCode::SUCCESS
         }
         Err(v) => emit_invalid(v),
@@ -298,10 +299,10 @@ fn write_out(csv: &str, summary: impl FnOnce() -> String) -> ExitCode {
 }
 
 fn params() -> ExitCode {
-    println!("key\tunit\tmin\tmax\tdefault\tlabel");
+    outln!("key\tunit\tmin\tmax\tdefault\tlabel");
     for s in SPECS {
         let lo = if s.min_exclusive { ">" } else { "" };
-        println!(
+        outln!(
             "{}\t{}\t{lo}{}\t{}\t{}\t{}",
             s.key,
             s.unit,
@@ -311,11 +312,11 @@ fn params() -> ExitCode {
             s.label
         );
     }
-    println!("bend_len\t\t\t\tdeformed\tdeformed | opp: length in K = Y·I_U/l (Eq. 16)");
+    outln!("bend_len\t\t\t\tdeformed\tdeformed | opp: length in K = Y·I_U/l (Eq. 16)");
     let scenes: Vec<_> = SCENES.iter().map(|d| d.key).collect();
-    println!("scene\t\t\t\tsi\t{}: built-in scene", scenes.join(" | "));
+    outln!("scene\t\t\t\tsi\t{}: built-in scene", scenes.join(" | "));
     let all: Vec<_> = Effect::ALL.iter().map(|e| e.key()).collect();
-    println!(
+    outln!(
         "effects\t\t\t\tstrain,electric,bending\tcomma-separated subset of {} (a custom scene)",
         all.join(",")
     );

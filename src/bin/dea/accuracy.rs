@@ -101,14 +101,14 @@ pub fn run(args: &[String]) -> ExitCode {
         }
     }
     if csv {
-        println!("method,tol,theta_deg,rel_error,iterations,evaluations,ns_per_solve");
+        outln!("method,tol,theta_deg,rel_error,iterations,evaluations,ns_per_solve");
         for r in &rows {
             let f = |k: &str| match &r[k] {
                 Value::Null => String::new(),
                 Value::String(s) => s.clone(),
                 x => x.to_string(),
             };
-            println!(
+            outln!(
                 "{},{},{},{},{},{},{}",
                 f("method"),
                 f("tol"),
@@ -119,7 +119,7 @@ pub fn run(args: &[String]) -> ExitCode {
                 f("ns_per_solve")
             );
         }
-        println!(
+        outln!(
             "# reference,double_double,{},{}",
             theta_ref.to_degrees(),
             ref_ns
@@ -135,7 +135,7 @@ pub fn run(args: &[String]) -> ExitCode {
             },
             "rows": rows,
         });
-        println!("{out}");
+        outln!("{out}");
     }
     ExitCode::SUCCESS
 }
@@ -180,10 +180,10 @@ fn dynamics(args: &[String]) -> ExitCode {
             Err(e) => return emit_invalid(invalid(e.key, &e.message)),
         };
     if csv {
-        println!("method,tol,dt_s,theta_deg,error_deg,steps,evaluations,ns_per_run");
+        outln!("method,tol,dt_s,theta_deg,error_deg,steps,evaluations,ns_per_run");
         let o = |x: Option<f64>| x.map_or(String::new(), |v| v.to_string());
         for r in &rows {
-            println!(
+            outln!(
                 "{},{},{},{},{},{},{},{}",
                 r.method.key(),
                 o(r.tol),
@@ -195,13 +195,13 @@ fn dynamics(args: &[String]) -> ExitCode {
                 r.ns_per_run
             );
         }
-        println!("# reference,dopri5,1e-12,{theta_ref},{t_end}");
+        outln!("# reference,dopri5,1e-12,{theta_ref},{t_end}");
     } else {
         let out = json!({
             "reference": {"method": "dopri5", "tol": 1e-12, "theta_deg": theta_ref, "t_end_s": t_end},
             "rows": rows,
         });
-        println!("{out}");
+        outln!("{out}");
     }
     ExitCode::SUCCESS
 }

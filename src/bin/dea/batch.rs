@@ -369,7 +369,7 @@ mod tests {
     }
 
     /// `dea batch`'s direct writer prints, byte for byte, what `dea solve`
-    /// prints (`println!("{}", solve_value(..))`, serde_json's `Value`),
+    /// prints (`outln!("{}", solve_value(..))`, serde_json's `Value`),
     /// over 3000 random designs in every scene, and `--fields` picks the
     /// same values as the `Value` holds.
     #[test]

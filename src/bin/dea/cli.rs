@@ -48,7 +48,7 @@ pub(crate) fn invalid(key: &str, message: &str) -> Value {
 }
 
 pub(crate) fn emit_invalid(v: Value) -> ExitCode {
-    println!("{v}");
+    outln!("{v}");
     ExitCode::from(2)
 }
 
@@ -378,6 +378,18 @@ pub(crate) fn jobs_flag(f: &Flags) -> Result<usize, Value> {
 /// Most threads `--jobs` accepts: far more than any machine this runs on
 /// has cores; a bound so that a typo cannot start a million threads.
 pub(crate) const MAX_JOBS: usize = 256;
+
+/// One line of an answer on stdout (the `outln!` macro): a closed pipe is
+/// ignored, any other write error ends the run with exit 1.
+pub(crate) fn write_line(line: std::fmt::Arguments) {
+    let mut out = io::stdout().lock();
+    if let Err(e) = out.write_fmt(line).and_then(|()| out.write_all(b"\n")) {
+        if e.kind() != io::ErrorKind::BrokenPipe {
+            let _ = writeln!(io::stderr(), "dea: {e}");
+            std::process::exit(1);
+        }
+    }
+}
 
 /// The end of a command that streamed to stdout: a reader that closed the
 /// pipe early (`dea sweep … | head`) is not an error; any other write

@@ -131,7 +131,7 @@ pub fn run(args: &[String]) -> ExitCode {
             "method": opts.method.key(),
             "tol": opts.tol,
         });
-        println!("{out}");
+        outln!("{out}");
     }
     ExitCode::SUCCESS
 }
@@ -239,7 +239,7 @@ pub fn frequency(args: &[String]) -> ExitCode {
             "method": opts.method.key(),
             "tol": opts.tol,
         });
-        println!("{out}");
+        outln!("{out}");
     }
     ExitCode::SUCCESS
 }

@@ -101,6 +101,6 @@ pub fn run(args: &[String]) -> ExitCode {
         "solves": f.solves,
         "query": encode(&fitted_state),
     });
-    println!("{out}");
+    outln!("{out}");
     ExitCode::SUCCESS
 }

@@ -70,6 +70,6 @@ pub fn run(args: &[String]) -> ExitCode {
             json!({ "status": "impossible", "V_kV": r.v_kv.map_or(Value::Null, |v| json!(v)), "theta_deg": deg, "reason": reason, "message": why })
         }
     };
-    println!("{out}");
+    outln!("{out}");
     ExitCode::SUCCESS
 }

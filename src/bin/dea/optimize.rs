@@ -93,6 +93,6 @@ pub fn run(args: &[String]) -> ExitCode {
         "start_limited_by": o.start.by.key(),
         "query": encode(&opt_state),
     });
-    println!("{out}");
+    outln!("{out}");
     ExitCode::SUCCESS
 }

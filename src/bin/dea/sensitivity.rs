@@ -29,6 +29,6 @@ pub fn run(args: &[String]) -> ExitCode {
     };
     let sens = model.sensitivities(&state.params, v, st.theta_rad);
     let out = dea::export::sensitivity_json(st.theta_deg, &sens);
-    println!("{out}");
+    outln!("{out}");
     ExitCode::SUCCESS
 }

@@ -53,6 +53,6 @@ pub fn run(args: &[String]) -> ExitCode {
         "limited_by": o.map(|o| o.by.key()),
         "scene": scene.def().key,
     }));
-    println!("{}", json!({ "status": "ok", "rows": rows }));
+    outln!("{}", json!({ "status": "ok", "rows": rows }));
     ExitCode::SUCCESS
 }
