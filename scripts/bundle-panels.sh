@@ -1,38 +1,55 @@
 #!/usr/bin/env bash
-# What the page downloads (docs/benchmarks.md, "Bundle"): the release web
-# build (scripts/build-web.sh: wasm-split, wasm-bindgen, wasm-opt -Oz),
-# then each module gzipped at level 9: the designer's module, loaded
-# first, and the chunks of each panel, fetched after the first frame.
-# A panel's chunk holds the code only that panel reaches; the shared
-# chunks hold code two or more panels reach and the designer does not.
+# What each panel of the page costs in the bundle (docs/benchmarks.md,
+# "Bundle"): the page is built once whole, then once without each panel
+# (its line taken out of App's view in src/ui/mod.rs, so LTO drops all
+# the code only it reaches), and once with every optional panel out (the
+# designer alone: controls, readouts, the six charts, scenes, link).
+# Each build is the web profile plus wasm-opt -Oz, as trunk builds it,
+# gzipped at level 9. Works on a copy of HEAD; the checkout is untouched.
 #
-#   bash scripts/bundle-panels.sh        # one release build
+#   bash scripts/bundle-panels.sh        # ~4 min a build on 2 cores
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-stage=$(mktemp -d)
-trap 'rm -rf "$stage"' EXIT
-TRUNK_PROFILE=release TRUNK_STAGING_DIR="$stage" bash "$root/scripts/build-web.sh" >/dev/null
-pkg="$stage/pkg"
-gz() { gzip -9 -c "$1" | wc -c; }
+wasm_opt=${WASM_OPT:-$root/tests/e2e/node_modules/.bin/wasm-opt}
+export CARGO_TARGET_DIR=${CARGO_TARGET_DIR:-$root/target/bundle-panels}
+work=$(mktemp -d)
+trap 'git -C "$root" worktree remove --force "$work/tree" >/dev/null 2>&1 || true; rm -rf "$work"' EXIT
+git -C "$root" worktree add -q --detach "$work/tree" HEAD
+cd "$work/tree"
 
-printf '| Module | wasm, raw | gzipped |\n|---|---|---|\n'
-printf '| the designer (first download) | %s | %s |\n' \
-  "$(wc -c <"$pkg/dea-web_bg.wasm")" "$(gz "$pkg/dea-web_bg.wasm")"
-total=0
-for f in "$pkg"/split_*.wasm; do
-  name=$(basename "$f" .wasm)
-  name=${name#split_}
-  g=$(gz "$f")
-  total=$((total + g))
-  printf '| %s | %s | %s |\n' "${name//_/ }" "$(wc -c <"$f")" "$g"
+# name | the App lines to take out (a grep pattern on its view lines)
+variants=(
+  "whole page|^$"
+  "map|map::MapPanel"
+  "fit|fit::FitPanel"
+  "accuracy|AccuracyPanel"
+  "dynamics|DynamicsPanel"
+  "tools|ToolsPanel"
+  "compare (A/B)|ComparePanel"
+  "lessons|TeachingPanel\|WeightLesson\|StabilityLesson"
+  "export|ExportPanel"
+  "six charts|<Show when=scenes::shows"
+  "every optional panel|map::MapPanel\|fit::FitPanel\|AccuracyPanel\|DynamicsPanel\|ToolsPanel\|ComparePanel\|TeachingPanel\|WeightLesson\|StabilityLesson\|ExportPanel"
+)
+printf '| Built without | wasm, raw | gzipped | the panel costs (gzipped) |\n|---|---|---|---|\n'
+whole=
+for v in "${variants[@]}"; do
+  name=${v%%|*}
+  pattern=${v#*|}
+  git checkout -q src/ui/mod.rs
+  # Only view lines (they start with `<`), never the imports.
+  sed -i "/^ *</{/${pattern}/d}" src/ui/mod.rs
+  cargo build -q --profile wasm-release --target wasm32-unknown-unknown --bin dea-web 2>"$work/err" ||
+    { cat "$work/err" >&2; exit 1; }
+  wasm-bindgen --target web --out-dir "$work/out" \
+    "$CARGO_TARGET_DIR/wasm32-unknown-unknown/wasm-release/dea-web.wasm"
+  "$wasm_opt" -Oz "$work/out/dea-web_bg.wasm" -o "$work/out/opt.wasm"
+  raw=$(wc -c <"$work/out/opt.wasm")
+  gz=$(gzip -9 -c "$work/out/opt.wasm" | wc -c)
+  if [ -z "$whole" ]; then
+    whole=$gz
+    printf '| nothing (%s) | %s | %s | |\n' "$name" "$raw" "$gz"
+  else
+    printf '| %s | %s | %s | %s |\n' "$name" "$raw" "$gz" "$((whole - gz))"
+  fi
 done
-shared_raw=0 shared_gz=0 n=0
-for f in "$pkg"/chunk_*.wasm; do
-  [ -e "$f" ] || continue
-  shared_raw=$((shared_raw + $(wc -c <"$f")))
-  shared_gz=$((shared_gz + $(gz "$f")))
-  n=$((n + 1))
-done
-total=$((total + shared_gz))
-printf '| %s shared chunks | %s | %s |\n' "$n" "$shared_raw" "$shared_gz"
-printf '| every panel (after the first frame) | | %s |\n' "$total"

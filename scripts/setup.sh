@@ -1,7 +1,6 @@
 #!/usr/bin/env bash
 # Installs what building, serving and testing need, skipping what is there:
-# the wasm32 target, wasm-bindgen-cli at the version Cargo.lock pins,
-# wasm-split-cli, trunk,
+# the wasm32 target, wasm-bindgen-cli at the version Cargo.lock pins, trunk,
 # Debian's chromium + chromedriver and GNU parallel, and the browser tests'
 # node packages (with npm binaryen's wasm-opt for release builds).
 # Everything comes from package registries (crates.io, Debian, npm); nothing
@@ -22,15 +21,6 @@ if [ "$(wasm-bindgen --version 2>/dev/null | awk '{print $2}')" != "$wbg" ]; the
   say "installing wasm-bindgen-cli $wbg (~3 min)"
   # Not --locked: its lockfile pins a crate version the registry lacks.
   cargo install wasm-bindgen-cli --version "$wbg"
-fi
-
-# wasm-split-cli: splits the page's wasm into the designer and a chunk
-# per panel (scripts/build-web.sh); its loader format matches the
-# wasm_split_helpers crate that Leptos's #[lazy] uses (Cargo.lock).
-wsplit=0.2.4
-if ! cargo install --list | grep -qx "wasm_split_cli_support v$wsplit:"; then
-  say "installing wasm-split-cli $wsplit (~3 min)"
-  cargo install wasm_split_cli_support --version "$wsplit" --features build-binary --locked
 fi
 
 trunk_version=0.21.14   # 0.22 needs a newer rustc than this machine has
@@ -55,7 +45,7 @@ if ! command -v parallel >/dev/null; then
 fi
 
 # The browser tests' node packages: playwright-core, and npm binaryen, whose
-# wasm-opt the release build runs (scripts/build-web.sh). Pinned to 132:
+# wasm-opt trunk runs on release builds. Pinned to 132 (Trunk.toml [tools]):
 # Debian's binaryen 108 silently breaks the app (../shared/TOOLCHAIN.md).
 if [ -f tests/e2e/package-lock.json ]; then
   if [ ! -d tests/e2e/node_modules ] || [ ! -x tests/e2e/node_modules/.bin/wasm-opt ] \
@@ -66,7 +56,33 @@ if [ -f tests/e2e/package-lock.json ]; then
   wasm_opt=$(tests/e2e/node_modules/.bin/wasm-opt --version)
   case "$wasm_opt" in
     *version_132*) ;;
-    *) say "unexpected wasm-opt: $wasm_opt (scripts/build-web.sh wants version_132)"; exit 1 ;;
+    *) say "unexpected wasm-opt: $wasm_opt (Trunk.toml wants version_132)"; exit 1 ;;
+  esac
+fi
+# Where trunk finds that wasm-opt. Trunk.toml builds offline, and offline
+# trunk 0.21 takes a tool only from PATH, at the version [tools] names (its
+# download cache, ~/.cache/trunk, is consulted only when it may download).
+# So link npm's wasm-opt into the directory trunk is installed in, which is
+# on PATH wherever `trunk` runs: `trunk serve --release` then needs no PATH
+# prefix. The link points into this checkout; setup run from another
+# checkout points it there. A wasm-opt of any other version found first on
+# PATH makes trunk stop with "couldn't find the required version", never
+# use it.
+if [ -x tests/e2e/node_modules/.bin/wasm-opt ]; then
+  npm_wasm_opt="$PWD/tests/e2e/node_modules/.bin/wasm-opt"
+  link="$(dirname "$(command -v trunk)")/wasm-opt"
+  if [ "$(readlink "$link" 2>/dev/null)" != "$npm_wasm_opt" ]; then
+    if [ -e "$link" ] && [ ! -L "$link" ]; then
+      say "$link exists and is not a link: left alone"
+    else
+      say "linking $link -> $npm_wasm_opt"
+      ln -sfn "$npm_wasm_opt" "$link"
+    fi
+  fi
+  case "$(wasm-opt --version 2>/dev/null)" in
+    *version_132*) ;;
+    *) say "warning: the wasm-opt first on PATH ($(command -v wasm-opt || echo none)) is not version 132;" \
+           "put $(dirname "$link") before it on PATH, or release builds stop" ;;
   esac
 fi
 say "ready: $(trunk --version), wasm-bindgen $(wasm-bindgen --version | awk '{print $2}'), ${wasm_opt:-no wasm-opt}, $(chromium --version 2>/dev/null | head -1)"

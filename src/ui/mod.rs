@@ -40,7 +40,6 @@ pub mod theta_view;
 pub mod tools;
 
 use leptos::prelude::*;
-use leptos::wasm_split::{wasm_split, SplitLoaderError};
 
 use crate::ui::erased::effect;
 
@@ -157,8 +156,8 @@ pub fn App() -> impl IntoView {
                 <ParamGroup group=Group::Limits title="Limits" />
                 <ParamGroup group=Group::Dynamics title="Dynamics" />
                 <EffectsPanel />
-                <Later panel=|| Box::pin(accuracy_panel()) name="Solver accuracy" />
-                <Later panel=|| Box::pin(export_panel()) name="Export" />
+                <Later><AccuracyPanel /></Later>
+                <Later><ExportPanel /></Later>
             </aside>
             <section class="results" id="results" tabindex="-1" aria-label="Results">
                 // One screen in presentation mode: the readouts and the
@@ -176,70 +175,15 @@ pub fn App() -> impl IntoView {
                     <Show when=scenes::shows(state.effects.0, Chart::Shape)><ShapeChart /></Show>
                 </div>
                 </div>
-                <Later panel=|| Box::pin(dynamics_panel()) name="The dynamics panel" />
-                <Later panel=|| Box::pin(tools_panel()) name="The design tools" />
-                <Later panel=|| Box::pin(compare_panel()) name="The A/B comparison" />
-                <Later panel=|| Box::pin(fit_panel()) name="The fit" />
-                <Later panel=|| Box::pin(map_panel()) name="The design map" />
-                <Later panel=|| Box::pin(teaching_panel()) name="The teaching panel" />
-                <Later panel=|| Box::pin(weight_lesson()) name="The weight lesson" />
-                <Later panel=|| Box::pin(stability_lesson()) name="The stability lesson" />
+                <dynamics::DynamicsPanel />
+                <Later><ToolsPanel /></Later>
+                <Later><compare::ComparePanel /></Later>
+                <Later><fit::FitPanel /></Later>
+                <Later><map::MapPanel /></Later>
+                <Later><TeachingPanel /></Later>
+                <Later><WeightLesson /></Later>
+                <Later><StabilityLesson /></Later>
             </section>
         </main>
     }
-}
-
-// The panels' builders, one chunk of the bundle each (`ui/later.rs`):
-// the split points of `scripts/build-web.sh`. Each is what Leptos's
-// `#[lazy]` makes, but fallible: a chunk that does not arrive is an
-// `Err` the page shows, not a panic.
-
-#[wasm_split(accuracy_panel, wasm_split_path = ::leptos::wasm_split, fallible)]
-fn accuracy_panel() -> Result<AnyView, SplitLoaderError> {
-    Ok(untrack(|| view! { <AccuracyPanel /> }.into_any()))
-}
-
-#[wasm_split(export_panel, wasm_split_path = ::leptos::wasm_split, fallible)]
-fn export_panel() -> Result<AnyView, SplitLoaderError> {
-    Ok(untrack(|| view! { <ExportPanel /> }.into_any()))
-}
-
-#[wasm_split(dynamics_panel, wasm_split_path = ::leptos::wasm_split, fallible)]
-fn dynamics_panel() -> Result<AnyView, SplitLoaderError> {
-    Ok(untrack(|| view! { <dynamics::DynamicsPanel /> }.into_any()))
-}
-
-#[wasm_split(tools_panel, wasm_split_path = ::leptos::wasm_split, fallible)]
-fn tools_panel() -> Result<AnyView, SplitLoaderError> {
-    Ok(untrack(|| view! { <ToolsPanel /> }.into_any()))
-}
-
-#[wasm_split(compare_panel, wasm_split_path = ::leptos::wasm_split, fallible)]
-fn compare_panel() -> Result<AnyView, SplitLoaderError> {
-    Ok(untrack(|| view! { <compare::ComparePanel /> }.into_any()))
-}
-
-#[wasm_split(fit_panel, wasm_split_path = ::leptos::wasm_split, fallible)]
-fn fit_panel() -> Result<AnyView, SplitLoaderError> {
-    Ok(untrack(|| view! { <fit::FitPanel /> }.into_any()))
-}
-
-#[wasm_split(map_panel, wasm_split_path = ::leptos::wasm_split, fallible)]
-fn map_panel() -> Result<AnyView, SplitLoaderError> {
-    Ok(untrack(|| view! { <map::MapPanel /> }.into_any()))
-}
-
-#[wasm_split(teaching_panel, wasm_split_path = ::leptos::wasm_split, fallible)]
-fn teaching_panel() -> Result<AnyView, SplitLoaderError> {
-    Ok(untrack(|| view! { <TeachingPanel /> }.into_any()))
-}
-
-#[wasm_split(weight_lesson, wasm_split_path = ::leptos::wasm_split, fallible)]
-fn weight_lesson() -> Result<AnyView, SplitLoaderError> {
-    Ok(untrack(|| view! { <WeightLesson /> }.into_any()))
-}
-
-#[wasm_split(stability_lesson, wasm_split_path = ::leptos::wasm_split, fallible)]
-fn stability_lesson() -> Result<AnyView, SplitLoaderError> {
-    Ok(untrack(|| view! { <StabilityLesson /> }.into_any()))
 }

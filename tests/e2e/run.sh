@@ -22,4 +22,4 @@ if [[ "${SKIP_BUILD:-0}" != 1 ]]; then
   cargo build --release --bin dea
 fi
 cd "$here"
-node --test --test-concurrency=1 app.test.mjs bundle.test.mjs link.test.mjs issue12.test.mjs scenes.test.mjs materials.test.mjs accuracy.test.mjs tools.test.mjs fit_ab.test.mjs map.test.mjs theta_p.test.mjs newuser.test.mjs truth.test.mjs truth2.test.mjs truth3.test.mjs truth3b.test.mjs truth4.test.mjs dynamics.test.mjs
+node --test --test-concurrency=1 app.test.mjs link.test.mjs issue12.test.mjs scenes.test.mjs materials.test.mjs accuracy.test.mjs tools.test.mjs fit_ab.test.mjs map.test.mjs theta_p.test.mjs newuser.test.mjs truth.test.mjs truth2.test.mjs truth3.test.mjs truth3b.test.mjs truth4.test.mjs dynamics.test.mjs

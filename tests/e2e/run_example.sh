@@ -17,7 +17,7 @@ fi
 export PATH="$here/node_modules/.bin:$PATH"
 cd "$root"
 if [[ "${SKIP_BUILD:-0}" != 1 ]]; then
-  DEA_FEATURES=example-effect trunk build --release --offline --dist dist-example
+  trunk build --release --offline --features example-effect --dist dist-example
 fi
 cd "$here"
 DIST_DIR="$root/dist-example" node --test --test-concurrency=1 example_effect.test.mjs
