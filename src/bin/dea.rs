@@ -21,9 +21,6 @@
 /// exit 1 (docs/cli.md, "Exit codes"). Defined before the modules, so
 /// that they can use it.
 macro_rules! outln {
-    () => {
-        $crate::cli::write_line(format_args!(""))
-    };
     ($($arg:tt)*) => {
         $crate::cli::write_line(format_args!($($arg)*))
     };
